@@ -1,0 +1,239 @@
+//! The prescribed input-shaft motion (MODEL.md section 5).
+//!
+//! Either a Fourier series of speed, integrated and differentiated analytically, or measured
+//! samples of speed or angle interpolated by a natural cubic spline. A measured record is
+//! taken as one period and repeated to the run length (truncated if longer); for a clean
+//! repetition its last sample should continue its first.
+
+use crate::config::ExcitationConfig;
+use std::f64::consts::PI;
+
+const RPM: f64 = 2.0 * PI / 60.0;
+
+/// Angle (rad), speed (rad/s) and acceleration (rad/s^2) of the input shaft at one time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InputState {
+    /// Angle, rad.
+    pub angle: f64,
+    /// Angular speed, rad/s.
+    pub speed: f64,
+    /// Angular acceleration, rad/s^2.
+    pub accel: f64,
+}
+
+/// One order of a Fourier excitation, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Order {
+    /// k omega_e, rad/s.
+    pub omega: f64,
+    /// Speed amplitude A_k, rad/s.
+    pub amplitude: f64,
+    /// Phase psi_k, rad.
+    pub phase: f64,
+}
+
+/// The input-shaft motion, ready to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Excitation {
+    /// omega_in(t) = Omega0 + sum A_k cos(k omega_e t + psi_k), phi_in(0) = 0.
+    Fourier {
+        /// Mean speed Omega0, rad/s (also the crank speed omega_e).
+        mean_speed: f64,
+        /// The orders.
+        orders: Vec<Order>,
+    },
+    /// A measured record, repeated.
+    Measured(Measured),
+}
+
+impl Excitation {
+    /// Builds the excitation from a validated configuration.
+    pub fn from_config(c: &ExcitationConfig) -> Excitation {
+        match c {
+            ExcitationConfig::Fourier {
+                mean_speed_rpm,
+                orders,
+            } => {
+                let mean_speed = mean_speed_rpm * RPM;
+                Excitation::Fourier {
+                    mean_speed,
+                    orders: orders
+                        .iter()
+                        .map(|o| Order {
+                            omega: o.order * mean_speed,
+                            amplitude: o.amplitude_rpm * RPM,
+                            phase: o.phase_deg.to_radians(),
+                        })
+                        .collect(),
+                }
+            }
+            ExcitationConfig::Measured {
+                time_s,
+                speed_rpm,
+                angle_rad,
+            } => Excitation::Measured(match (speed_rpm, angle_rad) {
+                (Some(v), _) => {
+                    let rad: Vec<f64> = v.iter().map(|x| x * RPM).collect();
+                    Measured::from_speed(time_s, &rad)
+                }
+                (None, Some(a)) => Measured::from_angle(time_s, a),
+                (None, None) => unreachable!("validated: one of speed_rpm and angle_rad"),
+            }),
+        }
+    }
+
+    /// Constant speed (no fluctuation), rad/s.
+    pub fn constant(speed: f64) -> Excitation {
+        Excitation::Fourier {
+            mean_speed: speed,
+            orders: Vec::new(),
+        }
+    }
+
+    /// State at time t (s).
+    pub fn eval(&self, t: f64) -> InputState {
+        match self {
+            Excitation::Fourier { mean_speed, orders } => {
+                let mut s = InputState {
+                    angle: mean_speed * t,
+                    speed: *mean_speed,
+                    accel: 0.0,
+                };
+                for o in orders {
+                    let (sin, cos) = (o.omega * t + o.phase).sin_cos();
+                    s.angle += o.amplitude / o.omega * (sin - o.phase.sin());
+                    s.speed += o.amplitude * cos;
+                    s.accel -= o.amplitude * o.omega * sin;
+                }
+                s
+            }
+            Excitation::Measured(m) => m.eval(t),
+        }
+    }
+
+    /// Mean input speed, rad/s (the crank speed that defines the engine cycle).
+    pub fn mean_speed(&self) -> f64 {
+        match self {
+            Excitation::Fourier { mean_speed, .. } => *mean_speed,
+            Excitation::Measured(m) => m.advance / m.period,
+        }
+    }
+
+    /// Largest |angular acceleration| over [t0, t1], sampled finely (rad/s^2).
+    pub fn max_abs_accel(&self, t0: f64, t1: f64) -> f64 {
+        let n = 20_000;
+        (0..=n)
+            .map(|i| {
+                self.eval(t0 + (t1 - t0) * f64::from(i) / f64::from(n))
+                    .accel
+                    .abs()
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// A measured record over one period: a piecewise polynomial of angle against time
+/// (a cubic spline of the angle, or the exact integral of a cubic spline of the speed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    period: f64,
+    /// Angle gained over one period, rad.
+    advance: f64,
+    /// Knot times relative to the first sample.
+    knots: Vec<f64>,
+    /// Per segment: angle = c0 + c1 s + c2 s^2 + c3 s^3 + c4 s^4, s = t - knot.
+    coeffs: Vec<[f64; 5]>,
+}
+
+impl Measured {
+    /// Cubic-spline segments [y0, b, c, d] of the natural spline through (knots, y).
+    fn cubic_segments(knots: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
+        let m = natural_spline_second_derivatives(knots, y);
+        (0..knots.len() - 1)
+            .map(|i| {
+                let h = knots[i + 1] - knots[i];
+                let b = (y[i + 1] - y[i]) / h - h * (2.0 * m[i] + m[i + 1]) / 6.0;
+                [y[i], b, m[i] / 2.0, (m[i + 1] - m[i]) / (6.0 * h)]
+            })
+            .collect()
+    }
+
+    fn from_angle(t: &[f64], angle: &[f64]) -> Measured {
+        let knots: Vec<f64> = t.iter().map(|x| x - t[0]).collect();
+        let coeffs = Self::cubic_segments(&knots, angle)
+            .into_iter()
+            .map(|[a, b, c, d]| [a, b, c, d, 0.0])
+            .collect();
+        Measured {
+            period: knots[knots.len() - 1],
+            advance: angle[angle.len() - 1] - angle[0],
+            knots,
+            coeffs,
+        }
+    }
+
+    fn from_speed(t: &[f64], speed: &[f64]) -> Measured {
+        let knots: Vec<f64> = t.iter().map(|x| x - t[0]).collect();
+        let mut angle = 0.0;
+        let mut coeffs = Vec::with_capacity(knots.len() - 1);
+        for (i, [a, b, c, d]) in Self::cubic_segments(&knots, speed).into_iter().enumerate() {
+            let h = knots[i + 1] - knots[i];
+            coeffs.push([angle, a, b / 2.0, c / 3.0, d / 4.0]);
+            angle += h * (a + h * (b / 2.0 + h * (c / 3.0 + h * d / 4.0)));
+        }
+        Measured {
+            period: knots[knots.len() - 1],
+            advance: angle,
+            knots,
+            coeffs,
+        }
+    }
+
+    fn eval(&self, t: f64) -> InputState {
+        let rel = t.max(0.0);
+        let cycles = (rel / self.period).floor();
+        let tau = rel - cycles * self.period;
+        let last = self.coeffs.len() - 1;
+        let i = self
+            .knots
+            .partition_point(|k| *k <= tau)
+            .saturating_sub(1)
+            .min(last);
+        let s = tau - self.knots[i];
+        let [c0, c1, c2, c3, c4] = self.coeffs[i];
+        InputState {
+            angle: cycles * self.advance + c0 + s * (c1 + s * (c2 + s * (c3 + s * c4))),
+            speed: c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * 4.0 * c4)),
+            accel: 2.0 * c2 + s * (6.0 * c3 + s * 12.0 * c4),
+        }
+    }
+}
+
+/// Second derivatives of the natural cubic spline through (x, y) (Thomas algorithm).
+fn natural_spline_second_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    let mut diag = vec![0.0; n];
+    let mut rhs = vec![0.0; n];
+    let mut upper = vec![0.0; n];
+    for i in 1..n - 1 {
+        let h0 = x[i] - x[i - 1];
+        let h1 = x[i + 1] - x[i];
+        diag[i] = 2.0 * (h0 + h1);
+        upper[i] = h1;
+        rhs[i] = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0);
+        if i > 1 {
+            let w = h0 / diag[i - 1];
+            diag[i] -= w * upper[i - 1];
+            rhs[i] -= w * rhs[i - 1];
+        }
+    }
+    for i in (1..n - 1).rev() {
+        let next = if i + 1 < n - 1 { m[i + 1] } else { 0.0 };
+        m[i] = (rhs[i] - upper[i] * next) / diag[i];
+    }
+    m
+}

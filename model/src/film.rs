@@ -1,0 +1,119 @@
+//! The lubricant film between the teeth (paper eqs 12-15) and the lubricant's viscosity.
+//!
+//! Each function is one force law for one flank, summed over its tooth pairs through the
+//! geometric sums of [`crate::gear::FlankSums`]. Sign conventions: `h` is the gap (m),
+//! `h_dot` its rate (m/s, negative while the film closes); loads are positive when they push
+//! the teeth apart.
+
+use crate::config::ViscosityTemperatureConfig;
+use std::f64::consts::PI;
+
+/// Reaction of a flank and its partial derivatives, for the Newton tangent.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FilmReaction {
+    /// Normal load W, N.
+    pub load: f64,
+    /// dW/dh, N/m.
+    pub d_h: f64,
+    /// dW/d(h_dot), N s/m.
+    pub d_h_dot: f64,
+    /// dW/d(omega_p), N s (through the entraining speed).
+    pub d_omega_p: f64,
+    /// dW/d(omega_w), N s.
+    pub d_omega_w: f64,
+}
+
+/// Eq 12, rolling term, summed over the flank's pairs: W = 2 eta0 sum(L r_eq u) / h, with
+/// sum(L r_eq u) = omega_p s_up + omega_w s_uw.
+pub fn rolling_reaction(
+    eta0: f64,
+    s_up: f64,
+    s_uw: f64,
+    omega_p: f64,
+    omega_w: f64,
+    h: f64,
+) -> FilmReaction {
+    let k = 2.0 * eta0 / h;
+    let s = omega_p * s_up + omega_w * s_uw;
+    FilmReaction {
+        load: k * s,
+        d_h: -k * s / h,
+        d_h_dot: 0.0,
+        d_omega_p: k * s_up,
+        d_omega_w: k * s_uw,
+    }
+}
+
+/// Eq 12, squeeze term (only while the film closes, h_dot < 0), summed over the pairs:
+/// W = -3 pi eta0 sum(L r_eq sqrt(r_eq)) h_dot / (h sqrt(2 h)).
+///
+/// Departure from the printed paper: it has 3 pi / sqrt(2h), which is not dimensionally
+/// consistent; the rigid-cylinder squeeze solution carries sqrt(r_eq / (2h)) (MODEL.md 4).
+pub fn squeeze_reaction(eta0: f64, s_sq: f64, h: f64, h_dot: f64) -> FilmReaction {
+    if h_dot >= 0.0 {
+        return FilmReaction::default();
+    }
+    let c = 3.0 * PI * eta0 * s_sq / (h * (2.0 * h).sqrt());
+    FilmReaction {
+        load: -c * h_dot,
+        d_h: 1.5 * c * h_dot / h,
+        d_h_dot: -c,
+        d_omega_p: 0.0,
+        d_omega_w: 0.0,
+    }
+}
+
+/// Rigid-cylinder squeeze load per unit length for a cylinder of radius `r` approaching a
+/// plane at gap `h` with speed `v` (> 0 closing), integrated over the inlet half: the closed
+/// form behind eq 12's squeeze term, (3 pi / sqrt 2) eta v (r / h)^1.5.
+pub fn squeeze_load_per_length(eta0: f64, r: f64, h: f64, v: f64) -> f64 {
+    3.0 * PI / 2f64.sqrt() * eta0 * v * (r / h).powf(1.5)
+}
+
+/// Eqs 14-15: torque of the flank friction on one member, summed over the pairs.
+///
+/// Eq 14 per pair: F_f = L pi eta0 u_s sqrt(r_eq / (2h)) (departure: the printed formula lacks
+/// the contact length L; it is a force per unit length). Eq 15: T_f = r_c F_f sin(alpha_n)
+/// sin(beta) / (cos(beta) / cos(beta_b)). `f_p` and `f_w` are the member's sums
+/// sum L sqrt(r_eq) r_c rho_{p,w}, so that sum L sqrt(r_eq) r_c u_s = omega_p f_p - omega_w f_w.
+/// Returns (torque, dT/dh, dT/d(omega_p), dT/d(omega_w)); the torque acts on the member in
+/// the direction of the pinion surface's sliding relative to the wheel's (u_s = v_p - v_w).
+pub fn friction_torque(
+    eta0: f64,
+    factor: f64,
+    f_p: f64,
+    f_w: f64,
+    omega_p: f64,
+    omega_w: f64,
+    h: f64,
+) -> (f64, f64, f64, f64) {
+    let k = factor * PI * eta0 / (2.0 * h).sqrt();
+    let s = omega_p * f_p - omega_w * f_w;
+    (k * s, -0.5 * k * s / h, k * f_p, -k * f_w)
+}
+
+/// The constant factor of eq 15: sin(alpha_n) sin(beta) cos(beta_b) / cos(beta).
+pub fn friction_torque_factor(alpha_n: f64, beta: f64, beta_b: f64) -> f64 {
+    alpha_n.sin() * beta.sin() * beta_b.cos() / beta.cos()
+}
+
+/// Eqs 16-17: Petrov traction of an idle wheel on its stationary shaft, as a viscous torque
+/// coefficient: T_tract = F r_os = pi eta0 (r_os omega) l1 r_os / C * r_os = c omega.
+/// (The paper has pi where textbook Petrov has 2 pi; the paper's value is kept.)
+pub fn petrov_drag_coefficient(eta0: f64, shaft_radius: f64, length: f64, clearance: f64) -> f64 {
+    PI * eta0 * length * shaft_radius.powi(3) / clearance
+}
+
+/// Dynamic viscosity (Pa s) at the oil temperature from the ASTM D341 (Walther) line
+/// log10(log10(nu + 0.7)) = A - B log10(T) through the two points (nu in cSt, T in K).
+pub fn walther_viscosity(vt: &ViscosityTemperatureConfig) -> f64 {
+    let ll = |nu: f64| (nu + 0.7).log10().log10();
+    let lt = |t_c: f64| (t_c + 273.15).log10();
+    let [p1, p2] = &vt.points;
+    let (x1, y1) = (lt(p1.temperature_c), ll(p1.kinematic_viscosity_cst));
+    let (x2, y2) = (lt(p2.temperature_c), ll(p2.kinematic_viscosity_cst));
+    let slope = (y2 - y1) / (x2 - x1);
+    let y = y1 + slope * (lt(vt.oil_temperature_c) - x1);
+    let nu_cst = 10f64.powf(10f64.powf(y)) - 0.7;
+    nu_cst * 1e-6 * vt.density_kg_m3
+}

@@ -1,0 +1,42 @@
+//! # Rattle: the tribo-dynamic idle-rattle model of a manual transmission
+//!
+//! A pure library implementing the model of Tangasawi, Theodossiades and Rahnejat,
+//! "Lightly loaded lubricated impacts: Idle gear rattle", J. Sound Vib. 308 (2007) 418-430,
+//! as written out in the project's `MODEL.md`: seven idle gears on two laterally moving
+//! output shafts, a hydrodynamic film on both flanks of every mesh, flank friction,
+//! needle-bearing drag and nonlinear rolling bearings, driven by a prescribed input-shaft
+//! motion.
+//!
+//! Data flows one way: JSON -> [`GearboxConfig`] -> (validate) -> [`Gearbox`] -> (prepare)
+//! -> [`system::System`] -> (integrate) -> time histories and metrics -> [`SimulationResult`].
+//!
+//! ## Conventions
+//! - SI units everywhere inside the model (m, kg, s, rad, N, Pa s). Configuration fields
+//!   that are not SI carry their unit in the name (`backlash_um`, `speed_rpm`) and are
+//!   converted once, when the system is assembled.
+//! - Angles are measured in each gear's own driving sense: every idle wheel turns with
+//!   positive speed at idle. `phi_in(0) = 0` has one tooth of every input pinion centred on
+//!   its line of centres.
+//! - Lateral displacements are in each output shaft's local frame: x from the input-shaft
+//!   axis to that shaft's axis, y = z x x with z the input's positive rotation axis.
+//! - Film gaps are positive; dh/dt < 0 while a film closes. Drive flank: the pinion pushes
+//!   the wheel forwards; coast flank: the other side of the backlash.
+//! - The bearing reaction A (eq 18) is what the shaft passes to the housing; it acts on the
+//!   shaft as -A.
+
+pub mod bearing;
+pub mod config;
+pub mod error;
+pub mod excitation;
+pub mod film;
+pub mod gear;
+pub mod integrate;
+pub mod metrics;
+pub mod reference;
+pub mod simulate;
+pub mod system;
+
+pub use config::{FieldError, Gearbox, GearboxConfig, MeshId, ValidationErrors};
+pub use error::SimulationError;
+pub use reference::{reference_config, reference_gearbox};
+pub use simulate::{MODEL_VERSION, SimulationResult, simulate, simulate_with};

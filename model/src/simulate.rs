@@ -1,0 +1,325 @@
+//! A run of the gearbox: integrate, sample the time histories after the transient, and
+//! accumulate the metrics.
+
+use crate::config::{Gearbox, IntegratorKind, MeshId};
+use crate::error::SimulationError;
+use crate::integrate::newmark::{self, NewmarkSettings};
+use crate::integrate::{SolverStats, StepObserver, StepState};
+use crate::metrics::{GearData, Metrics, MetricsAccumulator};
+use crate::system::{DOF_NAMES, Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::ops::ControlFlow;
+
+/// Version of the model: results of the same configuration under the same version are equal.
+pub const MODEL_VERSION: &str = concat!("rattle-model ", env!("CARGO_PKG_VERSION"));
+
+/// Sampled time histories after the transient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeHistories {
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Sample times, s (from the end of the transient).
+    pub time_s: Vec<f64>,
+    /// Channels by name, each as long as `time_s`.
+    pub channels: BTreeMap<String, Vec<f64>>,
+    /// Unit of each channel.
+    pub units: BTreeMap<String, String>,
+}
+
+/// Fixed geometry of one pair, reported with the result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshSummary {
+    /// Transverse contact ratio.
+    pub transverse_contact_ratio: f64,
+    /// Overlap ratio.
+    pub overlap_ratio: f64,
+    /// Working transverse pressure angle, deg.
+    pub working_pressure_angle_deg: f64,
+    /// Base helix angle, deg.
+    pub base_helix_angle_deg: f64,
+    /// Base radii of pinion and wheel, m.
+    pub base_radii_m: [f64; 2],
+    /// Mesh frequency at the mean input speed, Hz.
+    pub mesh_frequency_hz: f64,
+}
+
+/// The result of `rattle simulate`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationResult {
+    /// Model version that produced it.
+    pub model_version: String,
+    /// Rattle metrics.
+    pub metrics: Metrics,
+    /// Time histories after the transient.
+    pub time_histories: TimeHistories,
+    /// Integrator counters.
+    pub solver: SolverStats,
+    /// Per-pair geometry.
+    pub geometry: BTreeMap<MeshId, MeshSummary>,
+}
+
+/// The fixed data the metrics need of each gear.
+pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData> {
+    let mass = system.mass();
+    let omega_in = system.excitation().mean_speed();
+    let alpha_in = system.excitation().max_abs_accel(t0, t1);
+    let ratio_of = |m: &crate::system::MeshModel<GEARBOX_DOF>| {
+        let (rbp, rbw) = m.contact().geometry().base_radius;
+        rbp / rbw
+    };
+    let meshes = system.meshes();
+    meshes
+        .iter()
+        .map(|m| {
+            // The pinion's nominal speed and acceleration follow the kinematic chain.
+            let chain = match m.pinion() {
+                Pinion::Input => 1.0,
+                Pinion::Dof(p) => meshes
+                    .iter()
+                    .find(|o| o.wheel() == p && o.pinion() == Pinion::Input)
+                    .map_or(1.0, ratio_of),
+            };
+            let ratio = ratio_of(m);
+            let drag_coefficient = if system.physics().needle_drag {
+                system
+                    .drags()
+                    .iter()
+                    .find(|(d, _)| *d == m.wheel())
+                    .map_or(0.0, |(_, c)| *c)
+            } else {
+                0.0
+            };
+            let drag = drag_coefficient * omega_in * chain * ratio;
+            let inertia = mass[m.wheel()];
+            GearData {
+                id: m.id,
+                wheel: m.wheel(),
+                inertia,
+                base_radius_wheel: m.contact().geometry().base_radius.1,
+                cos_beta_b: m.contact().geometry().beta_b.cos(),
+                drag_torque: drag,
+                rattle_ratio: (drag > 0.0).then(|| inertia * ratio * chain * alpha_in / drag),
+            }
+        })
+        .collect()
+}
+
+struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
+    system: &'a System<GEARBOX_DOF>,
+    discard: f64,
+    t_end: f64,
+    sample_dt: f64,
+    next_sample: usize,
+    sample_count: usize,
+    time: Vec<f64>,
+    channels: Vec<Vec<f64>>,
+    metrics: MetricsAccumulator,
+    metrics_started: bool,
+    progress: F,
+    next_progress: f64,
+    scratch: Evaluation<GEARBOX_DOF>,
+}
+
+impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
+    fn channel_names(system: &System<GEARBOX_DOF>) -> Vec<(String, &'static str)> {
+        let mut names: Vec<(String, &'static str)> = DOF_NAMES
+            .iter()
+            .map(|n| {
+                (
+                    n.to_string(),
+                    if n.starts_with("phi") { "rad" } else { "m" },
+                )
+            })
+            .collect();
+        names.extend(
+            DOF_NAMES[..7]
+                .iter()
+                .map(|n| (format!("accel_{n}"), "rad/s^2")),
+        );
+        for id in MeshId::ALL {
+            for flank in ["drive", "coast"] {
+                names.push((format!("film_{id}_{flank}"), "m"));
+            }
+        }
+        for id in MeshId::ALL {
+            for flank in ["drive", "coast"] {
+                names.push((format!("load_{id}_{flank}"), "N"));
+            }
+        }
+        for b in system.bearing_names() {
+            names.push((format!("bearing_{b}"), "N"));
+        }
+        names.push(("speed_in".to_string(), "rad/s"));
+        names
+    }
+
+    fn record_sample(
+        &mut self,
+        prev: &StepState<GEARBOX_DOF>,
+        next: &StepState<GEARBOX_DOF>,
+        t: f64,
+    ) {
+        let (q, v, a) = prev.interpolate(next, t);
+        self.system.evaluate(t, &q, &v, false, &mut self.scratch);
+        let e = &self.scratch;
+        let mut c = 0;
+        let mut push = |x: f64| {
+            self.channels[c].push(x);
+            c += 1;
+        };
+        q.iter().for_each(|&x| push(x));
+        a.iter().take(7).for_each(|&x| push(x));
+        e.films[..e.film_count].iter().for_each(|f| push(f.h));
+        e.films[..e.film_count].iter().for_each(|f| push(f.load));
+        e.bearing_forces[..e.bearing_count]
+            .iter()
+            .for_each(|&x| push(x));
+        push(e.input.speed);
+        self.time.push(t - self.discard);
+    }
+}
+
+impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_, F> {
+    fn accepted(
+        &mut self,
+        prev: &StepState<GEARBOX_DOF>,
+        next: &StepState<GEARBOX_DOF>,
+        eval: &Evaluation<GEARBOX_DOF>,
+    ) -> ControlFlow<()> {
+        while self.next_sample < self.sample_count {
+            let t = self.discard + self.next_sample as f64 * self.sample_dt;
+            if t > next.t {
+                break;
+            }
+            self.record_sample(prev, next, t);
+            self.next_sample += 1;
+        }
+        if next.t > self.discard {
+            if !self.metrics_started {
+                self.metrics_started = true;
+                self.metrics.start(&eval.films[..eval.film_count]);
+            }
+            let dt = next.t - prev.t.max(self.discard);
+            self.metrics.step(
+                dt,
+                &eval.films[..eval.film_count],
+                prev.a.as_slice(),
+                next.a.as_slice(),
+                self.system.film_floor(),
+            );
+        }
+        if next.t >= self.next_progress {
+            self.next_progress = next.t + 1e-3;
+            return (self.progress)(next.t / self.t_end);
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+/// Runs the gearbox and returns time histories and metrics (spectra and modes come from
+/// their own modules). `progress` receives the fraction done (0..1) about every simulated
+/// millisecond; returning `Break` cancels the run.
+pub fn simulate_with(
+    gearbox: &Gearbox,
+    progress: impl FnMut(f64) -> ControlFlow<()>,
+) -> Result<SimulationResult, SimulationError> {
+    let cfg = gearbox.config();
+    let sim = &cfg.simulation;
+    let system = System::gearbox(gearbox);
+    let (q0, v0) = system.initial_state();
+    let t_end = sim.duration_s;
+    let discard = sim.discard_s;
+    let sample_dt = 1.0 / sim.sample_rate_hz;
+    let sample_count = ((t_end - discard) / sample_dt * (1.0 + 1e-12)).floor() as usize + 1;
+    let names = Recorder::<fn(f64) -> ControlFlow<()>>::channel_names(&system);
+    let mut recorder = Recorder {
+        system: &system,
+        discard,
+        t_end,
+        sample_dt,
+        next_sample: 0,
+        sample_count,
+        time: Vec::with_capacity(sample_count),
+        channels: vec![Vec::with_capacity(sample_count); names.len()],
+        metrics: MetricsAccumulator::new(
+            gear_data(&system, discard, t_end),
+            cfg.physics.impact_level_um * 1e-6,
+            cfg.physics.rearm_level_um * 1e-6,
+        ),
+        metrics_started: false,
+        progress,
+        next_progress: 0.0,
+        scratch: Evaluation::default(),
+    };
+    let solver = match sim.integrator {
+        IntegratorKind::Newmark => newmark::integrate(
+            &system,
+            0.0,
+            t_end,
+            q0,
+            v0,
+            &NewmarkSettings::new(sim.step_s, sim.max_film_change),
+            &mut recorder,
+        )?,
+    };
+    let engine_cycles = (t_end - discard) * system.excitation().mean_speed() / (4.0 * PI);
+    let metrics = recorder.metrics.finish(engine_cycles);
+    let mut channels = BTreeMap::new();
+    let mut units = BTreeMap::new();
+    for ((name, unit), values) in names.into_iter().zip(recorder.channels) {
+        if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+            return Err(SimulationError::NonFinite {
+                time: discard + i as f64 * sample_dt,
+                what: format!("output channel {name}"),
+            });
+        }
+        units.insert(name.clone(), unit.to_string());
+        channels.insert(name, values);
+    }
+    let omega_in = system.excitation().mean_speed();
+    let geometry = system
+        .meshes()
+        .iter()
+        .map(|m| {
+            let g = m.contact().geometry();
+            let pinion_speed = match m.pinion() {
+                Pinion::Input => omega_in,
+                Pinion::Dof(p) => {
+                    let first = &system.meshes()[p];
+                    let (rbp, rbw) = first.contact().geometry().base_radius;
+                    omega_in * rbp / rbw
+                }
+            };
+            (
+                m.id,
+                MeshSummary {
+                    transverse_contact_ratio: g.transverse_contact_ratio(),
+                    overlap_ratio: g.overlap_ratio(),
+                    working_pressure_angle_deg: g.alpha_wt.to_degrees(),
+                    base_helix_angle_deg: g.beta_b.to_degrees(),
+                    base_radii_m: [g.base_radius.0, g.base_radius.1],
+                    mesh_frequency_hz: g.mesh_frequency_hz(pinion_speed),
+                },
+            )
+        })
+        .collect();
+    Ok(SimulationResult {
+        model_version: MODEL_VERSION.to_string(),
+        metrics,
+        time_histories: TimeHistories {
+            sample_rate_hz: sim.sample_rate_hz,
+            time_s: recorder.time,
+            channels,
+            units,
+        },
+        solver,
+        geometry,
+    })
+}
+
+/// [`simulate_with`] without progress reports.
+pub fn simulate(gearbox: &Gearbox) -> Result<SimulationResult, SimulationError> {
+    simulate_with(gearbox, |_| ControlFlow::Continue(()))
+}
