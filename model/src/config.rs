@@ -950,7 +950,10 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                 );
             }
             for (i, w) in time_s.windows(2).enumerate() {
-                if !(w[1] > w[0]) || !w[1].is_finite() || !w[0].is_finite() {
+                if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)
+                    || !w[1].is_finite()
+                    || !w[0].is_finite()
+                {
                     c.push(
                         format!("excitation.time_s[{}]", i + 1),
                         format!(
@@ -986,7 +989,10 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                             format!("must be above 0 and at most 10000 rpm, got {}", v[i]),
                         );
                     }
-                } else if let Some(i) = v.windows(2).position(|w| !(w[1] > w[0])) {
+                } else if let Some(i) = v
+                    .windows(2)
+                    .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+                {
                     c.push(
                         format!("excitation.angle_rad[{}]", i + 1),
                         "the angle must increase (the input shaft turns forwards)",

@@ -530,6 +530,30 @@ impl<const N: usize> System<N> {
         }
     }
 
+    /// Load of one flank and its friction torques on wheel and pinion, for given sums.
+    fn flank_load_and_torques(
+        &self,
+        m: &MeshModel<N>,
+        s: &crate::gear::FlankSums,
+        h: f64,
+        h_dot: f64,
+        omega_p: f64,
+        omega_w: f64,
+    ) -> (f64, f64, f64) {
+        let eta = self.eta0;
+        let mut load = film::rolling_reaction(eta, s.s_up, s.s_uw, omega_p, omega_w, h).load;
+        if self.physics.squeeze_film {
+            load += film::squeeze_reaction(eta, s.s_sq, h, h_dot).load;
+        }
+        if !self.physics.flank_friction {
+            return (load, 0.0, 0.0);
+        }
+        let f = m.friction_factor;
+        let tw = film::friction_torque(eta, f, s.f_wp, s.f_ww, omega_p, omega_w, h).0;
+        let tp = film::friction_torque(eta, f, s.f_pp, s.f_pw, omega_p, omega_w, h).0;
+        (load, tw, tp)
+    }
+
     /// Gap and its rate of film `k` (0 drive, 1 coast) of mesh `m`.
     pub fn film_gap(
         m: &MeshModel<N>,
@@ -633,6 +657,25 @@ impl<const N: usize> Dynamics<N> for System<N> {
                             out.damping[(p, p)] += tp_p;
                             out.damping[(p, m.wheel)] += tp_w;
                         }
+                    }
+                }
+                if jacobian {
+                    if let Pinion::Dof(p) = m.pinion {
+                        // The contact sums move with the pinion angle when the pinion is a
+                        // coordinate (the reverse mesh): central difference over theta_p.
+                        let eps = 1e-6;
+                        let at = |theta: f64| {
+                            let s = m.contact.flank_sums(flank, theta);
+                            self.flank_load_and_torques(m, &s, he, h_dot, omega_p, omega_w)
+                        };
+                        let (plus, minus) = (at(theta_p + eps), at(theta_p - eps));
+                        let d = |a: f64, b: f64| (a - b) / (2.0 * eps);
+                        let d_load = d(plus.0, minus.0);
+                        for i in 0..N {
+                            out.stiffness[(i, p)] -= g[i] * d_load;
+                        }
+                        out.stiffness[(m.wheel, p)] -= d(plus.1, minus.1);
+                        out.stiffness[(p, p)] += d(plus.2, minus.2);
                     }
                 }
                 out.films[film_index] = FilmState {

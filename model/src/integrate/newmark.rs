@@ -202,7 +202,7 @@ pub fn solve<const N: usize>(
         let (pivot, max) = (col..N)
             .map(|r| (r, jac[(r, col)].abs()))
             .max_by(|a, b| a.1.total_cmp(&b.1))?;
-        if !(max > 0.0) || !max.is_finite() {
+        if max.is_nan() || max <= 0.0 || !max.is_finite() {
             return None;
         }
         if pivot != col {

@@ -1,0 +1,245 @@
+//! Invalid configurations are rejected with field-path errors; random and mutated
+//! configurations never panic: each one either runs or is rejected.
+
+use model::{Gearbox, GearboxConfig, reference_config, simulate};
+use proptest::prelude::*;
+use serde_json::Value;
+
+fn errors_of(config: GearboxConfig) -> Vec<(String, String)> {
+    match config.validate() {
+        Ok(_) => Vec::new(),
+        Err(e) => e.0.into_iter().map(|e| (e.field, e.message)).collect(),
+    }
+}
+
+fn assert_rejected(config: GearboxConfig, field: &str, needle: &str) {
+    let errors = errors_of(config);
+    assert!(
+        errors.iter().any(|(f, m)| f == field && m.contains(needle)),
+        "expected an error on {field} mentioning {needle:?}, got {errors:?}"
+    );
+}
+
+#[test]
+fn the_reference_gearbox_is_valid() {
+    assert_eq!(
+        errors_of(reference_config()),
+        Vec::<(String, String)>::new()
+    );
+}
+
+#[test]
+fn negative_inertia_is_rejected_with_its_path_and_range() {
+    let mut c = reference_config();
+    c.gear_pairs.third.wheel_inertia_kg_m2 = -1e-3;
+    assert_rejected(
+        c,
+        "gear_pairs.3rd.wheel_inertia_kg_m2",
+        "above 0 and at most 1 kg m^2, got -0.001",
+    );
+}
+
+#[test]
+fn zero_backlash_is_rejected() {
+    let mut c = reference_config();
+    c.gear_pairs.sixth.backlash_um = 0.0;
+    assert_rejected(c, "gear_pairs.6th.backlash_um", "got 0");
+}
+
+#[test]
+fn three_teeth_are_rejected() {
+    let mut c = reference_config();
+    c.gear_pairs.first.pinion_teeth = 3;
+    assert_rejected(c, "gear_pairs.1st.pinion_teeth", "from 8 to 200, got 3");
+}
+
+#[test]
+fn non_finite_numbers_are_rejected() {
+    let mut c = reference_config();
+    c.lubricant.viscosity_pa_s = Some(f64::NAN);
+    c.output_shafts.shaft_2.bearings[1].y.stiffness = f64::INFINITY;
+    let errors = errors_of(c);
+    assert!(
+        errors.iter().any(|(f, _)| f == "lubricant.viscosity_pa_s"),
+        "{errors:?}"
+    );
+    assert!(
+        errors
+            .iter()
+            .any(|(f, _)| f == "output_shafts.shaft_2.bearings[1].y.stiffness"),
+        "{errors:?}"
+    );
+    // JSON has no NaN; a number too large for f64 is a parse error with its path.
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    v["simulation"]["duration_s"] = Value::from(1.0);
+    let text = serde_json::to_string(&v)
+        .unwrap()
+        .replace("\"duration_s\":1.0", "\"duration_s\":1e400");
+    let e = Gearbox::from_json(&text).unwrap_err();
+    assert_eq!(e.0[0].field, "simulation.duration_s", "{e:?}");
+}
+
+#[test]
+fn a_duration_of_a_year_is_rejected() {
+    let mut c = reference_config();
+    c.simulation.duration_s = 365.25 * 86400.0;
+    assert_rejected(c, "simulation.duration_s", "from 0.001 to 60 s");
+}
+
+#[test]
+fn every_problem_is_reported_at_once() {
+    let mut c = reference_config();
+    c.gear_pairs.second.backlash_um = -5.0;
+    c.gear_pairs.fourth.face_width_mm = 0.0;
+    c.simulation.discard_s = 2.0;
+    let fields: Vec<String> = errors_of(c).into_iter().map(|(f, _)| f).collect();
+    for f in [
+        "gear_pairs.2nd.backlash_um",
+        "gear_pairs.4th.face_width_mm",
+        "simulation.discard_s",
+    ] {
+        assert!(fields.iter().any(|x| x == f), "{f} missing from {fields:?}");
+    }
+}
+
+#[test]
+fn inconsistent_layout_is_rejected() {
+    let mut c = reference_config();
+    c.gear_pairs.second.centre_distance_mm += 0.5;
+    assert_rejected(
+        c,
+        "gear_pairs.2nd.centre_distance_mm",
+        "share one centre distance",
+    );
+    let mut c = reference_config();
+    c.gear_pairs.reverse.centre_distance_mm = 200.0;
+    assert_rejected(
+        c,
+        "gear_pairs.reverse.centre_distance_mm",
+        "close the triangle",
+    );
+}
+
+#[test]
+fn unknown_and_mistyped_fields_name_their_path() {
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    v["gear_pairs"]["5th"]["backlash_um"] = Value::from("wide");
+    let e = Gearbox::from_json(&v.to_string()).unwrap_err();
+    assert_eq!(e.0[0].field, "gear_pairs.5th.backlash_um", "{e:?}");
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    v["simulation"]["duration"] = Value::from(1.0);
+    let e = Gearbox::from_json(&v.to_string()).unwrap_err();
+    assert!(e.0[0].message.contains("unknown field `duration`"), "{e:?}");
+}
+
+/// Every numeric leaf of a JSON value, as a path of keys and indices.
+fn numeric_paths(v: &Value, path: &mut Vec<Value>, out: &mut Vec<Vec<Value>>) {
+    match v {
+        Value::Number(_) => out.push(path.clone()),
+        Value::Object(m) => {
+            for (k, x) in m {
+                path.push(Value::from(k.as_str()));
+                numeric_paths(x, path, out);
+                path.pop();
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(Value::from(i));
+                numeric_paths(x, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn leaf<'a>(v: &'a mut Value, path: &[Value]) -> &'a mut Value {
+    path.iter().fold(v, |v, k| match k {
+        Value::String(s) => &mut v[s.as_str()],
+        Value::Number(n) => &mut v[n.as_u64().unwrap() as usize],
+        _ => unreachable!(),
+    })
+}
+
+/// Runs a configuration that validated, for a few milliseconds.
+fn run_briefly(gearbox: Gearbox) {
+    let mut c = gearbox.into_config();
+    c.simulation.duration_s = 0.003;
+    c.simulation.discard_s = 0.001;
+    c.simulation.sample_rate_hz = 12_000.0;
+    c.simulation.step_s = c.simulation.step_s.max(1e-7);
+    if let Ok(g) = c.validate() {
+        // Either a result or a SimulationError: both are fine, a panic is not.
+        if let Ok(r) = simulate(&g) {
+            let json = serde_json::to_string(&r).unwrap();
+            assert!(!json.contains("NaN") && !json.contains("inf"));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Mutate up to three numeric fields of the reference to arbitrary values (negative,
+    /// zero, huge, tiny): validation must either accept (then the run returns) or reject.
+    #[test]
+    fn mutated_configurations_run_or_are_rejected(
+        picks in proptest::collection::vec((any::<prop::sample::Index>(), prop_oneof![
+            Just(0.0), Just(-1.0), Just(1e30), Just(-1e30), Just(1e-30),
+            -1e6..1e6f64, 0.0..2.0f64, 1.0..500.0f64,
+        ]), 1..4)
+    ) {
+        let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+        let mut paths = Vec::new();
+        numeric_paths(&v, &mut Vec::new(), &mut paths);
+        for (index, value) in &picks {
+            let path = index.get(&paths);
+            let slot = leaf(&mut v, path);
+            *slot = if slot.is_u64() {
+                Value::from(value.abs().min(1e6) as u64)
+            } else {
+                Value::from(*value)
+            };
+        }
+        match Gearbox::from_json(&v.to_string()) {
+            Ok(g) => run_briefly(g),
+            Err(e) => {
+                prop_assert!(!e.0.is_empty());
+                for f in &e.0 {
+                    prop_assert!(!f.message.is_empty());
+                }
+            }
+        }
+    }
+
+    /// Scale up to three numeric fields by factors from 0.3 to 3: mostly valid gearboxes,
+    /// which must run for a few milliseconds without a panic, or be rejected.
+    #[test]
+    fn perturbed_configurations_run_or_are_rejected(
+        picks in proptest::collection::vec((any::<prop::sample::Index>(), 0.3..3.0f64), 1..4)
+    ) {
+        let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+        let mut paths = Vec::new();
+        numeric_paths(&v, &mut Vec::new(), &mut paths);
+        for (index, factor) in &picks {
+            let path: &Vec<Value> = index.get(&paths);
+            let slot = leaf(&mut v, path);
+            *slot = if let Some(n) = slot.as_u64() {
+                Value::from((n as f64 * factor).round() as u64)
+            } else {
+                Value::from(slot.as_f64().unwrap() * factor)
+            };
+        }
+        match Gearbox::from_json(&v.to_string()) {
+            Ok(g) => run_briefly(g),
+            Err(e) => prop_assert!(!e.0.is_empty()),
+        }
+    }
+
+    /// Arbitrary JSON documents are rejected with an error, never a panic.
+    #[test]
+    fn random_documents_are_rejected(text in ".{0,200}") {
+        prop_assert!(Gearbox::from_json(&text).is_err());
+    }
+}
