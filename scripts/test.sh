@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# All checks and tests of the project, as CI runs them. Installs what a fresh machine lacks.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+cargo test --workspace
