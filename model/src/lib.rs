@@ -26,6 +26,7 @@
 
 pub mod bearing;
 pub mod config;
+pub mod eigen;
 pub mod error;
 pub mod excitation;
 pub mod film;
@@ -34,7 +35,9 @@ pub mod integrate;
 pub mod metrics;
 pub mod reference;
 pub mod simulate;
+pub mod spectrum;
 pub mod system;
+pub mod timefreq;
 
 pub use config::{FieldError, Gearbox, GearboxConfig, MeshId, ValidationErrors};
 pub use error::SimulationError;

@@ -1,0 +1,820 @@
+//! One-sided amplitude spectra of sampled time histories, with rustfft.
+//!
+//! ## Conventions
+//! - **Mean removed** from every segment before windowing (the DC bin is then ~0).
+//! - **Window:** periodic (DFT-even) Hann, `w[n] = 0.5 (1 - cos(2 pi n / L))`, `n = 0..L`,
+//!   whose sum is exactly `L / 2`.
+//! - **Normalisation: one-sided amplitude, coherent-gain corrected.** With
+//!   `X[k] = sum_n w[n] x[n] exp(-2 pi i k n / L)` (rustfft's forward transform, which does
+//!   not normalise), the amplitude is `a[k] = 2 |X[k]| / sum(w)` for `0 < k < L/2` and
+//!   `|X[k]| / sum(w)` at `k = 0` and, for even `L`, at `k = L/2`. A sine
+//!   `A cos(2 pi f t + p)` whose frequency `f` sits on a bin therefore gives a peak of
+//!   exactly `A` at `f` (and `A / 2` in the two neighbouring bins, the Hann main lobe).
+//!   Units: those of the signal (m for displacements, N for forces, rad/s^2 ...).
+//! - **Scalloping:** off-bin, the highest bin underestimates the amplitude by the Hann
+//!   kernel `W(d) = sinc(d) / (1 - d^2)`, `d` the offset in bins: up to 15.1 % (-1.42 dB) at
+//!   half a bin. [`find_peaks`] corrects this (see there); the raw spectrum does not.
+//! - **Frequency axis:** bin `k` is at `k fs / L`, `k = 0..=L/2` ([`frequency_axis`]).
+//! - **Welch averaging** ([`SpectrumAnalyser::welch_into`]): segments of the analyser's
+//!   length with a chosen overlap, each windowed and normalised as above; the segment
+//!   *powers* `a[k]^2` are averaged and the square root taken, so a stationary sine keeps its
+//!   amplitude `A` while the broadband content of a chaotic signal is smoothed.
+//!
+//! The analyser holds the FFT plan, the window, the complex buffer and the scratch buffer, so
+//! analysing a channel allocates nothing but the output (or nothing at all with the `_into`
+//! forms).
+
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// The shortest segment the analyser accepts, samples.
+pub const MIN_SEGMENT_LEN: usize = 8;
+
+/// Why a spectrum or a time-frequency map could not be computed. Shared by [`crate::timefreq`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SpectrumError {
+    /// The signal (or the segment) has fewer samples than needed.
+    #[error("{what} has {len} samples, at least {min} are needed")]
+    TooShort {
+        /// Which signal or segment.
+        what: String,
+        /// Its length, samples.
+        len: usize,
+        /// The smallest accepted length, samples.
+        min: usize,
+    },
+    /// A slice does not have the length the analyser was built for.
+    #[error("{what} has length {found}, expected {expected}")]
+    LengthMismatch {
+        /// Which slice.
+        what: String,
+        /// The length expected.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A sample is NaN or infinite.
+    #[error("{what} has a non-finite sample at index {index}")]
+    NonFinite {
+        /// Which signal.
+        what: String,
+        /// Index of the first non-finite sample.
+        index: usize,
+    },
+    /// A parameter is outside its allowed range.
+    #[error("{name} = {value} is invalid: allowed {allowed}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+}
+
+/// The frequency of every bin of a one-sided spectrum of `len` samples at `sample_rate_hz`:
+/// `k fs / len` for `k = 0..=len/2`, Hz.
+pub fn frequency_axis(len: usize, sample_rate_hz: f64) -> Vec<f64> {
+    let df = sample_rate_hz / len as f64;
+    (0..=len / 2).map(|k| k as f64 * df).collect()
+}
+
+/// The number of bins of a one-sided spectrum of `len` samples: `len / 2 + 1`.
+pub fn bin_count(len: usize) -> usize {
+    len / 2 + 1
+}
+
+/// Checks a sample rate: finite and positive.
+pub(crate) fn check_sample_rate(sample_rate_hz: f64) -> Result<(), SpectrumError> {
+    if sample_rate_hz.is_finite() && sample_rate_hz > 0.0 {
+        Ok(())
+    } else {
+        Err(SpectrumError::InvalidParameter {
+            name: "sample_rate_hz",
+            value: sample_rate_hz,
+            allowed: "finite and > 0",
+        })
+    }
+}
+
+/// Index of the first non-finite sample, if any.
+pub(crate) fn first_non_finite(signal: &[f64]) -> Option<usize> {
+    signal.iter().position(|v| !v.is_finite())
+}
+
+/// A reusable one-sided amplitude-spectrum analyser for segments of one length (see the
+/// module docs for window and normalisation).
+pub struct SpectrumAnalyser {
+    len: usize,
+    fft: Arc<dyn Fft<f64>>,
+    window: Vec<f64>,
+    buffer: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl std::fmt::Debug for SpectrumAnalyser {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpectrumAnalyser")
+            .field("len", &self.len)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SpectrumAnalyser {
+    /// An analyser for segments of `len` samples (at least [`MIN_SEGMENT_LEN`]); any length
+    /// works, lengths with small prime factors are fastest.
+    pub fn new(len: usize) -> Result<Self, SpectrumError> {
+        if len < MIN_SEGMENT_LEN {
+            return Err(SpectrumError::TooShort {
+                what: "segment".into(),
+                len,
+                min: MIN_SEGMENT_LEN,
+            });
+        }
+        let fft = FftPlanner::new().plan_fft_forward(len);
+        // Periodic Hann: w[n] = 0.5 (1 - cos(2 pi n / L)); sum = L / 2 exactly.
+        let window = (0..len)
+            .map(|n| 0.5 * (1.0 - (2.0 * PI * n as f64 / len as f64).cos()))
+            .collect();
+        let scratch = vec![Complex::default(); fft.get_inplace_scratch_len()];
+        Ok(Self {
+            len,
+            fft,
+            window,
+            buffer: vec![Complex::default(); len],
+            scratch,
+        })
+    }
+
+    /// The segment length, samples.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Always false: an analyser has at least [`MIN_SEGMENT_LEN`] samples.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The number of output bins, `len / 2 + 1`.
+    pub fn bin_count(&self) -> usize {
+        bin_count(self.len)
+    }
+
+    /// The frequency of every output bin at `sample_rate_hz`, Hz.
+    pub fn frequencies(&self, sample_rate_hz: f64) -> Vec<f64> {
+        frequency_axis(self.len, sample_rate_hz)
+    }
+
+    /// The amplitude spectrum of `signal` (exactly `len` samples).
+    pub fn amplitude(&mut self, signal: &[f64]) -> Result<Vec<f64>, SpectrumError> {
+        let mut out = vec![0.0; self.bin_count()];
+        self.amplitude_into(signal, &mut out)?;
+        Ok(out)
+    }
+
+    /// The amplitude spectrum of `signal` (exactly `len` samples) written into `out`
+    /// (exactly `len / 2 + 1` bins). Allocates nothing.
+    pub fn amplitude_into(&mut self, signal: &[f64], out: &mut [f64]) -> Result<(), SpectrumError> {
+        self.check(signal, out, self.len)?;
+        self.transform(signal);
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.bin_amplitude(k);
+        }
+        Ok(())
+    }
+
+    /// The Welch-averaged amplitude spectrum of `signal` (at least `len` samples) into `out`
+    /// (`len / 2 + 1` bins): segments of `len` samples overlapping by the fraction `overlap`
+    /// (`0 <= overlap < 1`; the hop is `round(len (1 - overlap))`, at least 1 sample),
+    /// starting at sample 0; trailing samples that do not fill a segment are not used. The
+    /// segment powers are averaged (see the module docs). Allocates nothing.
+    pub fn welch_into(
+        &mut self,
+        signal: &[f64],
+        overlap: f64,
+        out: &mut [f64],
+    ) -> Result<(), SpectrumError> {
+        if !(overlap.is_finite() && (0.0..1.0).contains(&overlap)) {
+            return Err(SpectrumError::InvalidParameter {
+                name: "overlap",
+                value: overlap,
+                allowed: "0 <= overlap < 1",
+            });
+        }
+        if signal.len() < self.len {
+            return Err(SpectrumError::TooShort {
+                what: "signal".into(),
+                len: signal.len(),
+                min: self.len,
+            });
+        }
+        self.check(signal, out, signal.len())?;
+        let hop = ((self.len as f64 * (1.0 - overlap)).round() as usize).max(1);
+        let segments = 1 + (signal.len() - self.len) / hop;
+        out.fill(0.0);
+        for s in 0..segments {
+            let start = s * hop;
+            self.transform(&signal[start..start + self.len]);
+            for (k, o) in out.iter_mut().enumerate() {
+                *o += self.bin_amplitude(k).powi(2);
+            }
+        }
+        for o in out.iter_mut() {
+            *o = (*o / segments as f64).sqrt();
+        }
+        Ok(())
+    }
+
+    /// The Welch-averaged amplitude spectrum of `signal` (see [`Self::welch_into`]).
+    pub fn welch(&mut self, signal: &[f64], overlap: f64) -> Result<Vec<f64>, SpectrumError> {
+        let mut out = vec![0.0; self.bin_count()];
+        self.welch_into(signal, overlap, &mut out)?;
+        Ok(out)
+    }
+
+    fn check(&self, signal: &[f64], out: &[f64], expected: usize) -> Result<(), SpectrumError> {
+        if signal.len() != expected {
+            return Err(SpectrumError::LengthMismatch {
+                what: "signal".into(),
+                expected,
+                found: signal.len(),
+            });
+        }
+        if out.len() != self.bin_count() {
+            return Err(SpectrumError::LengthMismatch {
+                what: "output".into(),
+                expected: self.bin_count(),
+                found: out.len(),
+            });
+        }
+        if let Some(index) = first_non_finite(signal) {
+            return Err(SpectrumError::NonFinite {
+                what: "signal".into(),
+                index,
+            });
+        }
+        Ok(())
+    }
+
+    /// Mean removal, window and forward FFT of one segment into `self.buffer`.
+    fn transform(&mut self, segment: &[f64]) {
+        debug_assert_eq!(segment.len(), self.len);
+        let mean = segment.iter().sum::<f64>() / self.len as f64;
+        for ((b, &x), &w) in self.buffer.iter_mut().zip(segment).zip(&self.window) {
+            *b = Complex::new((x - mean) * w, 0.0);
+        }
+        self.fft
+            .process_with_scratch(&mut self.buffer, &mut self.scratch);
+    }
+
+    /// One-sided, coherent-gain-corrected amplitude of bin `k` of `self.buffer`.
+    fn bin_amplitude(&self, k: usize) -> f64 {
+        // sum(w) = L/2 for the periodic Hann window.
+        let gain = 0.5 * self.len as f64;
+        let one_sided = if k == 0 || 2 * k == self.len {
+            1.0
+        } else {
+            2.0
+        };
+        one_sided * self.buffer[k].norm() / gain
+    }
+}
+
+/// A spectral peak.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Peak {
+    /// Refined frequency, Hz.
+    pub frequency_hz: f64,
+    /// Refined amplitude, in the signal's unit.
+    pub amplitude: f64,
+}
+
+/// Which peaks [`find_peaks`] returns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PeakOptions {
+    /// At most this many peaks (typically 5-20).
+    pub max_peaks: usize,
+    /// Smallest distance between two returned peaks, Hz (0 for none); of two close
+    /// maxima the larger is kept.
+    pub min_separation_hz: f64,
+    /// Only maxima whose bin frequency lies in `[low, high]`, Hz (`None`: all bins).
+    pub frequency_range_hz: Option<(f64, f64)>,
+}
+
+impl Default for PeakOptions {
+    /// Ten peaks, at least 10 Hz apart, over the whole spectrum.
+    fn default() -> Self {
+        Self {
+            max_peaks: 10,
+            min_separation_hz: 10.0,
+            frequency_range_hz: None,
+        }
+    }
+}
+
+/// The Hann kernel magnitude at an offset of `d` bins, normalised to 1 at `d = 0`:
+/// `|sinc(d) / (1 - d^2)|` (the large-`L` limit of the periodic Hann window's DFT).
+pub fn hann_kernel(d: f64) -> f64 {
+    let d = d.abs();
+    if d < 1e-9 {
+        1.0
+    } else if (d - 1.0).abs() < 1e-9 {
+        0.5
+    } else {
+        let x = PI * d;
+        (x.sin() / (x * (1.0 - d * d))).abs()
+    }
+}
+
+/// The largest local maxima of a Hann amplitude spectrum from this module, refined between
+/// bins, sorted by decreasing amplitude.
+///
+/// A local maximum is a bin `k` (not the first or last) with `a[k-1] < a[k] >= a[k+1]`.
+/// Maxima are taken in decreasing amplitude, skipping those within `min_separation_hz` of
+/// one already taken, until `max_peaks`.
+///
+/// **Refinement.** For a sine `d` bins above bin `k` the three bins around the maximum are
+/// in the ratios `a[k-1] : a[k] : a[k+1] = (1-d)/(2+d) : 1 : (1+d)/(2-d)` (Hann kernel), which
+/// inverts exactly to `d = 2 (a[k+1] - a[k-1]) / (a[k-1] + 2 a[k] + a[k+1])`; the amplitude
+/// is then `a[k] / W(d)` ([`hann_kernel`]). This is used instead of a parabola through the
+/// log amplitudes, which on the Hann kernel is biased by up to 0.016 bins in frequency and
+/// 0.7 % in amplitude; the closed form is exact for an isolated sine up to `O(1/L^2)` and the
+/// leakage of other components (the negative-frequency image of a sine a few bins from DC
+/// included). `d` is clamped to `[-0.5, 0.5]`.
+///
+/// `frequency_hz` must be the uniform axis of the spectrum (same length as `amplitude`).
+/// Apply it to full-resolution spectra, not to [`Spectra::decimated`] ones.
+pub fn find_peaks(frequency_hz: &[f64], amplitude: &[f64], options: &PeakOptions) -> Vec<Peak> {
+    let n = amplitude.len().min(frequency_hz.len());
+    if n < 3 || options.max_peaks == 0 {
+        return Vec::new();
+    }
+    let df = frequency_hz[1] - frequency_hz[0];
+    let in_range = |f: f64| {
+        options
+            .frequency_range_hz
+            .is_none_or(|(lo, hi)| f >= lo && f <= hi)
+    };
+    let mut maxima: Vec<usize> = (1..n - 1)
+        .filter(|&k| {
+            amplitude[k] > amplitude[k - 1]
+                && amplitude[k] >= amplitude[k + 1]
+                && in_range(frequency_hz[k])
+        })
+        .collect();
+    maxima.sort_by(|&a, &b| amplitude[b].total_cmp(&amplitude[a]));
+    let mut peaks: Vec<Peak> = Vec::new();
+    for k in maxima {
+        let (am, a0, ap) = (amplitude[k - 1], amplitude[k], amplitude[k + 1]);
+        // Exact 3-bin inversion of the Hann kernel (see the doc comment).
+        let d = (2.0 * (ap - am) / (am + 2.0 * a0 + ap)).clamp(-0.5, 0.5);
+        let peak = Peak {
+            frequency_hz: frequency_hz[k] + d * df,
+            amplitude: a0 / hann_kernel(d),
+        };
+        if peaks
+            .iter()
+            .all(|p| (p.frequency_hz - peak.frequency_hz).abs() >= options.min_separation_hz)
+        {
+            peaks.push(peak);
+            if peaks.len() == options.max_peaks {
+                break;
+            }
+        }
+    }
+    // Already in decreasing order of the bin amplitude; sort by the refined amplitude.
+    peaks.sort_by(|a, b| b.amplitude.total_cmp(&a.amplitude));
+    peaks
+}
+
+/// How [`spectra`] analyses each channel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpectrumSettings {
+    /// Welch segment length, samples (`None`: one segment, the whole signal; typically a
+    /// power of two, 4096-65536). Must not exceed the signal length.
+    pub segment_len: Option<usize>,
+    /// Welch overlap fraction of consecutive segments, `0 <= overlap < 1` (typically 0.5);
+    /// unused with one segment.
+    pub overlap: f64,
+}
+
+impl Default for SpectrumSettings {
+    /// The whole signal as one segment (finest resolution; 50 % overlap if a segment length
+    /// is set later).
+    fn default() -> Self {
+        Self {
+            segment_len: None,
+            overlap: 0.5,
+        }
+    }
+}
+
+/// Amplitude spectra of named channels sampled at one rate (serialised into results).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Spectra {
+    /// Frequency of every bin, Hz (uniform unless decimated).
+    pub frequency_hz: Vec<f64>,
+    /// One-sided amplitude of every channel at every frequency, in the channel's unit.
+    pub channels: BTreeMap<String, Vec<f64>>,
+}
+
+/// The spectra of every channel (all the same length, sampled at `sample_rate_hz`), with one
+/// analyser shared by all of them. An empty channel list gives empty [`Spectra`].
+pub fn spectra<'a, S: Into<String>>(
+    sample_rate_hz: f64,
+    channels: impl IntoIterator<Item = (S, &'a [f64])>,
+    settings: &SpectrumSettings,
+) -> Result<Spectra, SpectrumError> {
+    check_sample_rate(sample_rate_hz)?;
+    let mut result = Spectra::default();
+    let mut analyser: Option<(usize, SpectrumAnalyser)> = None;
+    for (name, signal) in channels {
+        let name: String = name.into();
+        let rename = |e: SpectrumError| match e {
+            SpectrumError::NonFinite { index, .. } => SpectrumError::NonFinite {
+                what: name.clone(),
+                index,
+            },
+            SpectrumError::TooShort { len, min, .. } => SpectrumError::TooShort {
+                what: name.clone(),
+                len,
+                min,
+            },
+            other => other,
+        };
+        let (signal_len, analyser) = match &mut analyser {
+            Some(a) => a,
+            None => {
+                let seg = settings.segment_len.unwrap_or(signal.len());
+                if seg > signal.len() {
+                    return Err(rename(SpectrumError::TooShort {
+                        what: String::new(),
+                        len: signal.len(),
+                        min: seg,
+                    }));
+                }
+                let a = SpectrumAnalyser::new(seg).map_err(rename)?;
+                result.frequency_hz = a.frequencies(sample_rate_hz);
+                analyser.insert((signal.len(), a))
+            }
+        };
+        if signal.len() != *signal_len {
+            return Err(SpectrumError::LengthMismatch {
+                what: name.clone(),
+                expected: *signal_len,
+                found: signal.len(),
+            });
+        }
+        let mut out = vec![0.0; analyser.bin_count()];
+        if analyser.len() == signal.len() {
+            analyser.amplitude_into(signal, &mut out)
+        } else {
+            analyser.welch_into(signal, settings.overlap, &mut out)
+        }
+        .map_err(rename)?;
+        result.channels.insert(name, out);
+    }
+    Ok(result)
+}
+
+/// Sizes of the consecutive groups that pool `n` items into at most `max` groups: every group
+/// has `size` items except possibly the last. Shared with [`crate::timefreq`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Pooling {
+    /// Items per group.
+    pub size: usize,
+    /// Number of groups.
+    pub count: usize,
+}
+
+impl Pooling {
+    pub(crate) fn new(n: usize, max: usize) -> Self {
+        let size = n.div_ceil(max.max(1)).max(1);
+        Self {
+            size,
+            count: n.div_ceil(size),
+        }
+    }
+
+    /// The item range of group `g`, for `n` items.
+    pub(crate) fn range(&self, g: usize, n: usize) -> std::ops::Range<usize> {
+        g * self.size..((g + 1) * self.size).min(n)
+    }
+}
+
+impl Spectra {
+    /// The peaks of every channel (see [`find_peaks`]); use on the full-resolution spectra.
+    pub fn peaks(&self, options: &PeakOptions) -> BTreeMap<String, Vec<Peak>> {
+        self.channels
+            .iter()
+            .map(|(name, a)| (name.clone(), find_peaks(&self.frequency_hz, a, options)))
+            .collect()
+    }
+
+    /// A copy reduced for plotting: only bins up to `max_frequency_hz`, max-pooled into at
+    /// most `max_points` (at least 1) groups of consecutive bins. Each group's frequency is
+    /// the mean of its bins' and each channel's value the largest of its bins, so no peak is
+    /// lost: a peak keeps its (bin) amplitude exactly and its frequency to within half a
+    /// group width. Unchanged bins when they already fit.
+    pub fn decimated(&self, max_points: usize, max_frequency_hz: f64) -> Spectra {
+        let n = self
+            .frequency_hz
+            .iter()
+            .take_while(|&&f| f <= max_frequency_hz)
+            .count();
+        let pool = Pooling::new(n, max_points);
+        let frequency_hz = (0..pool.count)
+            .map(|g| {
+                let r = pool.range(g, n);
+                let len = r.len() as f64;
+                self.frequency_hz[r].iter().sum::<f64>() / len
+            })
+            .collect();
+        let channels = self
+            .channels
+            .iter()
+            .map(|(name, a)| {
+                let pooled = (0..pool.count)
+                    .map(|g| {
+                        a[pool.range(g, n)]
+                            .iter()
+                            .copied()
+                            .fold(f64::NEG_INFINITY, f64::max)
+                    })
+                    .collect();
+                (name.clone(), pooled)
+            })
+            .collect();
+        Spectra {
+            frequency_hz,
+            channels,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sine(n: usize, fs: f64, f: f64, amplitude: f64, phase: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| amplitude * (2.0 * PI * f * i as f64 / fs + phase).cos())
+            .collect()
+    }
+
+    fn argmax(a: &[f64]) -> usize {
+        (0..a.len()).max_by(|&i, &j| a[i].total_cmp(&a[j])).unwrap()
+    }
+
+    #[test]
+    fn bin_centred_sine_gives_its_amplitude_exactly() {
+        // Tolerance 1e-12 of the signal's scale (amplitude + |offset|): only round-off, the
+        // normalisation is exact on a bin.
+        let (n, fs) = (4096, 8192.0);
+        let mut analyser = SpectrumAnalyser::new(n).unwrap();
+        let f_axis = analyser.frequencies(fs);
+        for &(bin, amplitude, phase, offset) in &[
+            (200, 1.0, 0.0, 0.0),
+            (731, 2.5e-6, 1.1, 3.0),
+            (1500, 40.0, -2.0, -7.0),
+        ] {
+            let f = bin as f64 * fs / n as f64;
+            let x: Vec<f64> = sine(n, fs, f, amplitude, phase)
+                .iter()
+                .map(|v| v + offset)
+                .collect();
+            let a = analyser.amplitude(&x).unwrap();
+            let k = argmax(&a);
+            let tol = 1e-12 * (amplitude + f64::abs(offset));
+            assert_eq!(k, bin);
+            assert!((f_axis[k] - f).abs() < 1e-12);
+            assert!((a[k] - amplitude).abs() < tol, "{} vs {amplitude}", a[k]);
+            // Hann main lobe: half in each neighbour, nothing elsewhere (mean removed).
+            assert!((a[k - 1] - 0.5 * amplitude).abs() < tol);
+            assert!((a[k + 1] - 0.5 * amplitude).abs() < tol);
+            assert!(a[0] < tol);
+            assert!(a[k + 5] < tol);
+        }
+    }
+
+    #[test]
+    fn non_power_of_two_length_and_nyquist_bin() {
+        // Tolerance 1e-12 relative. Length 3000 = 2^3 3 5^3; the Nyquist bin is one-sided.
+        let (n, fs) = (3000, 3000.0);
+        let mut analyser = SpectrumAnalyser::new(n).unwrap();
+        let a = analyser.amplitude(&sine(n, fs, 123.0, 0.7, 0.3)).unwrap();
+        assert_eq!(a.len(), 1501);
+        assert!((a[123] - 0.7).abs() < 1e-12);
+        let alternating: Vec<f64> = (0..n)
+            .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let a = analyser.amplitude(&alternating).unwrap();
+        assert!((a[1500] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn scalloping_at_half_a_bin_is_the_hann_value() {
+        // The raw bin at half a bin off is W(0.5) = 8/(3 pi) = 0.8488 A; tolerance 1e-3
+        // (finite-length correction of the large-L kernel).
+        let (n, fs) = (8192, 8192.0);
+        let mut analyser = SpectrumAnalyser::new(n).unwrap();
+        let a = analyser.amplitude(&sine(n, fs, 1000.5, 1.0, 0.2)).unwrap();
+        let top = a[argmax(&a)];
+        assert!((top - 8.0 / (3.0 * PI)).abs() < 1e-3, "{top}");
+        assert!((hann_kernel(0.5) - 8.0 / (3.0 * PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn peak_refinement_recovers_off_bin_sines() {
+        // Tolerances: frequency 2e-3 bins, amplitude 1e-3 relative, over offsets in
+        // [-0.5, 0.5] bins at L = 4096 (the residual is the O(1/L^2) kernel error and the
+        // leakage of the negative-frequency image).
+        let (n, fs) = (4096, 4096.0);
+        let mut analyser = SpectrumAnalyser::new(n).unwrap();
+        let f_axis = analyser.frequencies(fs);
+        let options = PeakOptions {
+            max_peaks: 1,
+            ..PeakOptions::default()
+        };
+        for i in 0..=20 {
+            let f = 800.0 + (i as f64 - 10.0) / 20.0;
+            let a = analyser
+                .amplitude(&sine(n, fs, f, 3.0, 0.4 * i as f64))
+                .unwrap();
+            let p = find_peaks(&f_axis, &a, &options)[0];
+            assert!((p.frequency_hz - f).abs() < 2e-3, "{f}: {p:?}");
+            assert!((p.amplitude - 3.0).abs() < 3e-3, "{f}: {p:?}");
+        }
+    }
+
+    #[test]
+    fn peaks_are_sorted_separated_and_in_range() {
+        // Three sines; tolerance 0.01 Hz on frequency and 1e-3 relative on amplitude
+        // (bins of 0.5 Hz, the sines 40+ Hz apart barely leak into each other with Hann).
+        let (n, fs) = (16384, 8192.0);
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / fs;
+                0.5 * (2.0 * PI * 367.3 * t).sin()
+                    + 2.0 * (2.0 * PI * 1775.1 * t).sin()
+                    + 1.0 * (2.0 * PI * 1820.0 * t).sin()
+            })
+            .collect();
+        let s = spectra(fs, [("x1", x.as_slice())], &SpectrumSettings::default()).unwrap();
+        let peaks = &s.peaks(&PeakOptions {
+            max_peaks: 3,
+            min_separation_hz: 5.0,
+            frequency_range_hz: None,
+        })["x1"];
+        let expected = [(1775.1, 2.0), (1820.0, 1.0), (367.3, 0.5)];
+        assert_eq!(peaks.len(), 3);
+        for (p, (f, a)) in peaks.iter().zip(expected) {
+            assert!((p.frequency_hz - f).abs() < 0.01, "{p:?}");
+            assert!((p.amplitude - a).abs() < 1e-3 * a, "{p:?}");
+        }
+        // Range filter keeps the small low peak only; separation 100 Hz drops 1820.
+        let low = find_peaks(
+            &s.frequency_hz,
+            &s.channels["x1"],
+            &PeakOptions {
+                max_peaks: 5,
+                min_separation_hz: 0.0,
+                frequency_range_hz: Some((100.0, 1000.0)),
+            },
+        );
+        assert!((low[0].frequency_hz - 367.3).abs() < 0.01);
+        let sep = find_peaks(
+            &s.frequency_hz,
+            &s.channels["x1"],
+            &PeakOptions {
+                max_peaks: 2,
+                min_separation_hz: 100.0,
+                frequency_range_hz: None,
+            },
+        );
+        assert!((sep[0].frequency_hz - 1775.1).abs() < 0.01);
+        assert!((sep[1].frequency_hz - 367.3).abs() < 0.01);
+    }
+
+    #[test]
+    fn welch_keeps_a_stationary_sine_amplitude_and_smooths_noise() {
+        // Sine on a bin of the 2048-sample segments: amplitude within 1e-3 relative of the
+        // noise-free value (the deterministic pseudo-noise adds ~1e-4); the noise floor's
+        // bin-to-bin spread is smaller than in the single-segment spectrum.
+        let (n, fs, seg) = (65536, 8192.0, 2048);
+        let mut state = 12345u64;
+        let mut noise = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let x: Vec<f64> = sine(n, fs, 1000.0, 1.0, 0.0)
+            .into_iter()
+            .map(|v| v + 0.1 * noise())
+            .collect();
+        let s = spectra(
+            fs,
+            [("a", x.as_slice())],
+            &SpectrumSettings {
+                segment_len: Some(seg),
+                overlap: 0.5,
+            },
+        )
+        .unwrap();
+        assert_eq!(s.frequency_hz.len(), seg / 2 + 1);
+        let a = &s.channels["a"];
+        assert!((a[250] - 1.0).abs() < 1e-3, "{}", a[250]);
+        let spread = |v: &[f64]| {
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt() / m
+        };
+        let floor_welch = spread(&a[400..900]);
+        let whole = SpectrumAnalyser::new(n).unwrap().amplitude(&x).unwrap();
+        let floor_whole = spread(&whole[400 * 32..900 * 32]);
+        assert!(
+            floor_welch < 0.5 * floor_whole,
+            "{floor_welch} vs {floor_whole}"
+        );
+    }
+
+    #[test]
+    fn decimation_keeps_peak_amplitudes() {
+        // The pooled maximum equals the full-resolution peak bin exactly; its frequency is
+        // within half a group (the tolerance).
+        let (n, fs) = (65536, 16384.0);
+        let x = sine(n, fs, 1775.0, 1.3, 0.0);
+        let s = spectra(fs, [("y1", x.as_slice())], &SpectrumSettings::default()).unwrap();
+        let d = s.decimated(500, 4000.0);
+        assert!(d.frequency_hz.len() <= 500);
+        assert!(*d.frequency_hz.last().unwrap() <= 4000.0);
+        let a = &d.channels["y1"];
+        let k = argmax(a);
+        assert!((a[k] - 1.3).abs() < 1e-12);
+        let group_width = (d.frequency_hz[1] - d.frequency_hz[0]).abs();
+        assert!((d.frequency_hz[k] - 1775.0).abs() <= 0.5 * group_width);
+        // Small enough spectra pass through unchanged.
+        let same = s.decimated(usize::MAX, f64::INFINITY);
+        assert_eq!(same, s);
+    }
+
+    #[test]
+    fn spectra_round_trip_through_json() {
+        let x = sine(64, 64.0, 4.0, 1.0, 0.0);
+        let s = spectra(
+            64.0,
+            [("x1", x.as_slice()), ("x2", x.as_slice())],
+            &Default::default(),
+        )
+        .unwrap();
+        // serde_json's default float parsing is within 1 ulp, not exact: tolerance 1e-15.
+        let back: Spectra = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+        assert_eq!(back.frequency_hz, s.frequency_hz);
+        for (name, a) in &s.channels {
+            for (x, y) in a.iter().zip(&back.channels[name]) {
+                assert!((x - y).abs() <= 1e-15 * x.abs());
+            }
+        }
+        let p = Peak {
+            frequency_hz: 1.5,
+            amplitude: 2.0,
+        };
+        let json = serde_json::to_string(&p).unwrap();
+        assert_eq!(json, r#"{"frequency_hz":1.5,"amplitude":2.0}"#);
+    }
+
+    #[test]
+    fn errors_name_the_problem() {
+        assert!(matches!(
+            SpectrumAnalyser::new(4),
+            Err(SpectrumError::TooShort { len: 4, .. })
+        ));
+        let mut analyser = SpectrumAnalyser::new(16).unwrap();
+        assert!(matches!(
+            analyser.amplitude(&[0.0; 15]),
+            Err(SpectrumError::LengthMismatch { .. })
+        ));
+        let mut x = vec![0.0; 16];
+        x[3] = f64::NAN;
+        assert!(matches!(
+            analyser.amplitude(&x),
+            Err(SpectrumError::NonFinite { index: 3, .. })
+        ));
+        let a = [0.0; 32];
+        let b = [0.0; 31];
+        let err = spectra(10.0, [("a", &a[..]), ("b", &b[..])], &Default::default()).unwrap_err();
+        assert!(matches!(err, SpectrumError::LengthMismatch { ref what, .. } if what == "b"));
+        let mut c = [0.0; 32];
+        c[5] = f64::INFINITY;
+        let err = spectra(10.0, [("c", &c[..])], &Default::default()).unwrap_err();
+        assert!(matches!(err, SpectrumError::NonFinite { ref what, index: 5 } if what == "c"));
+        assert!(spectra(0.0, [("a", &a[..])], &Default::default()).is_err());
+        assert!(analyser.welch(&a, 1.0).is_err());
+    }
+}
