@@ -344,9 +344,10 @@ pub fn hann_kernel(d: f64) -> f64 {
 /// inverts exactly to `d = 2 (a[k+1] - a[k-1]) / (a[k-1] + 2 a[k] + a[k+1])`; the amplitude
 /// is then `a[k] / W(d)` ([`hann_kernel`]). This is used instead of a parabola through the
 /// log amplitudes, which on the Hann kernel is biased by up to 0.016 bins in frequency and
-/// 0.7 % in amplitude; the closed form is exact for an isolated sine up to `O(1/L^2)` and the
-/// leakage of other components (the negative-frequency image of a sine a few bins from DC
-/// included). `d` is clamped to `[-0.5, 0.5]`.
+/// 0.7 % in amplitude; the closed form is exact for an isolated sine but for the leakage of
+/// other components (tested: below 1e-6 bins and 1e-6 in amplitude 800 bins from DC; 1e-4
+/// bins and 3e-4 at 5 bins from DC, where the negative-frequency image leaks in). `d` is
+/// clamped to `[-0.5, 0.5]`.
 ///
 /// `frequency_hz` must be the uniform axis of the spectrum (same length as `amplitude`).
 /// Apply it to full-resolution spectra, not to [`Spectra::decimated`] ones.
@@ -632,9 +633,9 @@ mod tests {
 
     #[test]
     fn peak_refinement_recovers_off_bin_sines() {
-        // Tolerances: frequency 2e-3 bins, amplitude 1e-3 relative, over offsets in
-        // [-0.5, 0.5] bins at L = 4096 (the residual is the O(1/L^2) kernel error and the
-        // leakage of the negative-frequency image).
+        // Tolerances: frequency 1e-6 bins, amplitude 1e-6 relative, over offsets in
+        // [-0.5, 0.5] bins at L = 4096, 800 bins from DC (observed: 2e-13 bins, 7e-11; the
+        // residual is the finite-L kernel error and the negative-frequency image's leakage).
         let (n, fs) = (4096, 4096.0);
         let mut analyser = SpectrumAnalyser::new(n).unwrap();
         let f_axis = analyser.frequencies(fs);
@@ -648,8 +649,23 @@ mod tests {
                 .amplitude(&sine(n, fs, f, 3.0, 0.4 * i as f64))
                 .unwrap();
             let p = find_peaks(&f_axis, &a, &options)[0];
-            assert!((p.frequency_hz - f).abs() < 2e-3, "{f}: {p:?}");
-            assert!((p.amplitude - 3.0).abs() < 3e-3, "{f}: {p:?}");
+            assert!((p.frequency_hz - f).abs() < 1e-6, "{f}: {p:?}");
+            assert!((p.amplitude - 3.0).abs() < 3e-6, "{f}: {p:?}");
+        }
+    }
+
+    #[test]
+    fn peak_refinement_near_dc() {
+        // 5.3 bins from DC the negative-frequency image leaks into the three bins: tolerance
+        // 5e-4 bins and 1e-3 relative (observed up to 1.0e-4 and 2.9e-4 over the phases).
+        let (n, fs) = (4096, 4096.0);
+        let mut analyser = SpectrumAnalyser::new(n).unwrap();
+        let f_axis = analyser.frequencies(fs);
+        for &phase in &[0.0, 0.7, 1.4, 2.1] {
+            let a = analyser.amplitude(&sine(n, fs, 5.3, 1.0, phase)).unwrap();
+            let p = find_peaks(&f_axis, &a, &PeakOptions::default())[0];
+            assert!((p.frequency_hz - 5.3).abs() < 5e-4, "{p:?}");
+            assert!((p.amplitude - 1.0).abs() < 1e-3, "{p:?}");
         }
     }
 
