@@ -41,6 +41,11 @@ pub struct GearMetrics {
     pub min_film_drive_m: f64,
     /// Smallest coast-flank film, m.
     pub min_film_coast_m: f64,
+    /// Time-mean film stiffness of the rolling term on the drive flank, N/m (eq 19 averaged
+    /// over the run: the input of the `run_mean` linearisation).
+    pub mean_film_stiffness_drive_n_per_m: f64,
+    /// Time-mean film stiffness of the rolling term on the coast flank, N/m.
+    pub mean_film_stiffness_coast_n_per_m: f64,
     /// Needle-bearing drag torque at the wheel's nominal speed, N m.
     pub drag_torque_n_m: f64,
     /// Rattle ratio R = I_w (r_bp / r_bw) max|pinion acceleration| / T_drag; rattle is
@@ -97,6 +102,7 @@ struct FlankCounter {
     speed_max: f64,
     energy_sum: f64,
     min_film: f64,
+    stiffness_integral: f64,
 }
 
 /// Accumulates the metrics step by step.
@@ -167,6 +173,7 @@ impl MetricsAccumulator {
                 let c = &mut self.flanks[2 * g + k];
                 let f = films[2 * g + k];
                 c.min_film = c.min_film.min(f.h);
+                c.stiffness_integral += f.rolling_stiffness * dt;
                 let closing = (-f.h_dot).max(0.0) / gear.cos_beta_b;
                 if c.armed && f.h < self.impact_level {
                     c.armed = false;
@@ -224,6 +231,8 @@ impl MetricsAccumulator {
                     peak_acceleration_rad_s2: self.accel_peak[g],
                     min_film_drive_m: d.min_film,
                     min_film_coast_m: c.min_film,
+                    mean_film_stiffness_drive_n_per_m: d.stiffness_integral / t,
+                    mean_film_stiffness_coast_n_per_m: c.stiffness_integral / t,
                     drag_torque_n_m: gear.drag_torque,
                     rattle_ratio: gear.rattle_ratio,
                     rattles,

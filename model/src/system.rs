@@ -46,6 +46,9 @@ pub struct FilmState {
     pub h_dot: f64,
     /// Normal load W on the flank, N.
     pub load: f64,
+    /// Film stiffness of the rolling term |dW/dh| = 2 eta0 sum(L r_eq u) / h^2, N/m (the
+    /// quantity the linearised model averages, paper eq 19).
+    pub rolling_stiffness: f64,
 }
 
 /// Everything one evaluation of the equations of motion gives.
@@ -610,6 +613,7 @@ impl<const N: usize> Dynamics<N> for System<N> {
                 let s = m.contact.flank_sums(flank, theta_p);
                 let mut r: FilmReaction =
                     film::rolling_reaction(eta, s.s_up, s.s_uw, omega_p, omega_w, he);
+                let rolling_stiffness = -r.d_h;
                 if self.physics.squeeze_film {
                     let sq = film::squeeze_reaction(eta, s.s_sq, he, h_dot);
                     r.load += sq.load;
@@ -682,6 +686,7 @@ impl<const N: usize> Dynamics<N> for System<N> {
                     h,
                     h_dot,
                     load: r.load,
+                    rolling_stiffness,
                 };
                 film_index += 1;
             }
