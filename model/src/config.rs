@@ -425,7 +425,8 @@ pub struct SimulationConfig {
     /// Largest step of the linear acceleration method, s (about 1e-6 near impacts).
     #[serde(default = "default_step")]
     pub step_s: f64,
-    /// Relative tolerance of the error-controlled integrator.
+    /// Relative tolerance of the error-controlled integrator (`dopri5`; typical 1e-8 to 1e-5,
+    /// default 1e-6).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
     /// Largest relative change of any film thickness in one step (step control).
@@ -451,9 +452,16 @@ fn default_film_change() -> f64 {
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorKind {
     /// The paper's linear acceleration method (Newmark gamma = 1/2, beta = 1/6) with Newton
-    /// iterations, step limited by `step_s` and `max_film_change`.
-    #[default]
+    /// iterations, step limited by `step_s` and `max_film_change`. Fixed order 2: about
+    /// 0.4 us steps for 1 nm over 20 ms on the reference gearbox (`docs/performance.md`).
     Newmark,
+    /// The default: error-controlled explicit Dormand-Prince 5(4) with its continuous
+    /// extension for the output samples; `tolerance` is its relative tolerance (errors of
+    /// displacements measured against tolerance x 0.1 mm, `model::integrate::adaptive`).
+    /// Agrees with the linear acceleration method and a converged reference to well under
+    /// 1 nm over the first 20 ms at the default 1e-6, at a fraction of its cost.
+    #[default]
+    Dopri5,
 }
 
 /// Settings of the linearised model (paper eqs 19-32).

@@ -300,3 +300,201 @@ impl ContactModel {
         sums
     }
 }
+
+/// Names of the sums of [`FlankSums`] in table order.
+const SUM_COUNT: usize = 8;
+
+fn sums_to_array(s: &FlankSums) -> [f64; SUM_COUNT] {
+    [
+        s.s_up, s.s_uw, s.s_sq, s.f_wp, s.f_ww, s.f_pp, s.f_pw, s.length,
+    ]
+}
+
+fn array_to_sums(a: &[f64; SUM_COUNT]) -> FlankSums {
+    FlankSums {
+        s_up: a[0],
+        s_uw: a[1],
+        s_sq: a[2],
+        f_wp: a[3],
+        f_ww: a[4],
+        f_pp: a[5],
+        f_pw: a[6],
+        length: a[7],
+    }
+}
+
+/// One cell of a [`FlankTable`]: a cubic in the local coordinate s in [0, 1] per sum.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    /// Phase at the start of the cell, m (along the path of contact).
+    start: f64,
+    /// 1 / width, 1/m.
+    inv_width: f64,
+    /// Monomial coefficients c0 + s (c1 + s (c2 + s c3)) of each sum.
+    coef: [[f64; 4]; SUM_COUNT],
+}
+
+/// The flank sums of one flank tabulated over one mesh cycle, so that an evaluation of the
+/// equations of motion costs one table look-up per flank instead of a walk over the contact
+/// lines with their square roots.
+///
+/// The sums are periodic in the phase `p` (the position of the contact-line lattice along the
+/// path of contact, modulo the base pitch) and smooth between a few breakpoints per cycle
+/// (where an end of a contact line crosses an end of the path of contact, or, with the
+/// constant contact length, where a pair enters or leaves). The table splits the cycle at
+/// those breakpoints and into cells of at most `period / cells` in between; in each cell every
+/// sum is the cubic through the exact sums at the four Chebyshev points of the cell, so that a
+/// kink or jump is never smoothed over and the interpolation error is of fourth order in the
+/// cell width (relative error below 1e-10 at the default 192 cells per cycle; tested in
+/// `model/tests/contact_table.rs`). The derivative with respect to the pinion angle comes from
+/// the same cubics.
+#[derive(Debug, Clone)]
+pub struct FlankTable {
+    /// Base pitch p_bt: the period in phase, m.
+    period: f64,
+    /// Phase at theta = 0, m.
+    phase0: f64,
+    /// dp/dtheta: +r_bp on the drive flank, -r_bp on the coast flank, m/rad.
+    phase_rate: f64,
+    cells: Vec<Cell>,
+    /// For each of `bins` equal bins of the period, the first cell that overlaps it.
+    bin_cell: Vec<u32>,
+    inv_bin_width: f64,
+}
+
+/// Default number of cells per mesh cycle of a [`FlankTable`].
+pub const DEFAULT_TABLE_CELLS: usize = 192;
+
+impl FlankTable {
+    /// Tabulates the sums of `flank` of `contact` with about `cells` cells per mesh cycle.
+    pub fn new(contact: &ContactModel, flank: Flank, cells: usize) -> FlankTable {
+        let g = &contact.geometry;
+        let pbt = g.base_pitch;
+        let rbp = g.base_radius.0;
+        let (sign, band_offset) = match flank {
+            Flank::Drive => (1.0, 0.0),
+            Flank::Coast => (-1.0, -contact.spread),
+        };
+        let start = g.rho_a - contact.spread;
+        // flank_sums(theta) depends on theta only through this phase in [0, pbt).
+        let phase0 = rbp * (g.alpha_wt + g.psi_b) + band_offset - start;
+        let phase_rate = sign * rbp;
+        // The exact sums at phase p: the theta that gives p.
+        let exact = |p: f64| contact.flank_sums(flank, (p - phase0) / phase_rate);
+        let spread = contact.spread;
+        let mut breaks: Vec<f64> = [
+            g.rho_a,
+            g.rho_e,
+            g.rho_a - spread,
+            g.rho_e - spread,
+            g.rho_a - 0.5 * spread,
+            g.rho_e - 0.5 * spread,
+        ]
+        .iter()
+        .map(|x| (x - start).rem_euclid(pbt))
+        .chain([0.0, pbt])
+        .collect();
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-12 * pbt);
+        let target = pbt / cells.max(4) as f64;
+        // Chebyshev points on [0, 1] and the inverse of their Vandermonde matrix.
+        let nodes: [f64; 4] =
+            std::array::from_fn(|j| 0.5 * (1.0 - ((2 * j + 1) as f64 * PI / 8.0).cos()));
+        let vandermonde = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32));
+        let inverse = vandermonde
+            .try_inverse()
+            .expect("Chebyshev Vandermonde matrix is regular");
+        let mut table_cells = Vec::new();
+        for w in breaks.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b - a <= 0.0 {
+                continue;
+            }
+            let n = ((b - a) / target).ceil().max(1.0) as usize;
+            let width = (b - a) / n as f64;
+            for i in 0..n {
+                let x0 = a + i as f64 * width;
+                let samples: [[f64; SUM_COUNT]; 4] =
+                    std::array::from_fn(|j| sums_to_array(&exact(x0 + nodes[j] * width)));
+                let coef = std::array::from_fn(|k| {
+                    let y = nalgebra::Vector4::from_fn(|j, _| samples[j][k]);
+                    let c = inverse * y;
+                    [c[0], c[1], c[2], c[3]]
+                });
+                table_cells.push(Cell {
+                    start: x0,
+                    inv_width: 1.0 / width,
+                    coef,
+                });
+            }
+        }
+        let bins = 2 * table_cells.len();
+        let bin_width = pbt / bins as f64;
+        let mut bin_cell = Vec::with_capacity(bins);
+        let mut c = 0usize;
+        for i in 0..bins {
+            let x = i as f64 * bin_width;
+            while c + 1 < table_cells.len() && table_cells[c + 1].start <= x {
+                c += 1;
+            }
+            bin_cell.push(c as u32);
+        }
+        FlankTable {
+            period: pbt,
+            phase0,
+            phase_rate,
+            cells: table_cells,
+            bin_cell,
+            inv_bin_width: 1.0 / bin_width,
+        }
+    }
+
+    /// The cell and local coordinate of pinion angle `theta`.
+    #[inline]
+    fn locate(&self, theta: f64) -> (&Cell, f64) {
+        let x = self.phase0 + self.phase_rate * theta;
+        let mut p = x - (x / self.period).floor() * self.period;
+        if !(0.0..self.period).contains(&p) {
+            p = p.clamp(0.0, self.period * (1.0 - f64::EPSILON));
+        }
+        let bin = ((p * self.inv_bin_width) as usize).min(self.bin_cell.len() - 1);
+        let mut c = self.bin_cell[bin] as usize;
+        while c + 1 < self.cells.len() && self.cells[c + 1].start <= p {
+            c += 1;
+        }
+        let cell = &self.cells[c];
+        (cell, (p - cell.start) * cell.inv_width)
+    }
+
+    /// The sums at pinion angle `theta` (rad, driving sense).
+    #[inline]
+    pub fn sums(&self, theta: f64) -> FlankSums {
+        let (cell, s) = self.locate(theta);
+        let v = std::array::from_fn(|k| {
+            let c = &cell.coef[k];
+            c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        });
+        array_to_sums(&v)
+    }
+
+    /// The sums and their derivatives with respect to the pinion angle, per rad.
+    #[inline]
+    pub fn sums_and_derivative(&self, theta: f64) -> (FlankSums, FlankSums) {
+        let (cell, s) = self.locate(theta);
+        let scale = cell.inv_width * self.phase_rate;
+        let v = std::array::from_fn(|k| {
+            let c = &cell.coef[k];
+            c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        });
+        let d = std::array::from_fn(|k| {
+            let c = &cell.coef[k];
+            scale * (c[1] + s * (2.0 * c[2] + s * 3.0 * c[3]))
+        });
+        (array_to_sums(&v), array_to_sums(&d))
+    }
+
+    /// Number of cells (for tests and benchmarks).
+    pub fn cell_count(&self) -> usize {
+        self.cells.len()
+    }
+}

@@ -3,8 +3,9 @@
 
 use crate::config::{Gearbox, IntegratorKind, MeshId};
 use crate::error::SimulationError;
+use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::newmark::{self, NewmarkSettings};
-use crate::integrate::{SolverStats, StepObserver, StepState};
+use crate::integrate::{SolverStats, Step, StepObserver, StepState};
 use crate::metrics::{GearData, Metrics, MetricsAccumulator};
 use crate::system::{DOF_NAMES, Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
 use serde::{Deserialize, Serialize};
@@ -155,13 +156,8 @@ impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
         names
     }
 
-    fn record_sample(
-        &mut self,
-        prev: &StepState<GEARBOX_DOF>,
-        next: &StepState<GEARBOX_DOF>,
-        t: f64,
-    ) {
-        let (q, v, a) = prev.interpolate(next, t);
+    fn record_sample(&mut self, step: &Step<'_, GEARBOX_DOF>, t: f64) {
+        let (q, v, a) = step.interpolate(t);
         self.system.evaluate(t, &q, &v, false, &mut self.scratch);
         let e = &self.scratch;
         let mut c = 0;
@@ -188,12 +184,22 @@ impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_
         next: &StepState<GEARBOX_DOF>,
         eval: &Evaluation<GEARBOX_DOF>,
     ) -> ControlFlow<()> {
+        let dense = crate::integrate::Dense::Cubic;
+        self.accepted_step(&Step { prev, next, dense }, eval)
+    }
+
+    fn accepted_step(
+        &mut self,
+        step: &Step<'_, GEARBOX_DOF>,
+        eval: &Evaluation<GEARBOX_DOF>,
+    ) -> ControlFlow<()> {
+        let (prev, next) = (step.prev, step.next);
         while self.next_sample < self.sample_count {
             let t = self.discard + self.next_sample as f64 * self.sample_dt;
             if t > next.t {
                 break;
             }
-            self.record_sample(prev, next, t);
+            self.record_sample(step, t);
             self.next_sample += 1;
         }
         if next.t > self.discard {
@@ -261,6 +267,15 @@ pub fn simulate_with(
             q0,
             v0,
             &NewmarkSettings::new(sim.step_s, sim.max_film_change),
+            &mut recorder,
+        )?,
+        IntegratorKind::Dopri5 => adaptive::integrate(
+            &system,
+            0.0,
+            t_end,
+            q0,
+            v0,
+            &AdaptiveSettings::new(sim.tolerance),
             &mut recorder,
         )?,
     };

@@ -23,7 +23,7 @@ use crate::bearing::BearingLaw;
 use crate::config::{GearPairConfig, Gearbox, MeshId, PhysicsOptions};
 use crate::excitation::{Excitation, InputState};
 use crate::film::{self, FilmReaction};
-use crate::gear::{ContactModel, Flank, MeshGeometry};
+use crate::gear::{ContactModel, DEFAULT_TABLE_CELLS, Flank, FlankTable, MeshGeometry};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of degrees of freedom of the gearbox model.
@@ -124,6 +124,8 @@ pub struct MeshModel<const N: usize> {
     /// Which pair.
     pub id: MeshId,
     contact: ContactModel,
+    /// The drive and coast flank sums tabulated over one mesh cycle.
+    tables: [FlankTable; 2],
     pinion: Pinion,
     wheel: usize,
     half_backlash: f64,
@@ -150,6 +152,10 @@ impl<const N: usize> MeshModel<N> {
     /// Where the pinion sits.
     pub fn pinion(&self) -> Pinion {
         self.pinion
+    }
+    /// The tabulated sums of the drive (0) and coast (1) flank.
+    pub fn table(&self, flank: usize) -> &FlankTable {
+        &self.tables[flank]
     }
     /// Half the normal backlash, m.
     pub fn half_backlash(&self) -> f64 {
@@ -179,6 +185,8 @@ pub struct System<const N: usize> {
     eta0: f64,
     physics: PhysicsOptions,
     film_floor: f64,
+    /// Evaluate the flank sums exactly instead of from the tables (for tests).
+    exact_contact_sums: bool,
 }
 
 /// The unit vectors (x, y) of a frame in the global plane.
@@ -284,14 +292,16 @@ impl<const N: usize> MeshModel<N> {
                 g[l.dofs.1] -= cb * e[k].dot(&l.frame.1);
             }
         }
+        let friction_factor =
+            film::friction_torque_factor(geometry.alpha_n, geometry.beta, geometry.beta_b);
+        let contact = ContactModel::new(geometry, physics.contact_length);
+        let tables =
+            [Flank::Drive, Flank::Coast].map(|f| FlankTable::new(&contact, f, DEFAULT_TABLE_CELLS));
         MeshModel {
             id: spec.id,
-            friction_factor: film::friction_torque_factor(
-                geometry.alpha_n,
-                geometry.beta,
-                geometry.beta_b,
-            ),
-            contact: ContactModel::new(geometry, physics.contact_length),
+            friction_factor,
+            contact,
+            tables,
             pinion: spec.pinion,
             wheel: spec.wheel,
             half_backlash: 0.5 * spec.pair.backlash_um * 1e-6,
@@ -481,7 +491,15 @@ impl<const N: usize> System<N> {
             eta0,
             film_floor: physics.film_floor_nm * 1e-9,
             physics,
+            exact_contact_sums: false,
         }
+    }
+
+    /// Evaluates the flank sums by walking the contact lines ([`ContactModel::flank_sums`])
+    /// instead of from the tables ([`FlankTable`]), which agree to about 1e-10 relative. For
+    /// tests that prove the two equivalent.
+    pub fn use_exact_contact_sums(&mut self, exact: bool) {
+        self.exact_contact_sums = exact;
     }
 
     /// The meshes, in film order.
@@ -610,7 +628,16 @@ impl<const N: usize> Dynamics<N> for System<N> {
             for (k, flank) in [(0, Flank::Drive), (1, Flank::Coast)] {
                 let (h, h_dot) = Self::film_gap(m, k, &input, q, v);
                 let he = h.max(self.film_floor);
-                let s = m.contact.flank_sums(flank, theta_p);
+                // The reverse pinion is a coordinate: the tangents need d(sums)/d(theta_p).
+                let pinion_dof = matches!(m.pinion, Pinion::Dof(_)) && jacobian;
+                let (s, ds) = if self.exact_contact_sums {
+                    (m.contact.flank_sums(flank, theta_p), None)
+                } else if pinion_dof {
+                    let (s, ds) = m.tables[k].sums_and_derivative(theta_p);
+                    (s, Some(ds))
+                } else {
+                    (m.tables[k].sums(theta_p), None)
+                };
                 let mut r: FilmReaction =
                     film::rolling_reaction(eta, s.s_up, s.s_uw, omega_p, omega_w, he);
                 let rolling_stiffness = -r.d_h;
@@ -666,20 +693,30 @@ impl<const N: usize> Dynamics<N> for System<N> {
                 if jacobian {
                     if let Pinion::Dof(p) = m.pinion {
                         // The contact sums move with the pinion angle when the pinion is a
-                        // coordinate (the reverse mesh): central difference over theta_p.
-                        let eps = 1e-6;
-                        let at = |theta: f64| {
-                            let s = m.contact.flank_sums(flank, theta);
-                            self.flank_load_and_torques(m, &s, he, h_dot, omega_p, omega_w)
+                        // coordinate (the reverse mesh). Load and torques are linear in the
+                        // sums, so their theta-derivatives are the same laws applied to the
+                        // derivative of the sums (from the table), or, with exact sums, a
+                        // central difference over theta_p.
+                        let (d_load, d_tw, d_tp) = match ds {
+                            Some(ds) => {
+                                self.flank_load_and_torques(m, &ds, he, h_dot, omega_p, omega_w)
+                            }
+                            None => {
+                                let eps = 1e-6;
+                                let at = |theta: f64| {
+                                    let s = m.contact.flank_sums(flank, theta);
+                                    self.flank_load_and_torques(m, &s, he, h_dot, omega_p, omega_w)
+                                };
+                                let (plus, minus) = (at(theta_p + eps), at(theta_p - eps));
+                                let d = |a: f64, b: f64| (a - b) / (2.0 * eps);
+                                (d(plus.0, minus.0), d(plus.1, minus.1), d(plus.2, minus.2))
+                            }
                         };
-                        let (plus, minus) = (at(theta_p + eps), at(theta_p - eps));
-                        let d = |a: f64, b: f64| (a - b) / (2.0 * eps);
-                        let d_load = d(plus.0, minus.0);
                         for i in 0..N {
                             out.stiffness[(i, p)] -= g[i] * d_load;
                         }
-                        out.stiffness[(m.wheel, p)] -= d(plus.1, minus.1);
-                        out.stiffness[(p, p)] += d(plus.2, minus.2);
+                        out.stiffness[(m.wheel, p)] -= d_tw;
+                        out.stiffness[(p, p)] += d_tp;
                     }
                 }
                 out.films[film_index] = FilmState {

@@ -1,4 +1,8 @@
-//! Command-line interface: `rattle reference-config`, `rattle simulate`.
+//! Command-line interface: `rattle reference-config`, `rattle simulate`, `rattle bench`.
+
+// `rattle bench` lives in its own file beside this one.
+#[path = "bench.rs"]
+mod bench;
 
 use clap::{Parser, Subcommand};
 use model::{Gearbox, reference_config};
@@ -19,14 +23,27 @@ pub struct Cli {
 enum Command {
     /// Print the reference gearbox configuration (JSON) on standard output.
     ReferenceConfig,
-    /// Run a simulation and write the result JSON.
+    /// Run a simulation and write the result JSON. Several `--config` files run as a
+    /// parallel batch; their results go to `--out-dir` as `<config stem>.result.json`.
     Simulate {
-        /// Configuration file (JSON).
-        #[arg(long)]
-        config: PathBuf,
-        /// Where to write the result (default: standard output).
-        #[arg(long)]
+        /// Configuration file (JSON); repeat for a batch.
+        #[arg(long, required = true)]
+        config: Vec<PathBuf>,
+        /// Where to write the result of a single run (default: standard output).
+        #[arg(long, conflicts_with = "out_dir")]
         out: Option<PathBuf>,
+        /// Directory for the results of a batch (default: beside each configuration).
+        #[arg(long)]
+        out_dir: Option<PathBuf>,
+        /// Worker threads of a batch (0: one per core).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+    },
+    /// Benchmark the integrators on the reference gearbox and print the tables.
+    Bench {
+        /// Short runs: checks the command, the figures are not to be quoted.
+        #[arg(long)]
+        quick: bool,
     },
 }
 
@@ -50,13 +67,61 @@ fn execute(command: Command) -> Result<(), String> {
             println!("{json}");
             Ok(())
         }
-        Command::Simulate { config, out } => {
-            let gearbox = load_gearbox(&config)?;
+        Command::Bench { quick } => {
+            let tables = bench::run(bench::BenchOptions { quick })?;
+            println!("{tables}");
+            Ok(())
+        }
+        Command::Simulate {
+            config,
+            out_dir,
+            threads,
+            ..
+        } if config.len() > 1 || out_dir.is_some() => batch(&config, out_dir.as_deref(), threads),
+        Command::Simulate { config, out, .. } => {
+            let gearbox = load_gearbox(&config[0])?;
             let result =
                 model::simulate(&gearbox).map_err(|e| format!("simulation failed: {e}"))?;
             let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
             write_output(out.as_deref(), &json)
         }
+    }
+}
+
+/// Runs several configurations in parallel; each result goes to `<stem>.result.json` in
+/// `out_dir` (or beside its configuration). Every failure is reported.
+fn batch(
+    configs: &[PathBuf],
+    out_dir: Option<&std::path::Path>,
+    threads: usize,
+) -> Result<(), String> {
+    let gearboxes = configs
+        .iter()
+        .map(|c| load_gearbox(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let results = model::integrate::batch::simulate_batch(&gearboxes, threads);
+    let mut failures = Vec::new();
+    for (path, result) in configs.iter().zip(results) {
+        let stem = path
+            .file_stem()
+            .map_or("run".into(), |s| s.to_string_lossy());
+        let dir = out_dir
+            .or(path.parent())
+            .unwrap_or(std::path::Path::new("."));
+        let target = dir.join(format!("{stem}.result.json"));
+        match result {
+            Ok(r) => {
+                let json = serde_json::to_vec(&r).map_err(|e| e.to_string())?;
+                write_output(Some(&target), &json)?;
+                eprintln!("{} -> {}", path.display(), target.display());
+            }
+            Err(e) => failures.push(format!("{}: simulation failed: {e}", path.display())),
+        }
+    }
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures.join("\n"))
     }
 }
 

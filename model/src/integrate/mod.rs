@@ -1,9 +1,13 @@
 //! Time integration of M a = F(t, q, v).
 //!
-//! [`newmark`] is the paper's linear acceleration method. Integrators report every accepted
-//! step to a [`StepObserver`], which samples the output (using the step's own interpolant),
-//! accumulates metrics and may stop the run.
+//! [`newmark`] is the paper's linear acceleration method; [`adaptive`] the error-controlled
+//! Dormand-Prince 5(4) pair with its dense output. Integrators report every accepted step to
+//! a [`StepObserver`] as a [`Step`], which carries the step's own interpolant; the observer
+//! samples the output with it, accumulates metrics and may stop the run. [`batch`] runs many
+//! configurations in parallel.
 
+pub mod adaptive;
+pub mod batch;
 pub mod newmark;
 
 use crate::system::Evaluation;
@@ -42,6 +46,59 @@ impl<const N: usize> StepState<N> {
     }
 }
 
+/// The dense output of one step.
+#[derive(Debug, Clone, Copy)]
+pub enum Dense<'a, const N: usize> {
+    /// The linear acceleration method's cubic ([`StepState::interpolate`]).
+    Cubic,
+    /// A polynomial in theta = (t - t0) / dt per coordinate and velocity, in the form of
+    /// Hairer's DOPRI5 continuous extension:
+    /// y(theta) = r0 + theta (r1 + (1 - theta) (r2 + theta (r3 + (1 - theta) r4))).
+    Quartic {
+        /// Coefficients r0..r4 of the coordinates.
+        q: &'a [SVector<f64, N>; 5],
+        /// Coefficients r0..r4 of the velocities.
+        v: &'a [SVector<f64, N>; 5],
+    },
+}
+
+/// One accepted step with its interpolant.
+#[derive(Debug, Clone, Copy)]
+pub struct Step<'a, const N: usize> {
+    /// The state at the start.
+    pub prev: &'a StepState<N>,
+    /// The state at the end.
+    pub next: &'a StepState<N>,
+    /// The dense output between them.
+    pub dense: Dense<'a, N>,
+}
+
+impl<const N: usize> Step<'_, N> {
+    /// The step's own interpolant at time t inside it: (q, v, a). For the quartic, a is the
+    /// derivative of the velocity polynomial.
+    pub fn interpolate(&self, t: f64) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
+        match self.dense {
+            Dense::Cubic => self.prev.interpolate(self.next, t),
+            Dense::Quartic { q, v } => {
+                let dt = self.next.t - self.prev.t;
+                let th = ((t - self.prev.t) / dt).clamp(0.0, 1.0);
+                let th1 = 1.0 - th;
+                let value = |r: &[SVector<f64, N>; 5]| {
+                    r[0] + (r[1] + (r[2] + (r[3] + r[4] * th1) * th) * th1) * th
+                };
+                // d/dtheta of the same form, divided by dt.
+                let (b2, b3, b4) = (
+                    1.0 - 2.0 * th,
+                    th * (2.0 - 3.0 * th),
+                    2.0 * th * th1 * (1.0 - 2.0 * th),
+                );
+                let a = (v[1] + v[2] * b2 + v[3] * b3 + v[4] * b4) / dt;
+                (value(q), value(v), a)
+            }
+        }
+    }
+}
+
 /// Receives every accepted step.
 pub trait StepObserver<const N: usize> {
     /// Called after each accepted step from `prev` to `next`; `eval` holds the films and
@@ -52,6 +109,13 @@ pub trait StepObserver<const N: usize> {
         next: &StepState<N>,
         eval: &Evaluation<N>,
     ) -> ControlFlow<()>;
+
+    /// Called by the integrators after each accepted step, with the step's interpolant.
+    /// Observers that sample inside steps override this; the default passes the step on to
+    /// [`StepObserver::accepted`].
+    fn accepted_step(&mut self, step: &Step<'_, N>, eval: &Evaluation<N>) -> ControlFlow<()> {
+        self.accepted(step.prev, step.next, eval)
+    }
 }
 
 /// Counters of one integration, for benchmarks and snapshot tests.
@@ -71,4 +135,9 @@ pub struct SolverStats {
     pub smallest_step_s: f64,
     /// Largest accepted step, s.
     pub largest_step_s: f64,
+    /// Accepted steps of the explicit adaptive method at which its stiffness estimate
+    /// (Hairer's dt * rho > 3.25, rho estimated from the last two stages) says the step was
+    /// limited by stability rather than accuracy. Always 0 for the linear acceleration method.
+    #[serde(default)]
+    pub stiff_steps: u64,
 }

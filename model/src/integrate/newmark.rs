@@ -14,7 +14,7 @@
 //! than the fraction `max_film_change` of itself in one step; a step whose Newton iterations
 //! fail, or whose film change turns out too large, is rejected and retried with a smaller one.
 
-use super::{SolverStats, StepObserver, StepState};
+use super::{Dense, SolverStats, Step, StepObserver, StepState};
 use crate::error::SimulationError;
 use crate::system::{Dynamics, Evaluation};
 use nalgebra::SMatrix;
@@ -178,7 +178,12 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         if trial.films[..film_count].iter().any(|f| f.h < floor) {
             stats.film_floor_steps += 1;
         }
-        if let ControlFlow::Break(()) = observer.accepted(&state, &next, &trial) {
+        let step = Step {
+            prev: &state,
+            next: &next,
+            dense: Dense::Cubic,
+        };
+        if let ControlFlow::Break(()) = observer.accepted_step(&step, &trial) {
             return Err(SimulationError::Cancelled { time: next.t });
         }
         films = trial.films;

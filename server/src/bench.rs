@@ -1,0 +1,277 @@
+//! `rattle bench`: the speed and accuracy of every integrator on the reference gearbox,
+//! printed as tables (the figures of `docs/performance.md`).
+//!
+//! 1. A converged reference for the first 20 ms: Dormand-Prince at a very tight tolerance,
+//!    shown converged by tightening it tenfold, and cross-checked against the linear
+//!    acceleration method at its smallest step.
+//! 2. Every integrator setting over those 20 ms: wall time, force evaluations and steps per
+//!    simulated second, and the largest difference from the reference along every line of
+//!    action (the 14 film gaps) and laterally (x1, y1, x2, y2).
+//! 3. A full run of the reference gearbox with the default integrator.
+//! 4. Batch throughput on 1 and 2 worker threads.
+//!
+//! Wall times are measured side by side in one process; on a shared machine compare the
+//! ratios, and the CPU time (of all the process's threads) printed beside them.
+
+use model::config::IntegratorKind;
+use model::integrate::batch::simulate_batch;
+use model::{Gearbox, SimulationResult, reference_config, simulate};
+use std::fmt::Write as _;
+use std::time::Instant;
+
+/// What `rattle bench` runs.
+#[derive(Debug, Clone, Copy)]
+pub struct BenchOptions {
+    /// Shorter runs (a smoke test of the command, not figures to quote).
+    pub quick: bool,
+}
+
+/// One integrator setting.
+#[derive(Debug, Clone, Copy)]
+enum Setting {
+    Newmark(f64),
+    Dopri5(f64),
+}
+
+impl Setting {
+    fn label(&self) -> String {
+        match self {
+            Setting::Newmark(dt) => format!("newmark dt={:.3} us", dt * 1e6),
+            Setting::Dopri5(tol) => format!("dopri5 tol={tol:.0e}"),
+        }
+    }
+}
+
+fn gearbox(setting: Setting, duration: f64, discard: f64, sample_rate: f64) -> Gearbox {
+    let mut c = reference_config();
+    c.simulation.duration_s = duration;
+    c.simulation.discard_s = discard;
+    c.simulation.sample_rate_hz = sample_rate;
+    match setting {
+        Setting::Newmark(dt) => {
+            c.simulation.integrator = IntegratorKind::Newmark;
+            c.simulation.step_s = dt;
+            // As the convergence test: the film-change limit scales with the step.
+            c.simulation.max_film_change = (0.1 * dt / 1e-6).min(0.1);
+        }
+        Setting::Dopri5(tol) => {
+            c.simulation.integrator = IntegratorKind::Dopri5;
+            c.simulation.tolerance = tol;
+        }
+    }
+    c.validate().expect("valid benchmark configuration")
+}
+
+/// CPU time of this process so far (all its threads, from the scheduler's run-time
+/// counters in `/proc/self/task/*/schedstat`, ns resolution), s; None where /proc is missing.
+fn cpu_time() -> Option<f64> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        let text = std::fs::read_to_string(path).ok()?;
+        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total as f64 * 1e-9)
+}
+
+struct Timed {
+    result: SimulationResult,
+    wall: f64,
+    cpu: Option<f64>,
+}
+
+fn timed(g: &Gearbox) -> Result<Timed, String> {
+    let (c0, start) = (cpu_time(), Instant::now());
+    let result = simulate(g).map_err(|e| format!("benchmark run failed: {e}"))?;
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = cpu_time().zip(c0).map(|(a, b)| a - b);
+    Ok(Timed { result, wall, cpu })
+}
+
+/// Largest differences (line of action: films; lateral: x1..y2), m.
+pub fn max_difference(a: &SimulationResult, b: &SimulationResult) -> (f64, f64) {
+    let (mut los, mut lateral) = (0.0f64, 0.0f64);
+    for (name, x) in &a.time_histories.channels {
+        let Some(y) = b.time_histories.channels.get(name) else {
+            continue;
+        };
+        let d = x
+            .iter()
+            .zip(y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        if name.starts_with("film_") {
+            los = los.max(d);
+        } else if ["x1", "y1", "x2", "y2"].contains(&name.as_str()) {
+            lateral = lateral.max(d);
+        }
+    }
+    (los, lateral)
+}
+
+/// Runs the benchmark and returns the tables as text.
+pub fn run(options: BenchOptions) -> Result<String, String> {
+    let mut out = String::new();
+    let window = if options.quick { 0.005 } else { 0.02 };
+    let rate = 48_000.0;
+    let w = |out: &mut String, s: String| {
+        eprintln!("{s}");
+        let _ = writeln!(out, "{s}");
+    };
+    // 1. Converged reference.
+    let reference_tol = if options.quick { 1e-9 } else { 1e-11 };
+    let reference = timed(&gearbox(Setting::Dopri5(reference_tol), window, 0.0, rate))?;
+    let check = timed(&gearbox(
+        Setting::Dopri5(reference_tol * 10.0),
+        window,
+        0.0,
+        rate,
+    ))?;
+    let (l, x) = max_difference(&check.result, &reference.result);
+    w(
+        &mut out,
+        format!(
+            "## Converged reference: first {:.0} ms, dopri5 tol={reference_tol:.0e}\n\n\
+             Tolerance x10 changes it by {:.4} nm along the lines of action, {:.4} nm laterally.\n",
+            window * 1e3,
+            l * 1e9,
+            x * 1e9
+        ),
+    );
+    // 2. Every setting against it.
+    let settings: Vec<Setting> = if options.quick {
+        vec![Setting::Newmark(1e-6), Setting::Dopri5(1e-6)]
+    } else {
+        vec![
+            Setting::Newmark(1e-6),
+            Setting::Newmark(0.5e-6),
+            Setting::Newmark(0.35e-6),
+            Setting::Newmark(0.25e-6),
+            Setting::Newmark(0.125e-6),
+            Setting::Dopri5(1e-5),
+            Setting::Dopri5(1e-6),
+            Setting::Dopri5(1e-7),
+            Setting::Dopri5(1e-8),
+        ]
+    };
+    w(
+        &mut out,
+        format!(
+            "## Accuracy and cost over the first {:.0} ms\n\n\
+             | integrator | wall s / sim s | cpu s / sim s | evaluations / sim s | steps / sim s | rejected | stiff steps | line of action error, nm | lateral error, nm |\n\
+             |---|---|---|---|---|---|---|---|---|",
+            window * 1e3
+        ),
+    );
+    let mut rows = Vec::new();
+    for s in &settings {
+        let r = timed(&gearbox(*s, window, 0.0, rate))?;
+        let (l, x) = max_difference(&r.result, &reference.result);
+        let st = &r.result.solver;
+        w(
+            &mut out,
+            format!(
+                "| {} | {:.3} | {} | {:.3e} | {:.3e} | {} | {} | {:.4} | {:.4} |",
+                s.label(),
+                r.wall / window,
+                r.cpu
+                    .map_or("-".to_string(), |c| format!("{:.3}", c / window)),
+                st.force_evaluations as f64 / window,
+                st.steps as f64 / window,
+                st.rejected_steps,
+                st.stiff_steps,
+                l * 1e9,
+                x * 1e9
+            ),
+        );
+        rows.push((*s, r.wall, l, x));
+    }
+    // The cheapest Newmark run that meets the default's accuracy target (1 nm, 0.1 nm).
+    let default = rows
+        .iter()
+        .find(|r| matches!(r.0, Setting::Dopri5(t) if t == 1e-6));
+    let newmark_at_target = rows
+        .iter()
+        .filter(|r| matches!(r.0, Setting::Newmark(_)) && r.2 <= 1e-9 && r.3 <= 0.1e-9)
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    if let (Some(d), Some(n)) = (default, newmark_at_target) {
+        w(
+            &mut out,
+            format!(
+                "\nAt the target accuracy (1 nm / 0.1 nm): {} takes {:.2}x the wall time of {}.\n",
+                n.0.label(),
+                n.1 / d.1,
+                d.0.label()
+            ),
+        );
+    } else {
+        w(&mut out, String::new());
+    }
+    // 3. A full run with the default integrator.
+    let (duration, discard) = if options.quick {
+        (0.1, 0.02)
+    } else {
+        (1.0, 0.2)
+    };
+    let full = timed(&gearbox(Setting::Dopri5(1e-6), duration, discard, 12_000.0))?;
+    let st = &full.result.solver;
+    w(
+        &mut out,
+        format!(
+            "## Full run: reference gearbox, {duration} s (discard {discard} s), dopri5 tol=1e-6\n\n\
+             | wall s / sim s | cpu s / sim s | evaluations / sim s | steps / sim s | rejected | stiff steps | smallest step, s | largest step, s |\n\
+             |---|---|---|---|---|---|---|---|\n\
+             | {:.3} | {} | {:.3e} | {:.3e} | {} | {} | {:.2e} | {:.2e} |\n",
+            full.wall / duration,
+            full.cpu
+                .map_or("-".to_string(), |c| format!("{:.3}", c / duration)),
+            st.force_evaluations as f64 / duration,
+            st.steps as f64 / duration,
+            st.rejected_steps,
+            st.stiff_steps,
+            st.smallest_step_s,
+            st.largest_step_s,
+        ),
+    );
+    // 4. Batch throughput.
+    let (runs, run_length) = if options.quick { (4, 0.02) } else { (8, 0.25) };
+    let batch: Vec<Gearbox> = (0..runs)
+        .map(|i| {
+            let mut c = reference_config();
+            c.simulation.duration_s = run_length;
+            c.simulation.discard_s = 0.05 * run_length;
+            c.simulation.integrator = IntegratorKind::Dopri5;
+            // A small parameter study: backlash of the 3rd pair.
+            c.gear_pairs.third.backlash_um = 100.0 + 5.0 * i as f64;
+            c.validate().expect("valid batch configuration")
+        })
+        .collect();
+    let mut table = String::from(
+        "| worker threads | wall s | cpu s | runs / wall s | speed-up |\n|---|---|---|---|---|",
+    );
+    let mut base = None;
+    for threads in [1, 2] {
+        let (c0, start) = (cpu_time(), Instant::now());
+        let results = simulate_batch(&batch, threads);
+        let wall = start.elapsed().as_secs_f64();
+        let cpu = cpu_time().zip(c0).map(|(a, b)| a - b);
+        if let Some(e) = results.iter().find_map(|r| r.as_ref().err()) {
+            return Err(format!("batch run failed: {e}"));
+        }
+        let throughput = runs as f64 / wall;
+        let b = *base.get_or_insert(throughput);
+        let _ = write!(
+            table,
+            "\n| {threads} | {wall:.2} | {} | {throughput:.3} | {:.2} |",
+            cpu.map_or("-".to_string(), |c| format!("{c:.2}")),
+            throughput / b
+        );
+    }
+    w(
+        &mut out,
+        format!(
+            "## Batch: {runs} runs of {run_length} s (dopri5 tol=1e-6), `simulate_batch`\n\n{table}\n"
+        ),
+    );
+    Ok(out)
+}
