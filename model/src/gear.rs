@@ -326,8 +326,6 @@ fn array_to_sums(a: &[f64; SUM_COUNT]) -> FlankSums {
 /// One cell of a [`FlankTable`]: a cubic in the local coordinate s in [0, 1] per sum.
 #[derive(Debug, Clone, Copy)]
 struct Cell {
-    /// Phase at the start of the cell, m (along the path of contact).
-    start: f64,
     /// 1 / width, 1/m.
     inv_width: f64,
     /// Monomial coefficients c0 + s (c1 + s (c2 + s c3)) of each sum.
@@ -345,7 +343,7 @@ struct Cell {
 /// those breakpoints and into cells of at most `period / cells` in between; in each cell every
 /// sum is the cubic through the exact sums at the four Chebyshev points of the cell, so that a
 /// kink or jump is never smoothed over and the interpolation error is of fourth order in the
-/// cell width (relative error below 1e-10 at the default 192 cells per cycle; tested in
+/// cell width (relative error about 1e-10 at the default 64 cells per cycle; tested in
 /// `model/tests/contact_table.rs`). The derivative with respect to the pinion angle comes from
 /// the same cubics.
 #[derive(Debug, Clone)]
@@ -356,6 +354,9 @@ pub struct FlankTable {
     phase0: f64,
     /// dp/dtheta: +r_bp on the drive flank, -r_bp on the coast flank, m/rad.
     phase_rate: f64,
+    /// Phase at the start of each cell, m (kept apart from the coefficients so that the
+    /// search touches few cache lines).
+    starts: Vec<f64>,
     cells: Vec<Cell>,
     /// For each of `bins` equal bins of the period, the first cell that overlaps it.
     bin_cell: Vec<u32>,
@@ -363,7 +364,7 @@ pub struct FlankTable {
 }
 
 /// Default number of cells per mesh cycle of a [`FlankTable`].
-pub const DEFAULT_TABLE_CELLS: usize = 192;
+pub const DEFAULT_TABLE_CELLS: usize = 64;
 
 impl FlankTable {
     /// Tabulates the sums of `flank` of `contact` with about `cells` cells per mesh cycle.
@@ -405,6 +406,7 @@ impl FlankTable {
             .try_inverse()
             .expect("Chebyshev Vandermonde matrix is regular");
         let mut table_cells = Vec::new();
+        let mut starts = Vec::new();
         for w in breaks.windows(2) {
             let (a, b) = (w[0], w[1]);
             if b - a <= 0.0 {
@@ -421,8 +423,8 @@ impl FlankTable {
                     let c = inverse * y;
                     [c[0], c[1], c[2], c[3]]
                 });
+                starts.push(x0);
                 table_cells.push(Cell {
-                    start: x0,
                     inv_width: 1.0 / width,
                     coef,
                 });
@@ -434,7 +436,7 @@ impl FlankTable {
         let mut c = 0usize;
         for i in 0..bins {
             let x = i as f64 * bin_width;
-            while c + 1 < table_cells.len() && table_cells[c + 1].start <= x {
+            while c + 1 < starts.len() && starts[c + 1] <= x {
                 c += 1;
             }
             bin_cell.push(c as u32);
@@ -443,6 +445,7 @@ impl FlankTable {
             period: pbt,
             phase0,
             phase_rate,
+            starts,
             cells: table_cells,
             bin_cell,
             inv_bin_width: 1.0 / bin_width,
@@ -453,17 +456,21 @@ impl FlankTable {
     #[inline]
     fn locate(&self, theta: f64) -> (&Cell, f64) {
         let x = self.phase0 + self.phase_rate * theta;
-        let mut p = x - (x / self.period).floor() * self.period;
+        // x mod period; the truncating cast is one instruction where floor() is a call.
+        let mut p = x - (x / self.period) as i64 as f64 * self.period;
+        if p < 0.0 {
+            p += self.period;
+        }
         if !(0.0..self.period).contains(&p) {
             p = p.clamp(0.0, self.period * (1.0 - f64::EPSILON));
         }
         let bin = ((p * self.inv_bin_width) as usize).min(self.bin_cell.len() - 1);
         let mut c = self.bin_cell[bin] as usize;
-        while c + 1 < self.cells.len() && self.cells[c + 1].start <= p {
+        while c + 1 < self.starts.len() && self.starts[c + 1] <= p {
             c += 1;
         }
         let cell = &self.cells[c];
-        (cell, (p - cell.start) * cell.inv_width)
+        (cell, (p - self.starts[c]) * cell.inv_width)
     }
 
     /// The sums at pinion angle `theta` (rad, driving sense).
@@ -475,6 +482,30 @@ impl FlankTable {
             c[0] + s * (c[1] + s * (c[2] + s * c[3]))
         });
         array_to_sums(&v)
+    }
+
+    /// The sums the forces need at pinion angle `theta`: all but the contact length, and the
+    /// pinion's friction sums (`f_pp`, `f_pw`) only if `pinion_friction` (they are left 0).
+    #[inline]
+    pub fn force_sums(&self, theta: f64, pinion_friction: bool) -> FlankSums {
+        let (cell, s) = self.locate(theta);
+        let at = |k: usize| {
+            let c = &cell.coef[k];
+            c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        };
+        let mut sums = FlankSums {
+            s_up: at(0),
+            s_uw: at(1),
+            s_sq: at(2),
+            f_wp: at(3),
+            f_ww: at(4),
+            ..FlankSums::default()
+        };
+        if pinion_friction {
+            sums.f_pp = at(5);
+            sums.f_pw = at(6);
+        }
+        sums
     }
 
     /// The sums and their derivatives with respect to the pinion angle, per rad.

@@ -36,6 +36,8 @@ pub const DOF_NAMES: [&str; GEARBOX_DOF] = [
 pub const MAX_FLANKS: usize = 14;
 /// Largest number of bearing force channels (4 bearings x 2 axes x 2 shafts).
 pub const MAX_BEARING_CHANNELS: usize = 16;
+/// Largest number of coordinates one film gap depends on (wheel, pinion, two shafts x 2).
+const MAX_GRADIENT_ENTRIES: usize = 6;
 
 /// The state of one film at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -131,6 +133,10 @@ pub struct MeshModel<const N: usize> {
     half_backlash: f64,
     /// dh/dq of the drive and coast films.
     gradient: [SVector<f64, N>; 2],
+    /// The non-zero entries (index, value) of each gradient, for the force-only evaluation.
+    sparse: [[(usize, f64); MAX_GRADIENT_ENTRIES]; 2],
+    /// Number of entries in use in `sparse`.
+    sparse_len: [usize; 2],
     /// dh/d(phi_in) of the drive and coast films (input pinions only).
     input_gradient: [f64; 2],
     friction_factor: f64,
@@ -168,6 +174,72 @@ impl<const N: usize> MeshModel<N> {
 struct BearingModel {
     dof: usize,
     law: BearingLaw,
+    /// An earlier bearing with the same coordinate and law, whose reaction this one shares
+    /// (the two bearings of a rigid shaft usually do: it saves the powers of eq 18).
+    same_as: Option<usize>,
+    /// The preloaded law tabulated near the centre (force-only evaluations).
+    table: Option<PreloadTable>,
+}
+
+/// A preloaded bearing law A = K [(p + x)^n - (p - x)^n] written as K p^n g(x / p) with
+/// g(u) = (1 + u)^n - (1 - u)^n, and g tabulated on |u| <= 0.9 by cubics through the exact
+/// values at four Chebyshev points per cell (g is smooth there; its derivatives grow only
+/// towards u = +-1, where a bracket of eq 18 vanishes, so the exact law is used beyond).
+/// Saves the two powers per bearing and evaluation; relative error below 1e-10 (tested in
+/// `model/tests/contact_table.rs` through the forces).
+#[derive(Debug, Clone)]
+struct PreloadTable {
+    k_pn: f64,
+    inv_p: f64,
+    cells: Vec<[f64; 4]>,
+    inv_width: f64,
+}
+
+const PRELOAD_TABLE_U: f64 = 0.9;
+const PRELOAD_TABLE_CELLS: usize = 512;
+
+impl PreloadTable {
+    fn new(law: &BearingLaw) -> Option<PreloadTable> {
+        if law.clearance >= 0.0 || law.exponent == 1.0 {
+            return None;
+        }
+        let (p, n) = (-law.clearance, law.exponent);
+        let g = |u: f64| (1.0 + u).powf(n) - (1.0 - u).powf(n);
+        let nodes: [f64; 4] = std::array::from_fn(|j| {
+            0.5 * (1.0 - ((2 * j + 1) as f64 * std::f64::consts::PI / 8.0).cos())
+        });
+        let inverse = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32))
+            .try_inverse()
+            .expect("Chebyshev Vandermonde matrix is regular");
+        let width = 2.0 * PRELOAD_TABLE_U / PRELOAD_TABLE_CELLS as f64;
+        let cells = (0..PRELOAD_TABLE_CELLS)
+            .map(|i| {
+                let u0 = -PRELOAD_TABLE_U + i as f64 * width;
+                let c = inverse * nalgebra::Vector4::from_fn(|j, _| g(u0 + nodes[j] * width));
+                [c[0], c[1], c[2], c[3]]
+            })
+            .collect();
+        Some(PreloadTable {
+            k_pn: law.stiffness * p.powf(n),
+            inv_p: 1.0 / p,
+            cells,
+            inv_width: 1.0 / width,
+        })
+    }
+
+    /// A(x), or None outside the table.
+    #[inline]
+    fn reaction(&self, x: f64) -> Option<f64> {
+        let u = x * self.inv_p;
+        if u.abs() >= PRELOAD_TABLE_U {
+            return None;
+        }
+        let r = (u + PRELOAD_TABLE_U) * self.inv_width;
+        let i = (r as usize).min(self.cells.len() - 1);
+        let s = r - i as f64;
+        let c = &self.cells[i];
+        Some(self.k_pn * (c[0] + s * (c[1] + s * (c[2] + s * c[3]))))
+    }
 }
 
 /// The assembled system: N coordinates, its meshes, wheels, bearings and input.
@@ -294,6 +366,16 @@ impl<const N: usize> MeshModel<N> {
         }
         let friction_factor =
             film::friction_torque_factor(geometry.alpha_n, geometry.beta, geometry.beta_b);
+        let mut sparse = [[(0, 0.0); MAX_GRADIENT_ENTRIES]; 2];
+        let mut sparse_len = [0; 2];
+        for k in 0..2 {
+            for (i, &g) in gradient[k].iter().enumerate() {
+                if g != 0.0 {
+                    sparse[k][sparse_len[k]] = (i, g);
+                    sparse_len[k] += 1;
+                }
+            }
+        }
         let contact = ContactModel::new(geometry, physics.contact_length);
         let tables =
             [Flank::Drive, Flank::Coast].map(|f| FlankTable::new(&contact, f, DEFAULT_TABLE_CELLS));
@@ -306,6 +388,8 @@ impl<const N: usize> MeshModel<N> {
             wheel: spec.wheel,
             half_backlash: 0.5 * spec.pair.backlash_um * 1e-6,
             gradient,
+            sparse,
+            sparse_len,
             input_gradient,
         }
     }
@@ -381,13 +465,20 @@ impl System<GEARBOX_DOF> {
             mass[dy] = sc.mass_kg;
             for b in &sc.bearings {
                 for (dof, axis, law) in [(dx, "x", &b.x), (dy, "y", &b.y)] {
+                    let law = BearingLaw {
+                        stiffness: law.stiffness,
+                        exponent: law.exponent,
+                        clearance: law.clearance_um * 1e-6,
+                    };
+                    let same_as = bearings
+                        .iter()
+                        .position(|b: &BearingModel| b.dof == dof && b.law == law);
+                    let table = PreloadTable::new(&law);
                     bearings.push(BearingModel {
                         dof,
-                        law: BearingLaw {
-                            stiffness: law.stiffness,
-                            exponent: law.exponent,
-                            clearance: law.clearance_um * 1e-6,
-                        },
+                        law,
+                        same_as,
+                        table,
                     });
                     bearing_names.push(format!("{}_{axis}", b.name));
                 }
@@ -613,6 +704,10 @@ impl<const N: usize> Dynamics<N> for System<N> {
         jacobian: bool,
         out: &mut Evaluation<N>,
     ) {
+        if !jacobian && !self.exact_contact_sums {
+            self.evaluate_forces(t, q, v, out);
+            return;
+        }
         let input = self.excitation.eval(t);
         out.input = input;
         out.force.fill(0.0);
@@ -729,6 +824,19 @@ impl<const N: usize> Dynamics<N> for System<N> {
             }
         }
         out.film_count = film_index;
+        self.add_drag_and_bearings(q, v, jacobian, out);
+    }
+}
+
+impl<const N: usize> System<N> {
+    /// Needle-bearing drag (eqs 16-17) and rolling bearings (eq 18), with their tangents.
+    fn add_drag_and_bearings(
+        &self,
+        q: &SVector<f64, N>,
+        v: &SVector<f64, N>,
+        jacobian: bool,
+        out: &mut Evaluation<N>,
+    ) {
         if self.physics.needle_drag {
             for &(dof, c) in &self.drags {
                 // eqs 16-17: T_tract = c omega, opposing the wheel's rotation.
@@ -738,9 +846,19 @@ impl<const N: usize> Dynamics<N> for System<N> {
                 }
             }
         }
+        let mut tangents = [0.0; MAX_BEARING_CHANNELS];
+        let tabled = !jacobian && !self.exact_contact_sums;
         for (i, b) in self.bearings.iter().enumerate() {
             // eq 18: the bearing reaction A acts on the shaft as -A.
-            let (a, da) = b.law.reaction(q[b.dof]);
+            let (a, da) = match (b.same_as, &b.table) {
+                (Some(j), _) => (out.bearing_forces[j], tangents[j]),
+                (None, Some(t)) if tabled => match t.reaction(q[b.dof]) {
+                    Some(a) => (a, 0.0),
+                    None => b.law.reaction(q[b.dof]),
+                },
+                (None, _) => b.law.reaction(q[b.dof]),
+            };
+            tangents[i] = da;
             out.force[b.dof] -= a;
             if jacobian {
                 out.stiffness[(b.dof, b.dof)] += da;
@@ -748,5 +866,79 @@ impl<const N: usize> Dynamics<N> for System<N> {
             out.bearing_forces[i] = a;
         }
         out.bearing_count = self.bearings.len();
+    }
+
+    /// The forces alone (no tangents), as the explicit integrator and the output sampling
+    /// need them: the same laws as [`Dynamics::evaluate`] with the tangents, arranged to do
+    /// the least work per flank. The flank sums come from the tables; the gap and the force
+    /// use only the non-zero entries of the film gradient; 1/h and 1/sqrt(2h) are shared by
+    /// the rolling, squeeze and friction terms. Agreement with the term-by-term evaluation of
+    /// `film.rs` over the exact contact sums is tested in `model/tests/contact_table.rs`.
+    fn evaluate_forces(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        v: &SVector<f64, N>,
+        out: &mut Evaluation<N>,
+    ) {
+        let input = self.excitation.eval(t);
+        out.input = input;
+        out.force.fill(0.0);
+        let eta = self.eta0;
+        let squeeze = self.physics.squeeze_film;
+        let friction = self.physics.flank_friction;
+        let squeeze_factor = 3.0 * std::f64::consts::PI * eta;
+        let mut film_index = 0;
+        for m in &self.meshes {
+            let (theta_p, omega_p) = Self::pinion_state(m, &input, q, v);
+            let omega_w = v[m.wheel];
+            let friction_factor = m.friction_factor * std::f64::consts::PI * eta;
+            let pinion_is_dof = matches!(m.pinion, Pinion::Dof(_));
+            for k in 0..2 {
+                let entries = &m.sparse[k][..m.sparse_len[k]];
+                let ig = m.input_gradient[k];
+                let (mut h, mut h_dot) = (m.half_backlash + ig * input.angle, ig * input.speed);
+                for &(i, g) in entries {
+                    h += g * q[i];
+                    h_dot += g * v[i];
+                }
+                let he = h.max(self.film_floor);
+                let s = m.tables[k].force_sums(theta_p, pinion_is_dof);
+                let inv_h = 1.0 / he;
+                // eq 12, rolling: W = 2 eta0 sum(L r_eq u) / h.
+                let rolling = 2.0 * eta * (omega_p * s.s_up + omega_w * s.s_uw) * inv_h;
+                let mut load = rolling;
+                let needs_root = friction || (squeeze && h_dot < 0.0);
+                let inv_root = if needs_root {
+                    (0.5 * inv_h).sqrt()
+                } else {
+                    0.0
+                };
+                if squeeze && h_dot < 0.0 {
+                    // eq 12, squeeze: W = -3 pi eta0 sum(L r_eq^1.5) h_dot / (h sqrt(2h)).
+                    load -= squeeze_factor * s.s_sq * h_dot * inv_h * inv_root;
+                }
+                for &(i, g) in entries {
+                    out.force[i] += load * g;
+                }
+                if friction {
+                    // eqs 14-15: T = factor pi eta0 sum(L sqrt(r_eq) r_c u_s) / sqrt(2h).
+                    let c = friction_factor * inv_root;
+                    out.force[m.wheel] += c * (omega_p * s.f_wp - omega_w * s.f_ww);
+                    if let Pinion::Dof(p) = m.pinion {
+                        out.force[p] -= c * (omega_p * s.f_pp - omega_w * s.f_pw);
+                    }
+                }
+                out.films[film_index] = FilmState {
+                    h,
+                    h_dot,
+                    load,
+                    rolling_stiffness: rolling * inv_h,
+                };
+                film_index += 1;
+            }
+        }
+        out.film_count = film_index;
+        self.add_drag_and_bearings(q, v, false, out);
     }
 }

@@ -123,3 +123,23 @@ fn equations_of_motion_with_tables_match_the_exact_contact_sums() {
     }
     assert!(worst < 1e-9, "force difference {worst:.3e} relative");
 }
+
+#[test]
+#[ignore]
+fn print_table_errors() {
+    let c = reference_config();
+    for cells in [48, 64, 96, 128, 192] {
+        let mut worst: f64 = 0.0;
+        for id in MeshId::ALL {
+            let contact = ContactModel::new(
+                MeshGeometry::new(c.gear_pairs.get(id)).unwrap(),
+                ContactLength::Helical,
+            );
+            for flank in [Flank::Drive, Flank::Coast] {
+                let table = FlankTable::new(&contact, flank, cells);
+                worst = worst.max(worst_relative_error(&contact, &table, flank, 20_000));
+            }
+        }
+        println!("{cells}: {worst:.3e}");
+    }
+}

@@ -139,7 +139,15 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         ),
     );
     // 2. Every setting against it.
-    let settings: Vec<Setting> = if options.quick {
+    let settings: Vec<Setting> = if std::env::var("RATTLE_BENCH_ACCURACY_ONLY").is_ok() {
+        vec![
+            Setting::Dopri5(2e-6),
+            Setting::Dopri5(1e-6),
+            Setting::Dopri5(7e-7),
+            Setting::Dopri5(5e-7),
+            Setting::Dopri5(3e-7),
+        ]
+    } else if options.quick {
         vec![Setting::Newmark(1e-6), Setting::Dopri5(1e-6)]
     } else {
         vec![
@@ -206,6 +214,9 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         );
     } else {
         w(&mut out, String::new());
+    }
+    if std::env::var("RATTLE_BENCH_ACCURACY_ONLY").is_ok() {
+        return Ok(out);
     }
     // 3. A full run with the default integrator.
     let (duration, discard) = if options.quick {

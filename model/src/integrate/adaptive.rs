@@ -55,8 +55,8 @@ impl AdaptiveSettings {
     pub fn new(tolerance: f64) -> AdaptiveSettings {
         AdaptiveSettings {
             tolerance,
-            displacement_scale: 1e-4,
-            velocity_time: 1e-4,
+            displacement_scale: 5e-5,
+            velocity_time: 1e-2,
             max_step: 1e-4,
             min_step: 1e-14,
             initial_step: 1e-7,
@@ -222,12 +222,13 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         // PI step-size controller of DOPRI5.
         const BETA: f64 = 0.04;
         const EXPO: f64 = 0.2 - BETA * 0.75;
+        const SAFETY: f64 = 0.9;
         let fac11 = err.powf(EXPO);
-        let fac = (fac11 / fac_old.powf(BETA) / 0.9).clamp(0.1, 5.0);
+        let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(0.1, 5.0);
         if err > 1.0 {
             stats.rejected_steps += 1;
             last_rejected = true;
-            let shrink = (fac11 / 0.9).min(5.0);
+            let shrink = (fac11 / SAFETY).min(5.0);
             dt /= shrink;
             if dt < settings.min_step {
                 return Err(SimulationError::StepSizeTooSmall {

@@ -1,0 +1,239 @@
+//! The adaptive integrator (Dormand-Prince 5(4), `integrate::adaptive`): its order and dense
+//! output on a closed form, its agreement with a converged reference of the reference
+//! gearbox over the first 20 ms (issue 4: within 1 nm along every line of action and 0.1 nm
+//! laterally at the default tolerance), the linear acceleration method's agreement with the
+//! same reference, and the parallel batch.
+
+use model::config::IntegratorKind;
+use model::integrate::adaptive::{self, AdaptiveSettings};
+use model::integrate::batch::simulate_batch;
+use model::integrate::{Step, StepObserver, StepState};
+use model::system::{Dynamics, Evaluation};
+use model::{Gearbox, SimulationResult, reference_config, simulate};
+use nalgebra::SVector;
+use std::ops::ControlFlow;
+
+/// A damped linear oscillator m x'' = -k x - c x', with its closed-form solution.
+struct Oscillator {
+    m: f64,
+    k: f64,
+    c: f64,
+}
+
+impl Dynamics<1> for Oscillator {
+    fn mass(&self) -> SVector<f64, 1> {
+        SVector::repeat(self.m)
+    }
+    fn length_scale(&self) -> SVector<f64, 1> {
+        SVector::repeat(1.0)
+    }
+    fn evaluate(
+        &self,
+        _t: f64,
+        q: &SVector<f64, 1>,
+        v: &SVector<f64, 1>,
+        _jacobian: bool,
+        out: &mut Evaluation<1>,
+    ) {
+        out.force[0] = -self.k * q[0] - self.c * v[0];
+    }
+}
+
+impl Oscillator {
+    /// x(t) for x(0) = x0, x'(0) = 0 (underdamped).
+    fn exact(&self, x0: f64, t: f64) -> f64 {
+        let zeta_w = self.c / (2.0 * self.m);
+        let wd = (self.k / self.m - zeta_w * zeta_w).sqrt();
+        x0 * (-zeta_w * t).exp() * ((wd * t).cos() + zeta_w / wd * (wd * t).sin())
+    }
+}
+
+/// Largest error at the step ends and at the interpolated midpoints.
+struct Checker<'a> {
+    system: &'a Oscillator,
+    x0: f64,
+    worst_end: f64,
+    worst_dense: f64,
+    steps: usize,
+}
+
+impl StepObserver<1> for Checker<'_> {
+    fn accepted(
+        &mut self,
+        _: &StepState<1>,
+        _: &StepState<1>,
+        _: &Evaluation<1>,
+    ) -> ControlFlow<()> {
+        unreachable!("the adaptive method reports steps with their interpolant")
+    }
+    fn accepted_step(&mut self, step: &Step<'_, 1>, _: &Evaluation<1>) -> ControlFlow<()> {
+        let next = step.next;
+        self.worst_end = self
+            .worst_end
+            .max((next.q[0] - self.system.exact(self.x0, next.t)).abs());
+        // The interpolant reproduces the step ends exactly ...
+        let (q1, v1, _) = step.interpolate(next.t);
+        assert!((q1[0] - next.q[0]).abs() <= 1e-15 * self.x0 && (v1[0] - next.v[0]).abs() < 1e-12);
+        // ... and the solution inside the step.
+        for f in [0.25, 0.5, 0.75] {
+            let t = step.prev.t + f * (next.t - step.prev.t);
+            let (q, _, _) = step.interpolate(t);
+            self.worst_dense = self
+                .worst_dense
+                .max((q[0] - self.system.exact(self.x0, t)).abs());
+        }
+        self.steps += 1;
+        ControlFlow::Continue(())
+    }
+}
+
+#[test]
+fn dopri5_follows_a_damped_oscillator_and_its_error_falls_with_the_tolerance() {
+    // 1 kHz, 2 % damping, 10 periods; x0 = 10 um (displacement scale of the error norm 50 um).
+    let w = 2.0 * std::f64::consts::PI * 1000.0;
+    let sys = Oscillator {
+        m: 1.0,
+        k: w * w,
+        c: 2.0 * 0.02 * w,
+    };
+    let x0 = 1e-5;
+    let mut previous = (f64::INFINITY, usize::MAX);
+    for tol in [1e-5, 1e-7, 1e-9] {
+        let mut check = Checker {
+            system: &sys,
+            x0,
+            worst_end: 0.0,
+            worst_dense: 0.0,
+            steps: 0,
+        };
+        let stats = adaptive::integrate(
+            &sys,
+            0.0,
+            0.01,
+            SVector::repeat(x0),
+            SVector::zeros(),
+            &AdaptiveSettings::new(tol),
+            &mut check,
+        )
+        .unwrap();
+        assert_eq!(stats.steps as usize, check.steps);
+        // Global error within 100 x the per-step tolerance (5e-5 m x tol), dense output
+        // (4th order) within 1000 x.
+        assert!(
+            check.worst_end < 100.0 * 5e-5 * tol,
+            "tol {tol}: {}",
+            check.worst_end
+        );
+        assert!(
+            check.worst_dense < 1000.0 * 5e-5 * tol,
+            "tol {tol}: {}",
+            check.worst_dense
+        );
+        // 100x tighter: the error falls by more than 10, the steps grow by less than
+        // 100^(1/4) ~ 3.2 (5th order: ~2.5).
+        assert!(check.worst_end < previous.0 / 10.0);
+        if previous.1 != usize::MAX {
+            assert!(
+                check.steps as f64 <= 3.2 * previous.1 as f64,
+                "{} steps",
+                check.steps
+            );
+        }
+        previous = (check.worst_end, check.steps);
+    }
+}
+
+fn first_20_ms(integrator: IntegratorKind, tolerance: f64, step: f64) -> Gearbox {
+    let mut c = reference_config();
+    c.simulation.duration_s = 0.02;
+    c.simulation.discard_s = 0.0;
+    c.simulation.sample_rate_hz = 48_000.0;
+    c.simulation.integrator = integrator;
+    c.simulation.tolerance = tolerance;
+    c.simulation.step_s = step;
+    c.simulation.max_film_change = (0.1 * step / 1e-6).min(0.1);
+    c.validate().unwrap()
+}
+
+/// Largest differences (line of action: the 14 films; lateral: x1, y1, x2, y2), m.
+fn max_difference(a: &SimulationResult, b: &SimulationResult) -> (f64, f64) {
+    let (mut los, mut lateral) = (0.0f64, 0.0f64);
+    for (name, x) in &a.time_histories.channels {
+        let y = &b.time_histories.channels[name];
+        assert_eq!(x.len(), y.len(), "{name}");
+        let d = x
+            .iter()
+            .zip(y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        if name.starts_with("film_") {
+            los = los.max(d);
+        } else if ["x1", "y1", "x2", "y2"].contains(&name.as_str()) {
+            lateral = lateral.max(d);
+        }
+    }
+    (los, lateral)
+}
+
+/// The converged reference: Dormand-Prince at tol 1e-11.
+fn reference() -> SimulationResult {
+    simulate(&first_20_ms(IntegratorKind::Dopri5, 1e-11, 1e-6)).unwrap()
+}
+
+#[test]
+fn converged_reference_default_integrator_and_newmark_agree_over_the_first_20_ms() {
+    let reference = reference();
+    // Converged: ten times tighter changes it by well under a nanometre (measured 0.0005 nm
+    // and 0.00003 nm; bound 0.01 nm, 0.001 nm).
+    let tighter = simulate(&first_20_ms(IntegratorKind::Dopri5, 1e-12, 1e-6)).unwrap();
+    let (l, x) = max_difference(&tighter, &reference);
+    assert!(
+        l < 0.01e-9 && x < 0.001e-9,
+        "reference not converged: {l:e} m, {x:e} m"
+    );
+    // The default integrator at the default tolerance: within 1 nm along every line of
+    // action and 0.1 nm laterally (issue 4; measured 0.35 nm and 0.013 nm).
+    let defaults = reference_config().simulation;
+    assert_eq!(IntegratorKind::default(), IntegratorKind::Dopri5);
+    assert_eq!(defaults.tolerance, 1e-6);
+    let default = simulate(&first_20_ms(
+        IntegratorKind::default(),
+        defaults.tolerance,
+        1e-6,
+    ))
+    .unwrap();
+    let (l, x) = max_difference(&default, &reference);
+    assert!(
+        l < 1e-9 && x < 0.1e-9,
+        "default integrator: {l:e} m, {x:e} m"
+    );
+    // An independent method converges to the same answer: the linear acceleration method at
+    // 0.25 us is within 0.5 nm / 0.05 nm (measured 0.21 nm / 0.016 nm; second order: 3.0 nm
+    // at 1 us, see `docs/performance.md`).
+    let newmark = simulate(&first_20_ms(IntegratorKind::Newmark, 1e-6, 0.25e-6)).unwrap();
+    let (l, x) = max_difference(&newmark, &reference);
+    assert!(
+        l < 0.5e-9 && x < 0.05e-9,
+        "newmark 0.25 us: {l:e} m, {x:e} m"
+    );
+}
+
+#[test]
+fn a_batch_gives_the_results_of_single_runs_in_input_order() {
+    let gearboxes: Vec<Gearbox> = [90.0, 110.0, 130.0]
+        .iter()
+        .map(|&backlash| {
+            let mut c = reference_config();
+            c.simulation.duration_s = 0.01;
+            c.simulation.discard_s = 0.0;
+            c.simulation.integrator = IntegratorKind::Dopri5;
+            c.gear_pairs.third.backlash_um = backlash;
+            c.validate().unwrap()
+        })
+        .collect();
+    let batch = simulate_batch(&gearboxes, 2);
+    assert_eq!(batch.len(), 3);
+    for (g, r) in gearboxes.iter().zip(batch) {
+        assert_eq!(r.unwrap(), simulate(g).unwrap());
+    }
+}
