@@ -44,9 +44,9 @@ fn flank_tables_reproduce_the_exact_sums_within_1e_9() {
             for flank in [Flank::Drive, Flank::Coast] {
                 let table = FlankTable::new(&contact, flank, DEFAULT_TABLE_CELLS);
                 let err = worst_relative_error(&contact, &table, flank, 20_000);
-                // Constant length: the sums jump where a pair enters or leaves; the table
-                // splits its cells there, so only the rounding of the phase remains at a jump.
-                let tol = 1e-9;
+                // Measured worst 9e-11 (helical, 64 cells per cycle). Constant length: the sums
+                // jump where a pair enters or leaves; the table splits its cells there.
+                let tol = 2e-10;
                 assert!(
                     err < tol,
                     "{id} {flank:?} {mode:?}: relative error {err:.3e}"
@@ -122,24 +122,4 @@ fn equations_of_motion_with_tables_match_the_exact_contact_sums() {
         }
     }
     assert!(worst < 1e-9, "force difference {worst:.3e} relative");
-}
-
-#[test]
-#[ignore]
-fn print_table_errors() {
-    let c = reference_config();
-    for cells in [48, 64, 96, 128, 192] {
-        let mut worst: f64 = 0.0;
-        for id in MeshId::ALL {
-            let contact = ContactModel::new(
-                MeshGeometry::new(c.gear_pairs.get(id)).unwrap(),
-                ContactLength::Helical,
-            );
-            for flank in [Flank::Drive, Flank::Coast] {
-                let table = FlankTable::new(&contact, flank, cells);
-                worst = worst.max(worst_relative_error(&contact, &table, flank, 20_000));
-            }
-        }
-        println!("{cells}: {worst:.3e}");
-    }
 }

@@ -74,18 +74,41 @@ fn cpu_time() -> Option<f64> {
     Some(total as f64 * 1e-9)
 }
 
+/// CPU time (user + system) of the whole process, exited threads included, from
+/// `/proc/self/stat` (10 ms resolution), s.
+fn process_cpu_time() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 struct Timed {
     result: SimulationResult,
     wall: f64,
     cpu: Option<f64>,
 }
 
-fn timed(g: &Gearbox) -> Result<Timed, String> {
+/// Runs `g` repeatedly until at least `min_wall` seconds have passed (at least once) and
+/// returns the result with the mean wall and CPU time of one run.
+fn timed(g: &Gearbox, min_wall: f64) -> Result<Timed, String> {
     let (c0, start) = (cpu_time(), Instant::now());
-    let result = simulate(g).map_err(|e| format!("benchmark run failed: {e}"))?;
-    let wall = start.elapsed().as_secs_f64();
-    let cpu = cpu_time().zip(c0).map(|(a, b)| a - b);
-    Ok(Timed { result, wall, cpu })
+    let mut runs = 0u32;
+    loop {
+        let result = simulate(g).map_err(|e| format!("benchmark run failed: {e}"))?;
+        runs += 1;
+        let wall = start.elapsed().as_secs_f64();
+        if wall >= min_wall {
+            let n = f64::from(runs);
+            let cpu = cpu_time().zip(c0).map(|(a, b)| (a - b) / n);
+            return Ok(Timed {
+                result,
+                wall: wall / n,
+                cpu,
+            });
+        }
+    }
 }
 
 /// Largest differences (line of action: films; lateral: x1..y2), m.
@@ -120,13 +143,14 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     };
     // 1. Converged reference.
     let reference_tol = if options.quick { 1e-9 } else { 1e-11 };
-    let reference = timed(&gearbox(Setting::Dopri5(reference_tol), window, 0.0, rate))?;
-    let check = timed(&gearbox(
-        Setting::Dopri5(reference_tol * 10.0),
-        window,
+    let reference = timed(
+        &gearbox(Setting::Dopri5(reference_tol), window, 0.0, rate),
         0.0,
-        rate,
-    ))?;
+    )?;
+    let check = timed(
+        &gearbox(Setting::Dopri5(reference_tol * 10.0), window, 0.0, rate),
+        0.0,
+    )?;
     let (l, x) = max_difference(&check.result, &reference.result);
     w(
         &mut out,
@@ -139,15 +163,7 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         ),
     );
     // 2. Every setting against it.
-    let settings: Vec<Setting> = if std::env::var("RATTLE_BENCH_ACCURACY_ONLY").is_ok() {
-        vec![
-            Setting::Dopri5(2e-6),
-            Setting::Dopri5(1e-6),
-            Setting::Dopri5(7e-7),
-            Setting::Dopri5(5e-7),
-            Setting::Dopri5(3e-7),
-        ]
-    } else if options.quick {
+    let settings: Vec<Setting> = if options.quick {
         vec![Setting::Newmark(1e-6), Setting::Dopri5(1e-6)]
     } else {
         vec![
@@ -157,7 +173,9 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             Setting::Newmark(0.25e-6),
             Setting::Newmark(0.125e-6),
             Setting::Dopri5(1e-5),
+            Setting::Dopri5(3e-6),
             Setting::Dopri5(1e-6),
+            Setting::Dopri5(3e-7),
             Setting::Dopri5(1e-7),
             Setting::Dopri5(1e-8),
         ]
@@ -173,7 +191,10 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     );
     let mut rows = Vec::new();
     for s in &settings {
-        let r = timed(&gearbox(*s, window, 0.0, rate))?;
+        let r = timed(
+            &gearbox(*s, window, 0.0, rate),
+            if options.quick { 0.0 } else { 0.5 },
+        )?;
         let (l, x) = max_difference(&r.result, &reference.result);
         let st = &r.result.solver;
         w(
@@ -192,31 +213,36 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
                 x * 1e9
             ),
         );
-        rows.push((*s, r.wall, l, x));
+        rows.push((*s, r.wall, l, x, r.cpu));
     }
-    // The cheapest Newmark run that meets the default's accuracy target (1 nm, 0.1 nm).
-    let default = rows
-        .iter()
-        .find(|r| matches!(r.0, Setting::Dopri5(t) if t == 1e-6));
-    let newmark_at_target = rows
-        .iter()
-        .filter(|r| matches!(r.0, Setting::Newmark(_)) && r.2 <= 1e-9 && r.3 <= 0.1e-9)
-        .min_by(|a, b| a.1.total_cmp(&b.1));
-    if let (Some(d), Some(n)) = (default, newmark_at_target) {
+    // The cheapest run of each method that meets the target accuracy (1 nm, 0.1 nm).
+    let cheapest = |newmark: bool| {
+        rows.iter()
+            .filter(|r| matches!(r.0, Setting::Newmark(_)) == newmark)
+            .filter(|r| r.2 <= 1e-9 && r.3 <= 0.1e-9)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    };
+    if let (Some(n), Some(d)) = (cheapest(true), cheapest(false)) {
         w(
             &mut out,
             format!(
-                "\nAt the target accuracy (1 nm / 0.1 nm): {} takes {:.2}x the wall time of {}.\n",
+                "\nCheapest runs at the target accuracy (1 nm / 0.1 nm over {:.0} ms): {} takes \
+                 {:.1}x the wall time ({}x the CPU time) of {}.\n",
+                window * 1e3,
                 n.0.label(),
                 n.1 / d.1,
+                match (n.4, d.4) {
+                    (Some(a), Some(b)) if b > 0.0 => format!("{:.1}", a / b),
+                    _ => "-".to_string(),
+                },
                 d.0.label()
             ),
         );
     } else {
-        w(&mut out, String::new());
-    }
-    if std::env::var("RATTLE_BENCH_ACCURACY_ONLY").is_ok() {
-        return Ok(out);
+        w(
+            &mut out,
+            "\nNo run of one of the methods met the target accuracy.\n".into(),
+        );
     }
     // 3. A full run with the default integrator.
     let (duration, discard) = if options.quick {
@@ -224,7 +250,10 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     } else {
         (1.0, 0.2)
     };
-    let full = timed(&gearbox(Setting::Dopri5(1e-6), duration, discard, 12_000.0))?;
+    let full = timed(
+        &gearbox(Setting::Dopri5(1e-6), duration, discard, 12_000.0),
+        if options.quick { 0.0 } else { 2.0 },
+    )?;
     let st = &full.result.solver;
     w(
         &mut out,
@@ -245,7 +274,7 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         ),
     );
     // 4. Batch throughput.
-    let (runs, run_length) = if options.quick { (4, 0.02) } else { (8, 0.25) };
+    let (runs, run_length) = if options.quick { (4, 0.02) } else { (8, 0.5) };
     let batch: Vec<Gearbox> = (0..runs)
         .map(|i| {
             let mut c = reference_config();
@@ -262,10 +291,10 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     );
     let mut base = None;
     for threads in [1, 2] {
-        let (c0, start) = (cpu_time(), Instant::now());
+        let (c0, start) = (process_cpu_time(), Instant::now());
         let results = simulate_batch(&batch, threads);
         let wall = start.elapsed().as_secs_f64();
-        let cpu = cpu_time().zip(c0).map(|(a, b)| a - b);
+        let cpu = process_cpu_time().zip(c0).map(|(a, b)| a - b);
         if let Some(e) = results.iter().find_map(|r| r.as_ref().err()) {
             return Err(format!("batch run failed: {e}"));
         }
