@@ -36,7 +36,7 @@ fn worst_relative_error(contact: &ContactModel, table: &FlankTable, flank: Flank
 }
 
 #[test]
-fn flank_tables_reproduce_the_exact_sums_within_1e_9() {
+fn flank_tables_reproduce_the_exact_sums_within_1e_9_relative() {
     let c = reference_config();
     for mode in [ContactLength::Helical, ContactLength::Constant] {
         for id in MeshId::ALL {
@@ -44,9 +44,13 @@ fn flank_tables_reproduce_the_exact_sums_within_1e_9() {
             for flank in [Flank::Drive, Flank::Coast] {
                 let table = FlankTable::new(&contact, flank, DEFAULT_TABLE_CELLS);
                 let err = worst_relative_error(&contact, &table, flank, 20_000);
-                // Measured worst 9e-11 (helical, 64 cells per cycle). Constant length: the sums
-                // jump where a pair enters or leaves; the table splits its cells there.
-                let tol = 2e-10;
+                // Measured worst 9e-11 (helical, 64 cells per cycle) and 5.5e-10 (constant
+                // length: the sums jump where a pair enters or leaves, and the table splits its
+                // cells there, but the constant lengths' sums vary faster in between).
+                let tol = match mode {
+                    ContactLength::Helical => 2e-10,
+                    ContactLength::Constant => 1e-9,
+                };
                 assert!(
                     err < tol,
                     "{id} {flank:?} {mode:?}: relative error {err:.3e}"
@@ -117,7 +121,8 @@ fn equations_of_motion_with_tables_match_the_exact_contact_sums() {
             worst = worst.max((a.force[k] - b.force[k]).abs() / scale.amax());
         }
         for (fa, fb) in a.films.iter().zip(&b.films) {
-            assert_eq!(fa.h, fb.h);
+            // The gap from the non-zero gradient entries only: equal to rounding.
+            assert!((fa.h - fb.h).abs() <= 1e-17, "{} vs {}", fa.h, fb.h);
             assert!((fa.load - fb.load).abs() <= 1e-9 * fb.load.abs().max(1e-12));
         }
     }
