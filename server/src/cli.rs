@@ -1,4 +1,4 @@
-//! Command-line interface: `rattle reference-config`, `rattle simulate`.
+//! Command-line interface: `rattle reference-config`, `rattle simulate`, `rattle serve`.
 
 use clap::{Parser, Subcommand};
 use model::{Gearbox, reference_config};
@@ -28,6 +28,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run the HTTP service (API, share links, web page) until SIGINT or SIGTERM.
+    Serve(rattle_server::Settings),
 }
 
 /// Runs the command line; failures print a message on standard error and exit non-zero.
@@ -57,6 +59,7 @@ fn execute(command: Command) -> Result<(), String> {
             let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
             write_output(out.as_deref(), &json)
         }
+        Command::Serve(settings) => rattle_server::serve(settings),
     }
 }
 

@@ -1,0 +1,229 @@
+//! The application: shared state, start-up (database, recovery, workers, listener) and
+//! graceful shutdown.
+
+use crate::jobs::{Runner, Store, worker};
+use crate::routes;
+use crate::settings::Settings;
+use std::io::Write;
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::time::Duration;
+use tokio::net::TcpListener;
+use tokio::sync::Mutex;
+use tokio::task::JoinHandle;
+use tokio_util::sync::CancellationToken;
+
+/// Everything the request handlers and workers share.
+#[derive(Debug)]
+pub struct App {
+    /// The settings the server was started with.
+    pub settings: Settings,
+    /// Jobs and results.
+    pub store: Store,
+    /// Running jobs and the workers' wake-up.
+    pub runner: Arc<Runner>,
+    /// Serialises "is the queue full?" with the insert that follows, so that the queue
+    /// never grows past its capacity.
+    pub admission: Mutex<()>,
+    /// Bearer tokens allowed to submit and cancel (empty: no access control).
+    pub tokens: Vec<String>,
+}
+
+/// The state handed to every handler.
+#[derive(Debug, Clone)]
+pub struct AppState(pub Arc<App>);
+
+impl std::ops::Deref for AppState {
+    type Target = App;
+    fn deref(&self) -> &App {
+        &self.0
+    }
+}
+
+/// Why the server could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum StartError {
+    /// The database could not be opened or migrated.
+    #[error("cannot open the database {url}: {source}")]
+    Database {
+        /// The database URL.
+        url: String,
+        /// The cause.
+        source: sqlx::Error,
+    },
+    /// The address could not be bound.
+    #[error("cannot listen on {addr}: {source}")]
+    Bind {
+        /// The address.
+        addr: SocketAddr,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// A started server: listening, with its workers running.
+#[derive(Debug)]
+pub struct RunningServer {
+    addr: SocketAddr,
+    app: Arc<App>,
+    http_shutdown: CancellationToken,
+    http: JoinHandle<std::io::Result<()>>,
+    workers: Vec<JoinHandle<()>>,
+}
+
+/// Opens the database, puts jobs a previous process left running back in the queue,
+/// starts the workers and listens. Returns once the server accepts connections.
+pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
+    let url = settings.database_url();
+    let store = Store::connect(&url)
+        .await
+        .map_err(|source| StartError::Database {
+            url: url.clone(),
+            source,
+        })?;
+    match store.recover().await {
+        Ok(0) => {}
+        Ok(n) => tracing::info!(jobs = n, "jobs of a previous run put back in the queue"),
+        Err(source) => return Err(StartError::Database { url, source }),
+    }
+    let listener = TcpListener::bind(settings.addr)
+        .await
+        .map_err(|source| StartError::Bind {
+            addr: settings.addr,
+            source,
+        })?;
+    let addr = listener.local_addr().map_err(|source| StartError::Bind {
+        addr: settings.addr,
+        source,
+    })?;
+    let runner = Arc::new(Runner::new(settings.job_timeout));
+    let worker_count = settings.worker_count();
+    let app = Arc::new(App {
+        tokens: settings.tokens(),
+        settings,
+        store: store.clone(),
+        runner: runner.clone(),
+        admission: Mutex::new(()),
+    });
+    let workers = (0..worker_count)
+        .map(|_| tokio::spawn(worker::work(store.clone(), runner.clone())))
+        .collect();
+    let router = routes::router(AppState(app.clone()));
+    let http_shutdown = CancellationToken::new();
+    let http = tokio::spawn(
+        axum::serve(listener, router)
+            .with_graceful_shutdown(http_shutdown.clone().cancelled_owned())
+            .into_future(),
+    );
+    tracing::info!(%addr, workers = worker_count, "rattle service started");
+    Ok(RunningServer {
+        addr,
+        app,
+        http_shutdown,
+        http,
+        workers,
+    })
+}
+
+impl RunningServer {
+    /// The address actually bound (the real port when asked for port 0).
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// `http://host:port` of the server.
+    pub fn url(&self) -> String {
+        format!("http://{}", self.addr)
+    }
+
+    /// The shared application state.
+    pub fn app(&self) -> &Arc<App> {
+        &self.app
+    }
+
+    /// Graceful shutdown: stops accepting requests, stops the running simulations and puts
+    /// them back in the queue (the next start resumes them), waits for the workers and
+    /// closes the database.
+    pub async fn shutdown(self) {
+        self.app.runner.stop();
+        self.http_shutdown.cancel();
+        // Open connections get a moment to finish their requests.
+        match tokio::time::timeout(Duration::from_secs(10), self.http).await {
+            Ok(Ok(Ok(()))) => {}
+            Ok(Ok(Err(e))) => tracing::error!(error = %e, "HTTP server failed"),
+            Ok(Err(e)) => tracing::error!(error = %e, "HTTP server task failed"),
+            Err(_) => tracing::warn!("connections still open after 10 s; closing"),
+        }
+        for w in self.workers {
+            if let Err(e) = w.await {
+                tracing::error!(error = %e, "worker task failed");
+            }
+        }
+        self.app.store.close().await;
+        tracing::info!("rattle service stopped");
+    }
+}
+
+/// `rattle serve`: runs the service until SIGINT or SIGTERM. Prints
+/// `rattle listening on http://HOST:PORT` on standard output once it accepts connections.
+pub fn serve(settings: Settings) -> Result<(), String> {
+    init_logging();
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        // Simulations run on blocking threads, bounded by the workers; HTTP needs few.
+        .worker_threads(settings.worker_count().clamp(2, 4))
+        .build()
+        .map_err(|e| format!("cannot start the async runtime: {e}"))?;
+    runtime.block_on(async {
+        let server = start(settings).await.map_err(|e| e.to_string())?;
+        {
+            let mut stdout = std::io::stdout().lock();
+            writeln!(stdout, "rattle listening on {}", server.url())
+                .and_then(|()| stdout.flush())
+                .map_err(|e| format!("cannot write to standard output: {e}"))?;
+        }
+        shutdown_signal().await;
+        tracing::info!("shutdown requested");
+        server.shutdown().await;
+        Ok(())
+    })
+}
+
+/// Resolves on SIGINT (Ctrl-C) or SIGTERM.
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        if let Err(e) = tokio::signal::ctrl_c().await {
+            tracing::error!(error = %e, "cannot listen for Ctrl-C");
+            std::future::pending::<()>().await;
+        }
+    };
+    #[cfg(unix)]
+    let terminate = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut signal) => {
+                signal.recv().await;
+            }
+            Err(e) => {
+                tracing::error!(error = %e, "cannot listen for SIGTERM");
+                std::future::pending::<()>().await;
+            }
+        }
+    };
+    #[cfg(not(unix))]
+    let terminate = std::future::pending::<()>();
+    tokio::select! {
+        () = ctrl_c => {}
+        () = terminate => {}
+    }
+}
+
+/// Logs to standard error (standard output carries only the "listening" line); the level
+/// comes from `RUST_LOG` (default `info`).
+fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}

@@ -1,0 +1,425 @@
+//! Durable storage of jobs and results (sqlx, SQLite by default).
+//!
+//! Every query is plain runtime SQL with numbered placeholders (`$1`), portable between
+//! SQLite and PostgreSQL; status changes are guarded in the `WHERE` clause so that two
+//! actors (a worker and a cancel request) can never both move a job.
+
+use serde::Serialize;
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+use sqlx::{FromRow, SqlitePool};
+use std::str::FromStr;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+use utoipa::ToSchema;
+
+/// The state of a job.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Waiting for a worker.
+    Queued,
+    /// A worker is simulating it.
+    Running,
+    /// Finished; the result is stored.
+    Succeeded,
+    /// Stopped by an error, a panic or the time limit; `error` says which.
+    Failed,
+    /// Cancelled on request.
+    Cancelled,
+}
+
+impl Status {
+    /// The name stored in the database and shown in the API.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Queued => "queued",
+            Status::Running => "running",
+            Status::Succeeded => "succeeded",
+            Status::Failed => "failed",
+            Status::Cancelled => "cancelled",
+        }
+    }
+
+    /// Whether the job will not change any more.
+    pub fn is_final(self) -> bool {
+        matches!(self, Status::Succeeded | Status::Failed | Status::Cancelled)
+    }
+}
+
+impl FromStr for Status {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s {
+            "queued" => Status::Queued,
+            "running" => Status::Running,
+            "succeeded" => Status::Succeeded,
+            "failed" => Status::Failed,
+            "cancelled" => Status::Cancelled,
+            other => return Err(format!("unknown job status {other:?}")),
+        })
+    }
+}
+
+/// A job as stored (without its configuration and result).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    /// Random id (128 bits, hex).
+    pub id: String,
+    /// Current state.
+    pub status: Status,
+    /// Hash of model version and configuration.
+    pub config_hash: String,
+    /// Model version the job was submitted under.
+    pub model_version: String,
+    /// The client's idempotency key, if any.
+    pub idempotency_key: Option<String>,
+    /// Stored progress (0 queued, 1 succeeded; live progress is kept in memory).
+    pub progress: f64,
+    /// Why a failed job failed.
+    pub error: Option<String>,
+    /// How many times a worker started the job.
+    pub attempts: i64,
+    /// Submission time, ms since the epoch.
+    pub created_at: i64,
+    /// Start of the last attempt, ms since the epoch.
+    pub started_at: Option<i64>,
+    /// End, ms since the epoch.
+    pub finished_at: Option<i64>,
+}
+
+#[derive(FromRow)]
+struct JobRow {
+    id: String,
+    status: String,
+    config_hash: String,
+    model_version: String,
+    idempotency_key: Option<String>,
+    progress: f64,
+    error: Option<String>,
+    attempts: i64,
+    created_at: i64,
+    started_at: Option<i64>,
+    finished_at: Option<i64>,
+}
+
+impl TryFrom<JobRow> for Job {
+    type Error = sqlx::Error;
+    fn try_from(r: JobRow) -> Result<Self, Self::Error> {
+        Ok(Job {
+            status: r.status.parse().map_err(|e: String| sqlx::Error::ColumnDecode {
+                index: "status".to_string(),
+                source: e.into(),
+            })?,
+            id: r.id,
+            config_hash: r.config_hash,
+            model_version: r.model_version,
+            idempotency_key: r.idempotency_key,
+            progress: r.progress,
+            error: r.error,
+            attempts: r.attempts,
+            created_at: r.created_at,
+            started_at: r.started_at,
+            finished_at: r.finished_at,
+        })
+    }
+}
+
+const JOB_COLUMNS: &str = "id, status, config_hash, model_version, idempotency_key, progress, \
+                           error, attempts, created_at, started_at, finished_at";
+
+/// A job to insert.
+#[derive(Debug, Clone)]
+pub struct NewJob {
+    /// Random id.
+    pub id: String,
+    /// Validated configuration JSON.
+    pub config: String,
+    /// Hash of model version and configuration.
+    pub config_hash: String,
+    /// Model version.
+    pub model_version: String,
+    /// The client's idempotency key, if any.
+    pub idempotency_key: Option<String>,
+}
+
+/// What [`Store::insert`] did.
+#[derive(Debug)]
+pub enum Inserted {
+    /// The job is stored.
+    Created(Job),
+    /// A job with the same idempotency key exists already (a concurrent retry).
+    KeyTaken,
+}
+
+/// A job a worker has claimed, with its configuration.
+#[derive(Debug, Clone)]
+pub struct Claimed {
+    /// The job, now `running`.
+    pub job: Job,
+    /// Its configuration JSON.
+    pub config: String,
+}
+
+/// Milliseconds since the Unix epoch, now.
+pub fn now_ms() -> i64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as i64)
+}
+
+/// The job store.
+#[derive(Debug, Clone)]
+pub struct Store {
+    pool: SqlitePool,
+}
+
+impl Store {
+    /// Opens (creating if missing, with its directory) the database at `url` and runs the
+    /// migrations.
+    pub async fn connect(url: &str) -> Result<Store, sqlx::Error> {
+        let options = SqliteConnectOptions::from_str(url)?
+            .create_if_missing(true)
+            .journal_mode(SqliteJournalMode::Wal)
+            .synchronous(SqliteSynchronous::Full)
+            .busy_timeout(Duration::from_secs(10))
+            .foreign_keys(true);
+        let file = options.get_filename();
+        if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| {
+                sqlx::Error::Configuration(
+                    format!("cannot create the database directory {}: {e}", dir.display())
+                        .into(),
+                )
+            })?;
+        }
+        let pool = SqlitePoolOptions::new()
+            .max_connections(8)
+            .connect_with(options)
+            .await?;
+        sqlx::migrate!("./migrations").run(&pool).await?;
+        Ok(Store { pool })
+    }
+
+    /// Closes every connection.
+    pub async fn close(&self) {
+        self.pool.close().await;
+    }
+
+    /// Checks that the database answers.
+    pub async fn ping(&self) -> Result<(), sqlx::Error> {
+        sqlx::query("SELECT 1").execute(&self.pool).await.map(|_| ())
+    }
+
+    /// Stores a new queued job.
+    pub async fn insert(&self, new: NewJob) -> Result<Inserted, sqlx::Error> {
+        let now = now_ms();
+        let inserted = sqlx::query(
+            "INSERT INTO simulations (id, status, config, config_hash, model_version, \
+             idempotency_key, progress, attempts, created_at) \
+             VALUES ($1, 'queued', $2, $3, $4, $5, 0, 0, $6)",
+        )
+        .bind(&new.id)
+        .bind(&new.config)
+        .bind(&new.config_hash)
+        .bind(&new.model_version)
+        .bind(&new.idempotency_key)
+        .bind(now)
+        .execute(&self.pool)
+        .await;
+        match inserted {
+            Ok(_) => Ok(Inserted::Created(Job {
+                id: new.id,
+                status: Status::Queued,
+                config_hash: new.config_hash,
+                model_version: new.model_version,
+                idempotency_key: new.idempotency_key,
+                progress: 0.0,
+                error: None,
+                attempts: 0,
+                created_at: now,
+                started_at: None,
+                finished_at: None,
+            })),
+            Err(sqlx::Error::Database(e))
+                if e.is_unique_violation() && new.idempotency_key.is_some() =>
+            {
+                Ok(Inserted::KeyTaken)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The job with this id.
+    pub async fn get(&self, id: &str) -> Result<Option<Job>, sqlx::Error> {
+        let sql = format!("SELECT {JOB_COLUMNS} FROM simulations WHERE id = $1");
+        let row: Option<JobRow> = sqlx::query_as(&sql)
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await?;
+        row.map(Job::try_from).transpose()
+    }
+
+    /// The job submitted with this idempotency key.
+    pub async fn find_by_key(&self, key: &str) -> Result<Option<Job>, sqlx::Error> {
+        let sql = format!("SELECT {JOB_COLUMNS} FROM simulations WHERE idempotency_key = $1");
+        let row: Option<JobRow> = sqlx::query_as(&sql)
+            .bind(key)
+            .fetch_optional(&self.pool)
+            .await?;
+        row.map(Job::try_from).transpose()
+    }
+
+    /// The oldest succeeded job with this configuration hash (its result can be reused).
+    pub async fn find_succeeded(&self, config_hash: &str) -> Result<Option<Job>, sqlx::Error> {
+        let sql = format!(
+            "SELECT {JOB_COLUMNS} FROM simulations WHERE config_hash = $1 \
+             AND status = 'succeeded' ORDER BY created_at LIMIT 1"
+        );
+        let row: Option<JobRow> = sqlx::query_as(&sql)
+            .bind(config_hash)
+            .fetch_optional(&self.pool)
+            .await?;
+        row.map(Job::try_from).transpose()
+    }
+
+    /// The most recent jobs, newest first.
+    pub async fn list(&self, limit: u32) -> Result<Vec<Job>, sqlx::Error> {
+        let sql = format!(
+            "SELECT {JOB_COLUMNS} FROM simulations ORDER BY created_at DESC, id LIMIT $1"
+        );
+        let rows: Vec<JobRow> = sqlx::query_as(&sql)
+            .bind(i64::from(limit))
+            .fetch_all(&self.pool)
+            .await?;
+        rows.into_iter().map(Job::try_from).collect()
+    }
+
+    /// Number of jobs in `status`.
+    pub async fn count(&self, status: Status) -> Result<u64, sqlx::Error> {
+        let (n,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM simulations WHERE status = $1")
+            .bind(status.as_str())
+            .fetch_one(&self.pool)
+            .await?;
+        Ok(n.max(0) as u64)
+    }
+
+    /// Takes the oldest queued job and marks it running (one attempt more).
+    pub async fn claim_next(&self) -> Result<Option<Claimed>, sqlx::Error> {
+        loop {
+            let candidate: Option<(String,)> = sqlx::query_as(
+                "SELECT id FROM simulations WHERE status = 'queued' \
+                 ORDER BY created_at, id LIMIT 1",
+            )
+            .fetch_optional(&self.pool)
+            .await?;
+            let Some((id,)) = candidate else {
+                return Ok(None);
+            };
+            // Guarded: another worker may have taken it in between; then try the next.
+            let claimed = sqlx::query(
+                "UPDATE simulations SET status = 'running', started_at = $1, \
+                 attempts = attempts + 1, progress = 0 WHERE id = $2 AND status = 'queued'",
+            )
+            .bind(now_ms())
+            .bind(&id)
+            .execute(&self.pool)
+            .await?;
+            if claimed.rows_affected() == 1 {
+                let config: (String,) =
+                    sqlx::query_as("SELECT config FROM simulations WHERE id = $1")
+                        .bind(&id)
+                        .fetch_one(&self.pool)
+                        .await?;
+                let job = self.get(&id).await?.ok_or(sqlx::Error::RowNotFound)?;
+                return Ok(Some(Claimed {
+                    job,
+                    config: config.0,
+                }));
+            }
+        }
+    }
+
+    /// Stores the result of a running job and marks it succeeded. Returns false (and stores
+    /// nothing) if the job is no longer running, e.g. cancelled meanwhile.
+    pub async fn succeed(&self, id: &str, result_json: &str) -> Result<bool, sqlx::Error> {
+        let mut tx = self.pool.begin().await?;
+        let updated = sqlx::query(
+            "UPDATE simulations SET status = 'succeeded', progress = 1, error = NULL, \
+             finished_at = $1 WHERE id = $2 AND status = 'running'",
+        )
+        .bind(now_ms())
+        .bind(id)
+        .execute(&mut *tx)
+        .await?;
+        if updated.rows_affected() != 1 {
+            tx.rollback().await?;
+            return Ok(false);
+        }
+        sqlx::query("INSERT INTO results (simulation_id, body) VALUES ($1, $2)")
+            .bind(id)
+            .bind(result_json)
+            .execute(&mut *tx)
+            .await?;
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    /// Marks a running (or, when giving up on it, queued) job failed.
+    pub async fn fail(&self, id: &str, error: &str) -> Result<bool, sqlx::Error> {
+        let updated = sqlx::query(
+            "UPDATE simulations SET status = 'failed', error = $1, finished_at = $2 \
+             WHERE id = $3 AND status IN ('running', 'queued')",
+        )
+        .bind(error)
+        .bind(now_ms())
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(updated.rows_affected() == 1)
+    }
+
+    /// Puts a running job back in the queue (graceful shutdown: this attempt does not count).
+    pub async fn requeue(&self, id: &str) -> Result<bool, sqlx::Error> {
+        let updated = sqlx::query(
+            "UPDATE simulations SET status = 'queued', progress = 0, started_at = NULL, \
+             attempts = attempts - 1 WHERE id = $1 AND status = 'running'",
+        )
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(updated.rows_affected() == 1)
+    }
+
+    /// Cancels a queued or running job; returns whether it was.
+    pub async fn cancel(&self, id: &str) -> Result<bool, sqlx::Error> {
+        let updated = sqlx::query(
+            "UPDATE simulations SET status = 'cancelled', finished_at = $1 \
+             WHERE id = $2 AND status IN ('queued', 'running')",
+        )
+        .bind(now_ms())
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(updated.rows_affected() == 1)
+    }
+
+    /// On start-up: jobs left `running` by a previous process go back to the queue.
+    pub async fn recover(&self) -> Result<u64, sqlx::Error> {
+        let updated = sqlx::query(
+            "UPDATE simulations SET status = 'queued', progress = 0, started_at = NULL \
+             WHERE status = 'running'",
+        )
+        .execute(&self.pool)
+        .await?;
+        Ok(updated.rows_affected())
+    }
+
+    /// The stored result JSON of a succeeded job.
+    pub async fn result(&self, id: &str) -> Result<Option<String>, sqlx::Error> {
+        let row: Option<(String,)> =
+            sqlx::query_as("SELECT body FROM results WHERE simulation_id = $1")
+                .bind(id)
+                .fetch_optional(&self.pool)
+                .await?;
+        Ok(row.map(|r| r.0))
+    }
+}

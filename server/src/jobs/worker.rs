@@ -1,0 +1,293 @@
+//! Workers: each takes the oldest queued job from the store, runs the simulation on a
+//! blocking thread and stores the outcome. The number of workers bounds the concurrency.
+//!
+//! A run stops early through its progress closure: on a cancel request, at the job's time
+//! limit, or at shutdown (then the job goes back to the queue, to be resumed by the next
+//! process). A panic inside the model is caught and fails only that job.
+
+use super::store::{Claimed, Store};
+use model::{Gearbox, SimulationError};
+use std::collections::HashMap;
+use std::ops::ControlFlow;
+use std::panic::AssertUnwindSafe;
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use tokio::sync::Notify;
+use tokio_util::sync::CancellationToken;
+
+/// After this many starts a job is given up (it may be killing the process).
+pub const MAX_ATTEMPTS: i64 = 3;
+
+/// Why a run was asked to stop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+enum Stop {
+    None = 0,
+    Cancel = 1,
+    Timeout = 2,
+    Shutdown = 3,
+}
+
+/// Live state of one running job, shared with its blocking thread.
+#[derive(Debug)]
+pub struct RunControl {
+    progress: AtomicU64,
+    stop: AtomicU8,
+}
+
+impl RunControl {
+    fn new() -> RunControl {
+        RunControl {
+            progress: AtomicU64::new(0f64.to_bits()),
+            stop: AtomicU8::new(Stop::None as u8),
+        }
+    }
+
+    /// Fraction done, 0..1.
+    pub fn progress(&self) -> f64 {
+        f64::from_bits(self.progress.load(Ordering::Relaxed))
+    }
+
+    /// Asks the run to stop for `reason`, unless it was already asked for another.
+    fn request_stop(&self, reason: Stop) {
+        let _ = self.stop.compare_exchange(
+            Stop::None as u8,
+            reason as u8,
+            Ordering::SeqCst,
+            Ordering::SeqCst,
+        );
+    }
+
+    fn stop_reason(&self) -> Stop {
+        match self.stop.load(Ordering::SeqCst) {
+            1 => Stop::Cancel,
+            2 => Stop::Timeout,
+            3 => Stop::Shutdown,
+            _ => Stop::None,
+        }
+    }
+}
+
+/// The in-memory side of the job system: wakes workers, tracks running jobs.
+#[derive(Debug)]
+pub struct Runner {
+    wake: Notify,
+    running: Mutex<HashMap<String, Arc<RunControl>>>,
+    stopping: AtomicBool,
+    shutdown: CancellationToken,
+    job_timeout: Duration,
+    /// Smoothed run time of recent jobs, ms (for `Retry-After`).
+    typical_run_ms: AtomicU64,
+}
+
+impl Runner {
+    /// A runner whose jobs get `job_timeout` of wall-clock time each.
+    pub fn new(job_timeout: Duration) -> Runner {
+        Runner {
+            wake: Notify::new(),
+            running: Mutex::new(HashMap::new()),
+            stopping: AtomicBool::new(false),
+            shutdown: CancellationToken::new(),
+            job_timeout,
+            typical_run_ms: AtomicU64::new(5_000),
+        }
+    }
+
+    /// A job was queued: wake one idle worker.
+    pub fn job_queued(&self) {
+        self.wake.notify_one();
+    }
+
+    /// Live progress of a running job, if this process runs it.
+    pub fn progress(&self, id: &str) -> Option<f64> {
+        self.lock().get(id).map(|c| c.progress())
+    }
+
+    /// Asks the run of `id` to stop because it was cancelled.
+    pub fn cancel(&self, id: &str) {
+        if let Some(control) = self.lock().get(id) {
+            control.request_stop(Stop::Cancel);
+        }
+    }
+
+    /// Number of jobs running in this process.
+    pub fn running_count(&self) -> usize {
+        self.lock().len()
+    }
+
+    /// Typical run time of a job, s (smoothed over recent jobs).
+    pub fn typical_run_s(&self) -> f64 {
+        self.typical_run_ms.load(Ordering::Relaxed) as f64 / 1000.0
+    }
+
+    /// Shutdown: workers take no new jobs, running jobs stop and go back to the queue.
+    pub fn stop(&self) {
+        self.stopping.store(true, Ordering::SeqCst);
+        for control in self.lock().values() {
+            control.request_stop(Stop::Shutdown);
+        }
+        self.shutdown.cancel();
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<RunControl>>> {
+        // The map holds no invariant a panicking holder could break.
+        self.running.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn register(&self, id: &str) -> Arc<RunControl> {
+        let control = Arc::new(RunControl::new());
+        if self.stopping.load(Ordering::SeqCst) {
+            control.request_stop(Stop::Shutdown);
+        }
+        self.lock().insert(id.to_string(), control.clone());
+        control
+    }
+
+    fn unregister(&self, id: &str) {
+        self.lock().remove(id);
+    }
+
+    fn record_run_time(&self, elapsed: Duration) {
+        let old = self.typical_run_ms.load(Ordering::Relaxed) as f64;
+        let new = 0.8 * old + 0.2 * elapsed.as_millis() as f64;
+        self.typical_run_ms.store(new.max(1.0) as u64, Ordering::Relaxed);
+    }
+}
+
+/// One worker: runs jobs until shutdown.
+pub async fn work(store: Store, runner: Arc<Runner>) {
+    loop {
+        if runner.stopping.load(Ordering::SeqCst) {
+            return;
+        }
+        match store.claim_next().await {
+            Ok(Some(claimed)) => run_job(&store, &runner, claimed).await,
+            Ok(None) => {
+                tokio::select! {
+                    () = runner.wake.notified() => {}
+                    // Also poll now and then: another process may share the database.
+                    () = tokio::time::sleep(Duration::from_secs(2)) => {}
+                    () = runner.shutdown.cancelled() => return,
+                }
+            }
+            Err(e) => {
+                tracing::error!(error = %e, "cannot take a job from the store");
+                tokio::select! {
+                    () = tokio::time::sleep(Duration::from_secs(1)) => {}
+                    () = runner.shutdown.cancelled() => return,
+                }
+            }
+        }
+    }
+}
+
+/// How a run ended.
+enum Outcome {
+    Succeeded(String),
+    Failed(String),
+    Cancelled,
+    Requeue,
+}
+
+async fn run_job(store: &Store, runner: &Runner, claimed: Claimed) {
+    let id = claimed.job.id.clone();
+    let outcome = if claimed.job.attempts > MAX_ATTEMPTS {
+        Outcome::Failed(format!(
+            "given up after {MAX_ATTEMPTS} attempts: the server stopped during every run"
+        ))
+    } else {
+        match Gearbox::from_json(&claimed.config) {
+            // Stored configurations were validated on submission; a newer model may be
+            // stricter.
+            Err(errors) => Outcome::Failed(errors.to_string()),
+            Ok(gearbox) => {
+                tracing::info!(job = %id, attempt = claimed.job.attempts, "simulation started");
+                let control = runner.register(&id);
+                let started = Instant::now();
+                let outcome = simulate(gearbox, control.clone(), runner.job_timeout).await;
+                runner.unregister(&id);
+                if matches!(outcome, Outcome::Succeeded(_)) {
+                    runner.record_run_time(started.elapsed());
+                }
+                outcome
+            }
+        }
+    };
+    let stored = match &outcome {
+        Outcome::Succeeded(json) => store.succeed(&id, json).await,
+        Outcome::Failed(error) => store.fail(&id, error).await,
+        Outcome::Requeue => store.requeue(&id).await,
+        // The cancel request has marked the job already.
+        Outcome::Cancelled => Ok(true),
+    };
+    match (stored, &outcome) {
+        (Err(e), _) => tracing::error!(job = %id, error = %e, "cannot store the outcome"),
+        (Ok(false), _) => tracing::info!(job = %id, "job changed meanwhile (cancelled?)"),
+        (Ok(true), Outcome::Succeeded(_)) => tracing::info!(job = %id, "simulation succeeded"),
+        (Ok(true), Outcome::Failed(error)) => {
+            tracing::warn!(job = %id, %error, "simulation failed");
+        }
+        (Ok(true), Outcome::Cancelled) => tracing::info!(job = %id, "simulation cancelled"),
+        (Ok(true), Outcome::Requeue) => tracing::info!(job = %id, "simulation put back in queue"),
+    }
+}
+
+enum RunError {
+    Model(SimulationError),
+    Serialize(serde_json::Error),
+}
+
+/// Runs the model on a blocking thread; a panic becomes a failure.
+async fn simulate(gearbox: Gearbox, control: Arc<RunControl>, timeout: Duration) -> Outcome {
+    let thread_control = control.clone();
+    let task = tokio::task::spawn_blocking(move || {
+        let deadline = Instant::now() + timeout;
+        std::panic::catch_unwind(AssertUnwindSafe(|| {
+            let result = model::simulate_with(&gearbox, |fraction| {
+                let c = &thread_control;
+                c.progress
+                    .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
+                if Instant::now() > deadline {
+                    c.request_stop(Stop::Timeout);
+                }
+                if c.stop_reason() == Stop::None {
+                    ControlFlow::Continue(())
+                } else {
+                    ControlFlow::Break(())
+                }
+            })
+            .map_err(RunError::Model)?;
+            // Serialise here too: the result can be megabytes.
+            serde_json::to_string(&result).map_err(RunError::Serialize)
+        }))
+    });
+    match task.await {
+        Ok(Ok(Ok(json))) => Outcome::Succeeded(json),
+        Ok(Ok(Err(RunError::Serialize(e)))) => {
+            Outcome::Failed(format!("the result could not be serialised: {e}"))
+        }
+        Ok(Ok(Err(RunError::Model(SimulationError::Cancelled { time })))) => match control.stop_reason() {
+            Stop::Shutdown => Outcome::Requeue,
+            Stop::Timeout => Outcome::Failed(format!(
+                "the simulation exceeded the time limit of {} (stopped at t = {time:.4} s)",
+                humantime::format_duration(timeout)
+            )),
+            Stop::Cancel | Stop::None => Outcome::Cancelled,
+        },
+        Ok(Ok(Err(RunError::Model(e)))) => Outcome::Failed(e.to_string()),
+        Ok(Err(panic)) => Outcome::Failed(format!(
+            "the simulation panicked: {}",
+            panic_message(panic.as_ref())
+        )),
+        Err(e) => Outcome::Failed(format!("the simulation thread failed: {e}")),
+    }
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".to_string())
+}

@@ -1,0 +1,26 @@
+//! # The rattle HTTP service
+//!
+//! `rattle serve` puts the model behind a REST API: simulation jobs stored durably (sqlx,
+//! SQLite by default) before they are acknowledged, run by a bounded set of workers on
+//! blocking threads, results reachable by permanent, unguessable links.
+//!
+//! - [`settings`]: typed settings from flags and environment.
+//! - [`app`]: shared state, start-up and graceful shutdown.
+//! - [`routes`]: one module per resource.
+//! - [`jobs`]: the store, the queue and the workers.
+//! - [`error`]: the one error type, answered as `application/problem+json`.
+//! - [`openapi`]: the OpenAPI document.
+//! - [`export`]: CSV export of result tables.
+
+pub mod app;
+pub mod auth;
+pub mod error;
+pub mod export;
+pub mod gearbox_body;
+pub mod jobs;
+pub mod openapi;
+pub mod routes;
+pub mod settings;
+
+pub use app::{App, AppState, RunningServer, StartError, serve, start};
+pub use settings::Settings;

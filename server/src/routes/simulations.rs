@@ -1,0 +1,490 @@
+//! Simulation jobs: submit, follow, cancel, list; the result as JSON and CSV.
+
+use crate::app::AppState;
+use crate::auth::Authorized;
+use crate::error::{ApiError, Problem};
+use crate::export::{self, ExportError, Table};
+use crate::gearbox_body::GearboxBody;
+use crate::jobs::store::{Inserted, NewJob};
+use crate::jobs::{self, Job, Status};
+use crate::openapi::{GearboxConfigSchema, SimulationResultSchema};
+use axum::Json;
+use axum::extract::rejection::QueryRejection;
+use axum::extract::{Path, Query, State};
+use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, UNIX_EPOCH};
+use utoipa::{IntoParams, ToSchema};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+/// Header naming a client's key that makes retries of a submission safe.
+pub const IDEMPOTENCY_KEY: HeaderName = HeaderName::from_static("idempotency-key");
+/// Header set on the answer to a retried submission.
+pub const IDEMPOTENT_REPLAYED: HeaderName = HeaderName::from_static("idempotent-replayed");
+
+/// Routes of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(submit, list))
+        .routes(routes!(get_simulation))
+        .routes(routes!(result))
+        .routes(routes!(time_histories_csv))
+        .routes(routes!(spectra_csv))
+        .routes(routes!(cancel))
+}
+
+/// A simulation job.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Simulation {
+    /// Random id (also the share link `/r/{id}`).
+    pub id: String,
+    /// `queued`, `running`, `succeeded`, `failed` or `cancelled`.
+    pub status: Status,
+    /// Fraction done, 0 to 1.
+    pub progress: f64,
+    /// Model version the job runs under.
+    pub model_version: String,
+    /// When it was submitted (RFC 3339).
+    pub created_at: String,
+    /// When its (last) run started.
+    pub started_at: Option<String>,
+    /// When it finished.
+    pub finished_at: Option<String>,
+    /// Why it failed.
+    pub error: Option<String>,
+    /// True when a submission found this identical configuration already computed under the
+    /// same model version: the stored result is returned instead of computing again.
+    pub reused: bool,
+    /// Where to go next.
+    pub links: Links,
+}
+
+/// Links of a job.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Links {
+    /// This job.
+    #[serde(rename = "self")]
+    pub self_: String,
+    /// The result JSON (once succeeded).
+    pub result: String,
+    /// The time histories as CSV (once succeeded).
+    pub time_histories_csv: String,
+    /// The spectra as CSV (once succeeded, for models that compute them).
+    pub spectra_csv: String,
+    /// The share page.
+    pub share: String,
+    /// Cancels the job (POST).
+    pub cancel: String,
+}
+
+/// A page of recent jobs.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct SimulationList {
+    /// Newest first.
+    pub simulations: Vec<Simulation>,
+}
+
+/// Query of the job list.
+#[derive(Debug, Deserialize, IntoParams)]
+pub struct ListQuery {
+    /// How many jobs, 1 to 100 (default 20).
+    pub limit: Option<u32>,
+}
+
+/// Query of a CSV export.
+#[derive(Debug, Deserialize, IntoParams)]
+pub struct CsvQuery {
+    /// Comma-separated channel names (default: all).
+    pub channels: Option<String>,
+}
+
+fn rfc3339(ms: i64) -> String {
+    let t = UNIX_EPOCH + Duration::from_millis(ms.max(0) as u64);
+    humantime::format_rfc3339_millis(t).to_string()
+}
+
+fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
+    let progress = match job.status {
+        Status::Running => state.runner.progress(&job.id).unwrap_or(job.progress),
+        Status::Succeeded => 1.0,
+        _ => job.progress,
+    };
+    let base = format!("/api/v1/simulations/{}", job.id);
+    Simulation {
+        links: Links {
+            result: format!("{base}/result"),
+            time_histories_csv: format!("{base}/result/time-histories.csv"),
+            spectra_csv: format!("{base}/result/spectra.csv"),
+            share: format!("/r/{}", job.id),
+            cancel: format!("{base}/cancel"),
+            self_: base,
+        },
+        id: job.id,
+        status: job.status,
+        progress: if progress.is_finite() { progress } else { 0.0 },
+        model_version: job.model_version,
+        created_at: rfc3339(job.created_at),
+        started_at: job.started_at.map(rfc3339),
+        finished_at: job.finished_at.map(rfc3339),
+        error: job.error,
+        reused,
+    }
+}
+
+fn with_location(status: StatusCode, sim: Simulation) -> Response {
+    let location = HeaderValue::from_str(&sim.links.self_).ok();
+    let mut response = (status, Json(sim)).into_response();
+    if let Some(location) = location {
+        response.headers_mut().insert(header::LOCATION, location);
+    }
+    response
+}
+
+async fn find(state: &AppState, id: &str) -> Result<Job, ApiError> {
+    let not_found = || ApiError::NotFound(format!("no simulation with id {id:?}"));
+    if !jobs::is_valid_id(id) {
+        return Err(not_found());
+    }
+    state.store.get(id).await?.ok_or_else(not_found)
+}
+
+fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
+    let Some(value) = headers.get(IDEMPOTENCY_KEY) else {
+        return Ok(None);
+    };
+    let key = value
+        .to_str()
+        .ok()
+        .map(str::trim)
+        .filter(|k| !k.is_empty() && k.len() <= 255)
+        .ok_or_else(|| {
+            ApiError::BadRequest(
+                "the Idempotency-Key header must be 1 to 255 visible ASCII characters"
+                    .to_string(),
+            )
+        })?;
+    Ok(Some(key.to_string()))
+}
+
+/// The answer to a retried submission: the job the key was first used for.
+fn replay(state: &AppState, job: Job, config_hash: &str, key: &str) -> Result<Response, ApiError> {
+    if job.config_hash != config_hash {
+        return Err(ApiError::IdempotencyKeyReused(key.to_string()));
+    }
+    let mut response = with_location(StatusCode::ACCEPTED, view(state, job, false));
+    response
+        .headers_mut()
+        .insert(IDEMPOTENT_REPLAYED, HeaderValue::from_static("true"));
+    Ok(response)
+}
+
+/// Submits a simulation. The job is stored before the answer.
+///
+/// `202 Accepted` with `Location` for a new job. With an `Idempotency-Key` header, a retry
+/// answers the first job again (header `Idempotent-Replayed: true`). A configuration already
+/// computed under the same model version answers `200 OK` with that job and `reused: true`.
+#[utoipa::path(
+    post,
+    path = "/api/v1/simulations",
+    tag = "simulations",
+    request_body(content = GearboxConfigSchema, description = "A gearbox configuration"),
+    params(("Idempotency-Key" = Option<String>, Header,
+        description = "Client-chosen key (1-255 characters) making retries safe")),
+    security((), ("bearer" = [])),
+    responses(
+        (status = ACCEPTED, description = "Queued", body = Simulation,
+            headers(("Location" = String, description = "The job"))),
+        (status = OK, description = "Already computed: the stored job", body = Simulation,
+            headers(("Location" = String, description = "The job"))),
+        (status = BAD_REQUEST, description = "Not JSON", body = Problem,
+            content_type = "application/problem+json"),
+        (status = UNAUTHORIZED, description = "Token missing or wrong", body = Problem,
+            content_type = "application/problem+json"),
+        (status = PAYLOAD_TOO_LARGE, description = "Body too large", body = Problem,
+            content_type = "application/problem+json"),
+        (status = UNPROCESSABLE_ENTITY, description = "Invalid configuration (every problem \
+            listed with its field path), or an idempotency key reused with another \
+            configuration", body = Problem, content_type = "application/problem+json"),
+        (status = TOO_MANY_REQUESTS, description = "Queue full", body = Problem,
+            content_type = "application/problem+json",
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
+    )
+)]
+async fn submit(
+    State(state): State<AppState>,
+    _auth: Authorized,
+    headers: HeaderMap,
+    GearboxBody(gearbox): GearboxBody,
+) -> Result<Response, ApiError> {
+    let key = idempotency_key(&headers)?;
+    let config = serde_json::to_string(&gearbox).map_err(ApiError::internal)?;
+    let config_hash = jobs::config_hash(model::MODEL_VERSION, &config);
+    if let Some(key) = &key {
+        if let Some(job) = state.store.find_by_key(key).await? {
+            return replay(&state, job, &config_hash, key);
+        }
+    }
+    if let Some(job) = state.store.find_succeeded(&config_hash).await? {
+        return Ok(with_location(StatusCode::OK, view(&state, job, true)));
+    }
+    let admission = state.admission.lock().await;
+    let queued = state.store.count(Status::Queued).await?;
+    let capacity = state.settings.queue_capacity;
+    if queued >= capacity as u64 {
+        let workers = state.settings.worker_count() as f64;
+        let wait = state.runner.typical_run_s() * (queued as f64 + 1.0) / workers;
+        return Err(ApiError::QueueFull {
+            capacity,
+            retry_after_s: wait.ceil().clamp(1.0, 3600.0) as u64,
+        });
+    }
+    let new = NewJob {
+        id: jobs::new_id().map_err(|e| ApiError::internal(e.to_string()))?,
+        config,
+        config_hash: config_hash.clone(),
+        model_version: model::MODEL_VERSION.to_string(),
+        idempotency_key: key.clone(),
+    };
+    let inserted = state.store.insert(new).await?;
+    drop(admission);
+    match inserted {
+        Inserted::Created(job) => {
+            tracing::info!(job = %job.id, "simulation queued");
+            state.runner.job_queued();
+            Ok(with_location(StatusCode::ACCEPTED, view(&state, job, false)))
+        }
+        Inserted::KeyTaken => {
+            // A concurrent retry with the same key won the race.
+            let key = key.unwrap_or_default();
+            let job = state
+                .store
+                .find_by_key(&key)
+                .await?
+                .ok_or_else(|| ApiError::internal("idempotency key vanished"))?;
+            replay(&state, job, &config_hash, &key)
+        }
+    }
+}
+
+/// Recent jobs, newest first.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations",
+    tag = "simulations",
+    params(ListQuery),
+    responses(
+        (status = OK, description = "Recent jobs", body = SimulationList),
+        (status = BAD_REQUEST, description = "Bad limit", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn list(
+    State(state): State<AppState>,
+    query: Result<Query<ListQuery>, QueryRejection>,
+) -> Result<Json<SimulationList>, ApiError> {
+    let Query(query) = query?;
+    let limit = query.limit.unwrap_or(20);
+    if !(1..=100).contains(&limit) {
+        return Err(ApiError::BadRequest(format!(
+            "limit must be from 1 to 100, got {limit}"
+        )));
+    }
+    let jobs = state.store.list(limit).await?;
+    Ok(Json(SimulationList {
+        simulations: jobs.into_iter().map(|j| view(&state, j, false)).collect(),
+    }))
+}
+
+/// The state of a job: status, progress, timestamps, error, links.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}",
+    tag = "simulations",
+    params(("id" = String, Path, description = "Job id")),
+    responses(
+        (status = OK, description = "The job", body = Simulation),
+        (status = NOT_FOUND, description = "No such job", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn get_simulation(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<Simulation>, ApiError> {
+    let job = find(&state, &id).await?;
+    Ok(Json(view(&state, job, false)))
+}
+
+/// The stored result of a succeeded job, or why there is none.
+async fn stored_result(state: &AppState, id: &str) -> Result<String, ApiError> {
+    let job = find(state, id).await?;
+    if job.status != Status::Succeeded {
+        let why = match (&job.status, &job.error) {
+            (Status::Failed, Some(e)) => format!("the simulation failed: {e}"),
+            (status, _) => format!(
+                "the simulation is {}; the result is there once it has succeeded",
+                status.as_str()
+            ),
+        };
+        return Err(ApiError::Conflict(why));
+    }
+    state
+        .store
+        .result(id)
+        .await?
+        .ok_or_else(|| ApiError::internal(format!("result of succeeded job {id} missing")))
+}
+
+/// The result: the same JSON as `rattle simulate`.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/result",
+    tag = "simulations",
+    params(("id" = String, Path, description = "Job id")),
+    responses(
+        (status = OK, description = "The result", body = SimulationResultSchema),
+        (status = NOT_FOUND, description = "No such job", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn result(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, ApiError> {
+    let body = stored_result(&state, &id).await?;
+    Ok(([(header::CONTENT_TYPE, "application/json")], body).into_response())
+}
+
+async fn csv(
+    state: AppState,
+    id: String,
+    table: Table,
+    query: Result<Query<CsvQuery>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    let Query(query) = query?;
+    let body = stored_result(&state, &id).await?;
+    let only: Option<Vec<String>> = query.channels.map(|c| {
+        c.split(',')
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect()
+    });
+    // Parsing and writing megabytes: off the async threads.
+    let csv = tokio::task::spawn_blocking(move || {
+        let value: serde_json::Value = serde_json::from_str(&body).map_err(ApiError::internal)?;
+        export::to_csv(&value, table, only.as_deref()).map_err(|e| match e {
+            ExportError::Missing(_) => ApiError::NotFound(e.to_string()),
+            ExportError::UnknownChannel { .. } => ApiError::Validation(vec![model::FieldError {
+                field: "channels".to_string(),
+                message: e.to_string(),
+            }]),
+        })
+    })
+    .await
+    .map_err(ApiError::internal)??;
+    let disposition = format!(
+        "attachment; filename=\"rattle-{id}-{}.csv\"",
+        table.file_stem()
+    );
+    Ok((
+        [
+            (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
+            (header::CONTENT_DISPOSITION, disposition),
+        ],
+        csv,
+    )
+        .into_response())
+}
+
+/// The time histories as CSV: `time_s`, then one column per channel.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/result/time-histories.csv",
+    tag = "simulations",
+    params(("id" = String, Path, description = "Job id"), CsvQuery),
+    responses(
+        (status = OK, description = "CSV", body = String, content_type = "text/csv"),
+        (status = NOT_FOUND, description = "No such job", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+        (status = UNPROCESSABLE_ENTITY, description = "Unknown channel", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn time_histories_csv(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    query: Result<Query<CsvQuery>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    csv(state, id, Table::TimeHistories, query).await
+}
+
+/// The spectra as CSV: `frequency_hz`, then one column per channel.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/result/spectra.csv",
+    tag = "simulations",
+    params(("id" = String, Path, description = "Job id"), CsvQuery),
+    responses(
+        (status = OK, description = "CSV", body = String, content_type = "text/csv"),
+        (status = NOT_FOUND, description = "No such job, or a result without spectra",
+            body = Problem, content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+        (status = UNPROCESSABLE_ENTITY, description = "Unknown channel", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn spectra_csv(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    query: Result<Query<CsvQuery>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    csv(state, id, Table::Spectra, query).await
+}
+
+/// Cancels a queued or running job (a cancelled job stays cancelled; asking again is fine).
+#[utoipa::path(
+    post,
+    path = "/api/v1/simulations/{id}/cancel",
+    tag = "simulations",
+    params(("id" = String, Path, description = "Job id")),
+    security((), ("bearer" = [])),
+    responses(
+        (status = OK, description = "Cancelled", body = Simulation),
+        (status = UNAUTHORIZED, description = "Token missing or wrong", body = Problem,
+            content_type = "application/problem+json"),
+        (status = NOT_FOUND, description = "No such job", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Already succeeded or failed", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn cancel(
+    State(state): State<AppState>,
+    _auth: Authorized,
+    Path(id): Path<String>,
+) -> Result<Json<Simulation>, ApiError> {
+    let job = find(&state, &id).await?;
+    if matches!(job.status, Status::Queued | Status::Running) && state.store.cancel(&id).await? {
+        state.runner.cancel(&id);
+        tracing::info!(job = %id, "simulation cancelled on request");
+    }
+    // Read again: the job may also have finished meanwhile.
+    let job = find(&state, &id).await?;
+    match job.status {
+        Status::Cancelled => Ok(Json(view(&state, job, false))),
+        Status::Succeeded | Status::Failed => Err(ApiError::Conflict(format!(
+            "the simulation has {}; it can no longer be cancelled",
+            job.status.as_str()
+        ))),
+        Status::Queued | Status::Running => Err(ApiError::Unavailable(
+            "the job changed state meanwhile; try again".to_string(),
+        )),
+    }
+}

@@ -1,0 +1,126 @@
+//! Typed settings of `rattle serve`, built once from flags and environment variables and
+//! passed down explicitly.
+
+use clap::Args;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Settings of the HTTP service. Every flag can also be given by the environment variable
+/// named beside it.
+#[derive(Debug, Clone, Args)]
+pub struct Settings {
+    /// Address to listen on; port 0 picks a free port (printed on start-up).
+    #[arg(long, env = "RATTLE_ADDR", default_value = "127.0.0.1:8080")]
+    pub addr: SocketAddr,
+
+    /// Database URL, e.g. `sqlite:///var/lib/rattle/rattle.db` (created if missing).
+    /// Default: `rattle.db` in the data directory.
+    #[arg(long = "database", env = "RATTLE_DATABASE_URL")]
+    pub database_url: Option<String>,
+
+    /// Directory of the default database.
+    #[arg(long, env = "RATTLE_DATA_DIR", default_value = "data")]
+    pub data_dir: PathBuf,
+
+    /// Number of simulations run at the same time (default: the number of cores).
+    #[arg(long, env = "RATTLE_WORKERS")]
+    pub workers: Option<usize>,
+
+    /// Most jobs waiting in the queue; further submissions get `429 Too Many Requests`.
+    #[arg(long, env = "RATTLE_QUEUE_CAPACITY", default_value_t = 64)]
+    pub queue_capacity: usize,
+
+    /// Wall-clock limit of one simulation, e.g. `600` (seconds) or `10m`.
+    #[arg(long, env = "RATTLE_JOB_TIMEOUT", default_value = "15m", value_parser = parse_duration)]
+    pub job_timeout: Duration,
+
+    /// Directory of the web page, served at `/` (`/r/{id}` answers its `index.html`).
+    #[arg(long, env = "RATTLE_WEB_DIR", default_value = "web")]
+    pub web_dir: PathBuf,
+
+    /// Largest accepted request body, bytes (larger: `413 Payload Too Large`).
+    #[arg(long, env = "RATTLE_MAX_BODY_BYTES", default_value_t = 256 * 1024)]
+    pub max_body_bytes: usize,
+
+    /// Bearer tokens allowed to submit and cancel simulations, comma-separated. Unset or
+    /// empty: anyone may. Reading results by id stays open either way.
+    #[arg(
+        long,
+        env = "RATTLE_API_TOKENS",
+        value_delimiter = ',',
+        hide_env_values = true
+    )]
+    pub api_tokens: Vec<String>,
+}
+
+impl Settings {
+    /// Settings for a server on `addr` keeping its database in `data_dir`, otherwise the
+    /// defaults of the command line (handy for tests and embedding).
+    pub fn new(addr: SocketAddr, data_dir: impl Into<PathBuf>) -> Settings {
+        Settings {
+            addr,
+            database_url: None,
+            data_dir: data_dir.into(),
+            workers: None,
+            queue_capacity: 64,
+            job_timeout: Duration::from_secs(15 * 60),
+            web_dir: PathBuf::from("web"),
+            max_body_bytes: 256 * 1024,
+            api_tokens: Vec::new(),
+        }
+    }
+
+    /// The database URL in effect.
+    pub fn database_url(&self) -> String {
+        match &self.database_url {
+            Some(url) => url.clone(),
+            None => format!("sqlite://{}", self.data_dir.join("rattle.db").display()),
+        }
+    }
+
+    /// The number of workers in effect (at least one).
+    pub fn worker_count(&self) -> usize {
+        self.workers
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .max(1)
+    }
+
+    /// The tokens in effect (blank entries dropped).
+    pub fn tokens(&self) -> Vec<String> {
+        self.api_tokens
+            .iter()
+            .map(|t| t.trim().to_string())
+            .filter(|t| !t.is_empty())
+            .collect()
+    }
+}
+
+/// Parses `600`, `1.5` (seconds) or a humantime duration such as `10m`, `1h 30m`.
+fn parse_duration(text: &str) -> Result<Duration, String> {
+    let text = text.trim();
+    if let Ok(seconds) = text.parse::<f64>() {
+        return Duration::try_from_secs_f64(seconds).map_err(|e| e.to_string());
+    }
+    humantime::parse_duration(text).map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_in_seconds_or_humantime() {
+        assert_eq!(parse_duration("600").unwrap(), Duration::from_secs(600));
+        assert_eq!(parse_duration("0.5").unwrap(), Duration::from_millis(500));
+        assert_eq!(parse_duration("10m").unwrap(), Duration::from_secs(600));
+        assert!(parse_duration("-1").is_err());
+        assert!(parse_duration("soon").is_err());
+    }
+
+    #[test]
+    fn default_database_lives_in_the_data_directory() {
+        let s = Settings::new("127.0.0.1:0".parse().unwrap(), "/tmp/x");
+        assert_eq!(s.database_url(), "sqlite:///tmp/x/rattle.db");
+    }
+}

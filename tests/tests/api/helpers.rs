@@ -1,0 +1,224 @@
+//! `spawn_app()`: the real server on port 0 with a temporary database, and a small typed
+//! client for it.
+
+use rattle_server::{RunningServer, Settings};
+use reqwest::{Client, Response, StatusCode};
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tempfile::TempDir;
+
+/// The page served for `/r/{id}` in tests.
+pub const INDEX_HTML: &str = "<!doctype html><title>rattle test page</title>";
+
+/// A running server with its own runtime (so a test can also kill it abruptly) and its
+/// temporary data directory.
+pub struct TestApp {
+    /// `http://127.0.0.1:PORT`.
+    pub url: String,
+    /// HTTP client.
+    pub client: Client,
+    /// The settings it was started with (the same database survives a restart).
+    pub settings: Settings,
+    dir: Arc<TempDir>,
+    runtime: Option<tokio::runtime::Runtime>,
+    server: Option<RunningServer>,
+}
+
+/// A server with two workers and the default queue.
+pub async fn spawn_app() -> TestApp {
+    spawn_app_with(|_| {}).await
+}
+
+/// A server with settings adjusted by `adjust`.
+pub async fn spawn_app_with(adjust: impl FnOnce(&mut Settings)) -> TestApp {
+    let dir = Arc::new(tempfile::tempdir().expect("temporary directory"));
+    let web = dir.path().join("web");
+    std::fs::create_dir_all(&web).unwrap();
+    std::fs::write(web.join("index.html"), INDEX_HTML).unwrap();
+    let mut settings = Settings::new("127.0.0.1:0".parse().unwrap(), dir.path().join("data"));
+    settings.workers = Some(2);
+    settings.web_dir = web;
+    adjust(&mut settings);
+    start(settings, dir).await
+}
+
+async fn start(settings: Settings, dir: Arc<TempDir>) -> TestApp {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .expect("server runtime");
+    let server = runtime
+        .spawn(rattle_server::start(settings.clone()))
+        .await
+        .expect("start task")
+        .expect("server starts");
+    TestApp {
+        url: server.url(),
+        client: Client::builder()
+            .timeout(Duration::from_secs(60))
+            .build()
+            .unwrap(),
+        settings,
+        dir,
+        runtime: Some(runtime),
+        server: Some(server),
+    }
+}
+
+impl TestApp {
+    /// Graceful shutdown (as on SIGTERM).
+    pub async fn shutdown(mut self) -> Restartable {
+        let runtime = self.runtime.take().unwrap();
+        let server = self.server.take().unwrap();
+        runtime.spawn(server.shutdown()).await.unwrap();
+        runtime.shutdown_background();
+        Restartable {
+            settings: self.settings.clone(),
+            dir: self.dir.clone(),
+        }
+    }
+
+    /// Abrupt stop, like a killed process: the runtime goes away with every task on it;
+    /// nothing is written to the database any more.
+    pub fn crash(mut self) -> Restartable {
+        self.runtime.take().unwrap().shutdown_background();
+        drop(self.server.take());
+        Restartable {
+            settings: self.settings.clone(),
+            dir: self.dir.clone(),
+        }
+    }
+
+    /// The data directory.
+    pub fn data_dir(&self) -> PathBuf {
+        self.dir.path().join("data")
+    }
+
+    /// POST a JSON document (any text) to the simulations endpoint.
+    pub async fn post_raw(&self, path: &str, body: impl Into<reqwest::Body>) -> Response {
+        self.client
+            .post(format!("{}{path}", self.url))
+            .header("content-type", "application/json")
+            .body(body)
+            .send()
+            .await
+            .expect("request")
+    }
+
+    /// Submits a configuration.
+    pub async fn submit(&self, config: &Value) -> Response {
+        self.post_raw("/api/v1/simulations", config.to_string()).await
+    }
+
+    /// Submits and expects `202`; returns the id.
+    pub async fn submit_ok(&self, config: &Value) -> String {
+        let r = self.submit(config).await;
+        assert_eq!(r.status(), StatusCode::ACCEPTED, "{}", r.text().await.unwrap());
+        r.json::<Value>().await.unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    }
+
+    /// GET a path.
+    pub async fn get(&self, path: &str) -> Response {
+        self.client
+            .get(format!("{}{path}", self.url))
+            .send()
+            .await
+            .expect("request")
+    }
+
+    /// GET a path and expect 200 with JSON.
+    pub async fn get_json(&self, path: &str) -> Value {
+        let r = self.get(path).await;
+        assert_eq!(r.status(), StatusCode::OK, "GET {path}");
+        r.json().await.unwrap()
+    }
+
+    /// The job's status document.
+    pub async fn status(&self, id: &str) -> Value {
+        self.get_json(&format!("/api/v1/simulations/{id}")).await
+    }
+
+    /// Cancels a job.
+    pub async fn cancel(&self, id: &str) -> Response {
+        self.client
+            .post(format!("{}/api/v1/simulations/{id}/cancel", self.url))
+            .send()
+            .await
+            .expect("request")
+    }
+
+    /// Polls until the job's status is final; returns the status document.
+    pub async fn wait_final(&self, id: &str, timeout: Duration) -> Value {
+        let start = Instant::now();
+        loop {
+            let s = self.status(id).await;
+            let status = s["status"].as_str().unwrap().to_string();
+            if ["succeeded", "failed", "cancelled"].contains(&status.as_str()) {
+                return s;
+            }
+            assert!(
+                start.elapsed() < timeout,
+                "job {id} still {status} after {timeout:?}: {s}"
+            );
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    }
+
+    /// Polls until `pred` holds of the status document.
+    pub async fn wait_until(&self, id: &str, timeout: Duration, pred: impl Fn(&Value) -> bool) {
+        let start = Instant::now();
+        loop {
+            let s = self.status(id).await;
+            if pred(&s) {
+                return;
+            }
+            assert!(start.elapsed() < timeout, "job {id}: condition not met: {s}");
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+    }
+}
+
+impl Drop for TestApp {
+    fn drop(&mut self) {
+        if let Some(runtime) = self.runtime.take() {
+            if let Some(server) = self.server.take() {
+                server.app().runner.stop();
+            }
+            runtime.shutdown_background();
+        }
+    }
+}
+
+/// What is left of a stopped server: enough to start it again on the same database.
+pub struct Restartable {
+    settings: Settings,
+    dir: Arc<TempDir>,
+}
+
+impl Restartable {
+    /// Starts a new server (new port) on the same database.
+    pub async fn restart(self) -> TestApp {
+        let mut settings = self.settings;
+        settings.addr = "127.0.0.1:0".parse().unwrap();
+        start(settings, self.dir).await
+    }
+}
+
+/// The reference gearbox, shortened to `duration_s` (10 ms of it discarded) so that tests
+/// run quickly; `name` makes configurations distinct.
+pub fn config(name: &str, duration_s: f64) -> Value {
+    let mut c = serde_json::to_value(model::reference_config()).unwrap();
+    c["name"] = json!(name);
+    c["simulation"]["duration_s"] = json!(duration_s);
+    c["simulation"]["discard_s"] = json!(0.01);
+    c
+}
+
+/// Generous limit for a short job in a debug build on a busy machine.
+pub const JOB_WAIT: Duration = Duration::from_secs(120);

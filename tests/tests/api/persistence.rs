@@ -1,0 +1,63 @@
+//! Nothing accepted is lost: jobs survive a crash and a graceful shutdown, finished results
+//! survive restarts.
+
+use crate::helpers::{JOB_WAIT, config, spawn_app_with};
+use serde_json::Value;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn jobs_survive_a_crash_mid_run_and_results_stay() {
+    let app = spawn_app_with(|s| s.workers = Some(1)).await;
+    let done = app.submit_ok(&config("finished before the crash", 0.03)).await;
+    assert_eq!(app.wait_final(&done, JOB_WAIT).await["status"], "succeeded");
+    let result_before = app
+        .get(&format!("/api/v1/simulations/{done}/result"))
+        .await
+        .text()
+        .await
+        .unwrap();
+
+    let mut pending = Vec::new();
+    for i in 0..3 {
+        pending.push(app.submit_ok(&config(&format!("in flight {i}"), 0.06)).await);
+    }
+    app.wait_until(&pending[0], JOB_WAIT, |s| {
+        s["status"] == "running" && s["progress"].as_f64().unwrap() > 0.0
+    })
+    .await;
+
+    // Kill it mid-run.
+    let app = app.crash().restart().await;
+
+    for id in &pending {
+        let s = app.wait_final(id, JOB_WAIT).await;
+        assert_eq!(s["status"], "succeeded", "{s}");
+        let r: Value = app
+            .get_json(&format!("/api/v1/simulations/{id}/result"))
+            .await;
+        assert!(r["time_histories"]["time_s"].as_array().unwrap().len() > 1);
+    }
+    let result_after = app
+        .get(&format!("/api/v1/simulations/{done}/result"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(result_before, result_after);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn graceful_shutdown_puts_running_jobs_back_in_the_queue() {
+    let app = spawn_app_with(|s| s.workers = Some(1)).await;
+    let id = app.submit_ok(&config("interrupted", 0.06)).await;
+    let queued = app.submit_ok(&config("waiting", 0.03)).await;
+    app.wait_until(&id, JOB_WAIT, |s| {
+        s["status"] == "running" && s["progress"].as_f64().unwrap() > 0.0
+    })
+    .await;
+    let stopped = app.shutdown().await;
+    let app = stopped.restart().await;
+    for id in [&id, &queued] {
+        let s = app.wait_final(id, JOB_WAIT).await;
+        assert_eq!(s["status"], "succeeded", "{s}");
+    }
+}

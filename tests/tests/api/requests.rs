@@ -1,0 +1,201 @@
+//! Requests that need no simulation: configuration, validation, limits, errors, access.
+
+use crate::helpers::{INDEX_HTML, config, spawn_app, spawn_app_with};
+use reqwest::StatusCode;
+use serde_json::{Value, json};
+
+fn is_problem(r: &reqwest::Response) -> bool {
+    r.headers()["content-type"] == "application/problem+json"
+}
+
+#[tokio::test]
+async fn reference_config_is_the_models() {
+    let app = spawn_app().await;
+    let got = app.get_json("/api/v1/reference-config").await;
+    assert_eq!(got, serde_json::to_value(model::reference_config()).unwrap());
+    // And it is a valid configuration.
+    model::Gearbox::from_json(&got.to_string()).unwrap();
+}
+
+#[tokio::test]
+async fn validation_errors_list_every_field_path() {
+    let app = spawn_app().await;
+    let mut c = config("invalid", 0.03);
+    c["gear_pairs"]["3rd"]["backlash_um"] = json!(-5.0);
+    c["simulation"]["duration_s"] = json!(-1.0);
+    let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(is_problem(&r));
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["status"], 422);
+    assert_eq!(body["type"], "urn:rattle:problem:validation");
+    let fields: Vec<&str> = body["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["field"].as_str().unwrap())
+        .collect();
+    assert!(fields.contains(&"gear_pairs.3rd.backlash_um"), "{fields:?}");
+    assert!(fields.contains(&"simulation.duration_s"), "{fields:?}");
+    for e in body["errors"].as_array().unwrap() {
+        assert!(!e["message"].as_str().unwrap().is_empty());
+    }
+    // Nothing was queued.
+    let list = app.get_json("/api/v1/simulations").await;
+    assert_eq!(list["simulations"].as_array().unwrap().len(), 0);
+}
+
+#[tokio::test]
+async fn wrong_type_is_422_with_the_path() {
+    let app = spawn_app().await;
+    let mut c = config("wrong type", 0.03);
+    c["gear_pairs"]["2nd"]["pinion_teeth"] = json!("many");
+    let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["errors"][0]["field"], "gear_pairs.2nd.pinion_teeth");
+}
+
+#[tokio::test]
+async fn malformed_json_is_400_with_the_position() {
+    let app = spawn_app().await;
+    let r = app.post_raw("/api/v1/simulations", "{\"name\": ").await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    assert!(is_problem(&r));
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["type"], "urn:rattle:problem:malformed-json");
+    let message = body["errors"][0]["message"].as_str().unwrap();
+    assert!(message.contains("line 1"), "{message}");
+    // Same for the modal endpoint, which parses the same way.
+    let r = app.post_raw("/api/v1/modal", "[1, 2").await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+}
+
+#[tokio::test]
+async fn oversized_body_is_413() {
+    let app = spawn_app_with(|s| s.max_body_bytes = 64 * 1024).await;
+    let mut c = config("big", 0.03);
+    c["name"] = json!("x".repeat(100 * 1024));
+    let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::PAYLOAD_TOO_LARGE);
+    assert!(is_problem(&r));
+    let body: Value = r.json().await.unwrap();
+    assert!(body["detail"].as_str().unwrap().contains("65536"), "{body}");
+}
+
+#[tokio::test]
+async fn unknown_ids_are_404() {
+    let app = spawn_app().await;
+    for id in ["0123456789abcdef0123456789abcdef", "not-an-id", "..%2F..%2Fetc"] {
+        for path in [
+            format!("/api/v1/simulations/{id}"),
+            format!("/api/v1/simulations/{id}/result"),
+            format!("/api/v1/simulations/{id}/result/time-histories.csv"),
+            format!("/api/v1/simulations/{id}/result/spectra.csv"),
+        ] {
+            let r = app.get(&path).await;
+            assert_eq!(r.status(), StatusCode::NOT_FOUND, "{path}");
+            assert!(is_problem(&r), "{path}");
+        }
+        let r = app.cancel(id).await;
+        assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    }
+    // The share page of an unknown id is still the page (it shows the problem itself).
+    let r = app.get("/r/0123456789abcdef0123456789abcdef").await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    assert_eq!(r.text().await.unwrap(), INDEX_HTML);
+}
+
+#[tokio::test]
+async fn unknown_routes_and_methods_are_problems() {
+    let app = spawn_app().await;
+    let r = app.get("/api/v1/nothing-here").await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    assert!(is_problem(&r));
+    let r = app
+        .client
+        .delete(format!("{}/api/v1/reference-config", app.url))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::METHOD_NOT_ALLOWED);
+    assert!(is_problem(&r));
+    let r = app.get("/api/v1/simulations?limit=1000").await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let r = app.get("/api/v1/simulations?limit=ten").await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    assert!(is_problem(&r));
+}
+
+#[tokio::test]
+async fn health_and_static_page() {
+    let app = spawn_app().await;
+    let health = app.get_json("/healthz").await;
+    assert_eq!(health["status"], "ok");
+    assert_eq!(health["model_version"], model::MODEL_VERSION);
+    assert_eq!(health["workers"], 2);
+    let r = app.get("/").await;
+    assert_eq!(r.status(), StatusCode::OK);
+    assert_eq!(r.text().await.unwrap(), INDEX_HTML);
+    let r = app.get("/index.html").await;
+    assert_eq!(r.status(), StatusCode::OK);
+    let r = app.get("/missing.js").await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+}
+
+#[tokio::test]
+async fn share_page_without_web_dir_is_a_clear_404() {
+    let app = spawn_app_with(|s| s.web_dir = "/nonexistent/rattle-web".into()).await;
+    let r = app.get("/r/0123456789abcdef0123456789abcdef").await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    assert!(is_problem(&r));
+    let body: Value = r.json().await.unwrap();
+    let detail = body["detail"].as_str().unwrap();
+    assert!(detail.contains("index.html") && detail.contains("--web-dir"), "{detail}");
+}
+
+#[tokio::test]
+async fn tokens_guard_submit_and_cancel_but_not_reads() {
+    let app = spawn_app_with(|s| s.api_tokens = vec!["s3cret".into(), "other".into()]).await;
+    let c = config("guarded", 0.03);
+    let url = format!("{}/api/v1/simulations", app.url);
+    let r = app.client.post(&url).json(&c).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
+    assert!(r.headers()["www-authenticate"].to_str().unwrap().starts_with("Bearer"));
+    assert!(is_problem(&r));
+    let r = app
+        .client
+        .post(&url)
+        .bearer_auth("wrong")
+        .json(&c)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
+    let r = app
+        .client
+        .post(&url)
+        .bearer_auth("s3cret")
+        .json(&c)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::ACCEPTED);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    // Reads are open.
+    app.status(&id).await;
+    app.get_json("/api/v1/simulations").await;
+    // Cancel needs a token too.
+    assert_eq!(app.cancel(&id).await.status(), StatusCode::UNAUTHORIZED);
+    let r = app
+        .client
+        .post(format!("{url}/{id}/cancel"))
+        .bearer_auth("other")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+}
