@@ -29,10 +29,9 @@ impl FromRequestParts<AppState> for Authorized {
             })
             .ok_or(ApiError::Unauthorized)?;
         // Compare with every token, in time independent of where they differ.
-        let ok = state
-            .tokens
-            .iter()
-            .fold(false, |ok, t| ok | constant_time_eq(t.as_bytes(), presented.as_bytes()));
+        let ok = state.tokens.iter().fold(false, |ok, t| {
+            ok | constant_time_eq(t.as_bytes(), presented.as_bytes())
+        });
         if ok {
             Ok(Authorized)
         } else {

@@ -151,7 +151,9 @@ impl ApiError {
                 errors.len(),
                 if errors.len() == 1 { "" } else { "s" }
             ),
-            ApiError::MalformedJson(e) => format!("the request body is not valid JSON: {}", e.message),
+            ApiError::MalformedJson(e) => {
+                format!("the request body is not valid JSON: {}", e.message)
+            }
             other => other.to_string(),
         };
         let errors = match self {

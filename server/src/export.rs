@@ -61,8 +61,14 @@ pub enum ExportError {
 /// Writes `table` of `result` as CSV: a header line, then one row per axis value. `only`
 /// selects channels (in the given order); `None` exports all in name order. Null values
 /// (non-finite numbers) are left empty.
-pub fn to_csv(result: &Value, table: Table, only: Option<&[String]>) -> Result<String, ExportError> {
-    let section = result.get(table.key()).ok_or(ExportError::Missing(table.key()))?;
+pub fn to_csv(
+    result: &Value,
+    table: Table,
+    only: Option<&[String]>,
+) -> Result<String, ExportError> {
+    let section = result
+        .get(table.key())
+        .ok_or(ExportError::Missing(table.key()))?;
     let axis = section
         .get(table.axis())
         .and_then(Value::as_array)

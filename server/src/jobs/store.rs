@@ -105,10 +105,13 @@ impl TryFrom<JobRow> for Job {
     type Error = sqlx::Error;
     fn try_from(r: JobRow) -> Result<Self, Self::Error> {
         Ok(Job {
-            status: r.status.parse().map_err(|e: String| sqlx::Error::ColumnDecode {
-                index: "status".to_string(),
-                source: e.into(),
-            })?,
+            status: r
+                .status
+                .parse()
+                .map_err(|e: String| sqlx::Error::ColumnDecode {
+                    index: "status".to_string(),
+                    source: e.into(),
+                })?,
             id: r.id,
             config_hash: r.config_hash,
             model_version: r.model_version,
@@ -186,8 +189,11 @@ impl Store {
         if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| {
                 sqlx::Error::Configuration(
-                    format!("cannot create the database directory {}: {e}", dir.display())
-                        .into(),
+                    format!(
+                        "cannot create the database directory {}: {e}",
+                        dir.display()
+                    )
+                    .into(),
                 )
             })?;
         }
@@ -206,7 +212,10 @@ impl Store {
 
     /// Checks that the database answers.
     pub async fn ping(&self) -> Result<(), sqlx::Error> {
-        sqlx::query("SELECT 1").execute(&self.pool).await.map(|_| ())
+        sqlx::query("SELECT 1")
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
     }
 
     /// Stores a new queued job.
@@ -283,9 +292,8 @@ impl Store {
 
     /// The most recent jobs, newest first.
     pub async fn list(&self, limit: u32) -> Result<Vec<Job>, sqlx::Error> {
-        let sql = format!(
-            "SELECT {JOB_COLUMNS} FROM simulations ORDER BY created_at DESC, id LIMIT $1"
-        );
+        let sql =
+            format!("SELECT {JOB_COLUMNS} FROM simulations ORDER BY created_at DESC, id LIMIT $1");
         let rows: Vec<JobRow> = sqlx::query_as(&sql)
             .bind(i64::from(limit))
             .fetch_all(&self.pool)

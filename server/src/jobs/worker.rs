@@ -151,7 +151,8 @@ impl Runner {
     fn record_run_time(&self, elapsed: Duration) {
         let old = self.typical_run_ms.load(Ordering::Relaxed) as f64;
         let new = 0.8 * old + 0.2 * elapsed.as_millis() as f64;
-        self.typical_run_ms.store(new.max(1.0) as u64, Ordering::Relaxed);
+        self.typical_run_ms
+            .store(new.max(1.0) as u64, Ordering::Relaxed);
     }
 }
 
@@ -267,14 +268,16 @@ async fn simulate(gearbox: Gearbox, control: Arc<RunControl>, timeout: Duration)
         Ok(Ok(Err(RunError::Serialize(e)))) => {
             Outcome::Failed(format!("the result could not be serialised: {e}"))
         }
-        Ok(Ok(Err(RunError::Model(SimulationError::Cancelled { time })))) => match control.stop_reason() {
-            Stop::Shutdown => Outcome::Requeue,
-            Stop::Timeout => Outcome::Failed(format!(
-                "the simulation exceeded the time limit of {} (stopped at t = {time:.4} s)",
-                humantime::format_duration(timeout)
-            )),
-            Stop::Cancel | Stop::None => Outcome::Cancelled,
-        },
+        Ok(Ok(Err(RunError::Model(SimulationError::Cancelled { time })))) => {
+            match control.stop_reason() {
+                Stop::Shutdown => Outcome::Requeue,
+                Stop::Timeout => Outcome::Failed(format!(
+                    "the simulation exceeded the time limit of {} (stopped at t = {time:.4} s)",
+                    humantime::format_duration(timeout)
+                )),
+                Stop::Cancel | Stop::None => Outcome::Cancelled,
+            }
+        }
         Ok(Ok(Err(RunError::Model(e)))) => Outcome::Failed(e.to_string()),
         Ok(Err(panic)) => Outcome::Failed(format!(
             "the simulation panicked: {}",

@@ -35,9 +35,10 @@ pub fn api() -> OpenApiRouter<AppState> {
 pub fn router(state: AppState) -> Router {
     let (api, spec) = api().split_for_parts();
     let spec = Arc::new(spec);
-    let web = ServeDir::new(&state.settings.web_dir).not_found_service(axum::routing::any(
-        || async { ApiError::NotFound("no such page or resource".to_string()) },
-    ));
+    let web =
+        ServeDir::new(&state.settings.web_dir).not_found_service(axum::routing::any(|| async {
+            ApiError::NotFound("no such page or resource".to_string())
+        }));
     api.route(
         "/api/openapi.json",
         get(move || {

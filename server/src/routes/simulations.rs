@@ -161,8 +161,7 @@ fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
         .filter(|k| !k.is_empty() && k.len() <= 255)
         .ok_or_else(|| {
             ApiError::BadRequest(
-                "the Idempotency-Key header must be 1 to 255 visible ASCII characters"
-                    .to_string(),
+                "the Idempotency-Key header must be 1 to 255 visible ASCII characters".to_string(),
             )
         })?;
     Ok(Some(key.to_string()))
@@ -253,7 +252,10 @@ async fn submit(
         Inserted::Created(job) => {
             tracing::info!(job = %job.id, "simulation queued");
             state.runner.job_queued();
-            Ok(with_location(StatusCode::ACCEPTED, view(&state, job, false)))
+            Ok(with_location(
+                StatusCode::ACCEPTED,
+                view(&state, job, false),
+            ))
         }
         Inserted::KeyTaken => {
             // A concurrent retry with the same key won the race.

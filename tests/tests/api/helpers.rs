@@ -4,7 +4,6 @@
 use rattle_server::{RunningServer, Settings};
 use reqwest::{Client, Response, StatusCode};
 use serde_json::{Value, json};
-use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tempfile::TempDir;
@@ -92,11 +91,6 @@ impl TestApp {
         }
     }
 
-    /// The data directory.
-    pub fn data_dir(&self) -> PathBuf {
-        self.dir.path().join("data")
-    }
-
     /// POST a JSON document (any text) to the simulations endpoint.
     pub async fn post_raw(&self, path: &str, body: impl Into<reqwest::Body>) -> Response {
         self.client
@@ -110,13 +104,19 @@ impl TestApp {
 
     /// Submits a configuration.
     pub async fn submit(&self, config: &Value) -> Response {
-        self.post_raw("/api/v1/simulations", config.to_string()).await
+        self.post_raw("/api/v1/simulations", config.to_string())
+            .await
     }
 
     /// Submits and expects `202`; returns the id.
     pub async fn submit_ok(&self, config: &Value) -> String {
         let r = self.submit(config).await;
-        assert_eq!(r.status(), StatusCode::ACCEPTED, "{}", r.text().await.unwrap());
+        assert_eq!(
+            r.status(),
+            StatusCode::ACCEPTED,
+            "{}",
+            r.text().await.unwrap()
+        );
         r.json::<Value>().await.unwrap()["id"]
             .as_str()
             .unwrap()
@@ -178,7 +178,10 @@ impl TestApp {
             if pred(&s) {
                 return;
             }
-            assert!(start.elapsed() < timeout, "job {id}: condition not met: {s}");
+            assert!(
+                start.elapsed() < timeout,
+                "job {id}: condition not met: {s}"
+            );
             tokio::time::sleep(Duration::from_millis(20)).await;
         }
     }

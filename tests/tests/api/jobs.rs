@@ -33,7 +33,9 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     assert_eq!(status["error"], Value::Null);
     assert_eq!(status["model_version"], model::MODEL_VERSION);
     for t in ["created_at", "started_at", "finished_at"] {
-        let stamp = status[t].as_str().unwrap_or_else(|| panic!("{t} in {status}"));
+        let stamp = status[t]
+            .as_str()
+            .unwrap_or_else(|| panic!("{t} in {status}"));
         assert!(stamp.ends_with('Z') && stamp.contains('T'), "{t} = {stamp}");
     }
 
@@ -54,10 +56,17 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
 
     // CSV of the time histories: a header and one row per sample.
     let r = app
-        .get(&format!("/api/v1/simulations/{id}/result/time-histories.csv"))
+        .get(&format!(
+            "/api/v1/simulations/{id}/result/time-histories.csv"
+        ))
         .await;
     assert_eq!(r.status(), StatusCode::OK);
-    assert!(r.headers()["content-type"].to_str().unwrap().starts_with("text/csv"));
+    assert!(
+        r.headers()["content-type"]
+            .to_str()
+            .unwrap()
+            .starts_with("text/csv")
+    );
     let csv = r.text().await.unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -79,7 +88,10 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
             "/api/v1/simulations/{id}/result/time-histories.csv?channels={name}"
         ))
         .await;
-    assert_eq!(r.text().await.unwrap().lines().next().unwrap(), format!("time_s,{name}"));
+    assert_eq!(
+        r.text().await.unwrap().lines().next().unwrap(),
+        format!("time_s,{name}")
+    );
     let r = app
         .get(&format!(
             "/api/v1/simulations/{id}/result/time-histories.csv?channels=nope"
@@ -123,7 +135,12 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     // The share page.
     let r = app.get(&format!("/r/{id}")).await;
     assert_eq!(r.status(), StatusCode::OK);
-    assert!(r.headers()["content-type"].to_str().unwrap().starts_with("text/html"));
+    assert!(
+        r.headers()["content-type"]
+            .to_str()
+            .unwrap()
+            .starts_with("text/html")
+    );
 }
 
 #[tokio::test]
@@ -210,7 +227,11 @@ async fn full_queue_answers_429_with_retry_after() {
     let queued = app.submit_ok(&config("fills the queue", LONG)).await;
     let r = app.submit(&config("one too many", LONG)).await;
     assert_eq!(r.status(), StatusCode::TOO_MANY_REQUESTS);
-    let retry: u64 = r.headers()["retry-after"].to_str().unwrap().parse().unwrap();
+    let retry: u64 = r.headers()["retry-after"]
+        .to_str()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(retry >= 1);
     let body: Value = r.json().await.unwrap();
     assert_eq!(body["type"], "urn:rattle:problem:queue-full");

@@ -33,16 +33,25 @@ async fn openapi_document_is_valid_and_complete() {
             _ => unreachable!(),
         };
         let op = op.unwrap_or_else(|| panic!("{method} {path} missing"));
-        assert!(!op.responses.as_ref().map_or(true, |r| r.is_empty()), "{method} {path}");
+        assert!(
+            !op.responses.as_ref().is_none_or(|r| r.is_empty()),
+            "{method} {path}"
+        );
     }
     // Every operation's schema references resolve.
     let components = spec.components.as_ref().expect("components");
     for name in ["GearboxConfig", "Simulation", "Problem", "SimulationResult"] {
-        assert!(components.schemas.contains_key(name), "schema {name} missing");
+        assert!(
+            components.schemas.contains_key(name),
+            "schema {name} missing"
+        );
     }
     for reference in text.split("\"$ref\":\"#/components/schemas/").skip(1) {
         let name = &reference[..reference.find('"').unwrap()];
-        assert!(components.schemas.contains_key(name), "dangling $ref {name}");
+        assert!(
+            components.schemas.contains_key(name),
+            "dangling $ref {name}"
+        );
     }
     assert!(components.security_schemes.contains_key("bearer"));
 }

@@ -7,7 +7,9 @@ use serde_json::Value;
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn jobs_survive_a_crash_mid_run_and_results_stay() {
     let app = spawn_app_with(|s| s.workers = Some(1)).await;
-    let done = app.submit_ok(&config("finished before the crash", 0.03)).await;
+    let done = app
+        .submit_ok(&config("finished before the crash", 0.03))
+        .await;
     assert_eq!(app.wait_final(&done, JOB_WAIT).await["status"], "succeeded");
     let result_before = app
         .get(&format!("/api/v1/simulations/{done}/result"))
@@ -18,7 +20,10 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
 
     let mut pending = Vec::new();
     for i in 0..3 {
-        pending.push(app.submit_ok(&config(&format!("in flight {i}"), 0.06)).await);
+        pending.push(
+            app.submit_ok(&config(&format!("in flight {i}"), 0.06))
+                .await,
+        );
     }
     app.wait_until(&pending[0], JOB_WAIT, |s| {
         s["status"] == "running" && s["progress"].as_f64().unwrap() > 0.0

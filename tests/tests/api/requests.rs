@@ -12,7 +12,10 @@ fn is_problem(r: &reqwest::Response) -> bool {
 async fn reference_config_is_the_models() {
     let app = spawn_app().await;
     let got = app.get_json("/api/v1/reference-config").await;
-    assert_eq!(got, serde_json::to_value(model::reference_config()).unwrap());
+    assert_eq!(
+        got,
+        serde_json::to_value(model::reference_config()).unwrap()
+    );
     // And it is a valid configuration.
     model::Gearbox::from_json(&got.to_string()).unwrap();
 }
@@ -86,7 +89,11 @@ async fn oversized_body_is_413() {
 #[tokio::test]
 async fn unknown_ids_are_404() {
     let app = spawn_app().await;
-    for id in ["0123456789abcdef0123456789abcdef", "not-an-id", "..%2F..%2Fetc"] {
+    for id in [
+        "0123456789abcdef0123456789abcdef",
+        "not-an-id",
+        "..%2F..%2Fetc",
+    ] {
         for path in [
             format!("/api/v1/simulations/{id}"),
             format!("/api/v1/simulations/{id}/result"),
@@ -151,7 +158,10 @@ async fn share_page_without_web_dir_is_a_clear_404() {
     assert!(is_problem(&r));
     let body: Value = r.json().await.unwrap();
     let detail = body["detail"].as_str().unwrap();
-    assert!(detail.contains("index.html") && detail.contains("--web-dir"), "{detail}");
+    assert!(
+        detail.contains("index.html") && detail.contains("--web-dir"),
+        "{detail}"
+    );
 }
 
 #[tokio::test]
@@ -161,7 +171,12 @@ async fn tokens_guard_submit_and_cancel_but_not_reads() {
     let url = format!("{}/api/v1/simulations", app.url);
     let r = app.client.post(&url).json(&c).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
-    assert!(r.headers()["www-authenticate"].to_str().unwrap().starts_with("Bearer"));
+    assert!(
+        r.headers()["www-authenticate"]
+            .to_str()
+            .unwrap()
+            .starts_with("Bearer")
+    );
     assert!(is_problem(&r));
     let r = app
         .client
