@@ -431,3 +431,82 @@ impl Store {
         Ok(row.map(|r| r.0))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn new_job(id: &str, key: Option<&str>) -> NewJob {
+        NewJob {
+            id: id.to_string(),
+            config: "{}".to_string(),
+            config_hash: format!("hash-{id}"),
+            model_version: "test".to_string(),
+            idempotency_key: key.map(str::to_string),
+        }
+    }
+
+    #[tokio::test]
+    async fn transitions_are_guarded_and_the_queue_is_fifo() {
+        let dir = tempfile::tempdir().unwrap();
+        let url = format!("sqlite://{}", dir.path().join("a/b/test.db").display());
+        let store = Store::connect(&url).await.unwrap();
+        for id in ["first", "second"] {
+            assert!(matches!(
+                store.insert(new_job(id, Some(id))).await.unwrap(),
+                Inserted::Created(_)
+            ));
+            // Keep created_at strictly ordered.
+            tokio::time::sleep(Duration::from_millis(2)).await;
+        }
+        assert!(matches!(
+            store.insert(new_job("third", Some("first"))).await.unwrap(),
+            Inserted::KeyTaken
+        ));
+        assert_eq!(store.count(Status::Queued).await.unwrap(), 2);
+
+        let a = store.claim_next().await.unwrap().unwrap();
+        assert_eq!(
+            (a.job.id.as_str(), a.job.status, a.job.attempts),
+            ("first", Status::Running, 1)
+        );
+        let b = store.claim_next().await.unwrap().unwrap();
+        assert_eq!(b.job.id, "second");
+        assert!(store.claim_next().await.unwrap().is_none());
+
+        // Cancelled while running: the late result is not stored.
+        assert!(store.cancel("second").await.unwrap());
+        assert!(!store.succeed("second", "{\"late\":true}").await.unwrap());
+        assert_eq!(
+            store.get("second").await.unwrap().unwrap().status,
+            Status::Cancelled
+        );
+        assert!(store.result("second").await.unwrap().is_none());
+        assert!(!store.cancel("second").await.unwrap());
+
+        assert!(store.succeed("first", "{\"ok\":1}").await.unwrap());
+        assert_eq!(
+            store.result("first").await.unwrap().as_deref(),
+            Some("{\"ok\":1}")
+        );
+        assert_eq!(
+            store
+                .find_succeeded("hash-first")
+                .await
+                .unwrap()
+                .unwrap()
+                .id,
+            "first"
+        );
+        assert!(!store.fail("first", "too late").await.unwrap());
+        store.close().await;
+
+        // Reopening runs the migrations again harmlessly and keeps everything.
+        let store = Store::connect(&url).await.unwrap();
+        assert_eq!(store.list(10).await.unwrap().len(), 2);
+        assert_eq!(
+            store.get("first").await.unwrap().unwrap().status,
+            Status::Succeeded
+        );
+    }
+}

@@ -206,7 +206,13 @@ async fn run_job(store: &Store, runner: &Runner, claimed: Claimed) {
                 tracing::info!(job = %id, attempt = claimed.job.attempts, "simulation started");
                 let control = runner.register(&id);
                 let started = Instant::now();
-                let outcome = simulate(gearbox, control.clone(), runner.job_timeout).await;
+                let outcome = simulate(
+                    gearbox,
+                    control.clone(),
+                    runner.job_timeout,
+                    |g, progress| model::simulate_with(g, progress),
+                )
+                .await;
                 runner.unregister(&id);
                 if matches!(outcome, Outcome::Succeeded(_)) {
                     runner.record_run_time(started.elapsed());
@@ -239,13 +245,26 @@ enum RunError {
     Serialize(serde_json::Error),
 }
 
-/// Runs the model on a blocking thread; a panic becomes a failure.
-async fn simulate(gearbox: Gearbox, control: Arc<RunControl>, timeout: Duration) -> Outcome {
+/// The signature of `model::simulate_with` with the progress closure made a trait object.
+type Progress<'a> = &'a mut dyn FnMut(f64) -> ControlFlow<()>;
+
+/// Runs `run` (the model) on a blocking thread; a panic becomes a failure.
+async fn simulate<R>(
+    gearbox: Gearbox,
+    control: Arc<RunControl>,
+    timeout: Duration,
+    run: R,
+) -> Outcome
+where
+    R: FnOnce(&Gearbox, Progress<'_>) -> Result<model::SimulationResult, SimulationError>
+        + Send
+        + 'static,
+{
     let thread_control = control.clone();
     let task = tokio::task::spawn_blocking(move || {
         let deadline = Instant::now() + timeout;
         std::panic::catch_unwind(AssertUnwindSafe(|| {
-            let result = model::simulate_with(&gearbox, |fraction| {
+            let result = run(&gearbox, &mut |fraction| {
                 let c = &thread_control;
                 c.progress
                     .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
@@ -293,4 +312,101 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "(no message)".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gearbox() -> Gearbox {
+        model::reference_gearbox()
+    }
+
+    /// A stand-in for the model that reports progress until told to stop.
+    fn until_stopped(
+        _: &Gearbox,
+        progress: Progress<'_>,
+    ) -> Result<model::SimulationResult, SimulationError> {
+        let mut t = 0.0_f64;
+        loop {
+            t += 1e-3;
+            if progress(t.min(0.99)).is_break() {
+                return Err(SimulationError::Cancelled { time: t });
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    #[tokio::test]
+    async fn a_panic_fails_the_job_with_its_message() {
+        let outcome = simulate(
+            gearbox(),
+            Arc::new(RunControl::new()),
+            Duration::from_secs(5),
+            |_, _| panic!("boom in the model"),
+        )
+        .await;
+        match outcome {
+            Outcome::Failed(e) => assert_eq!(e, "the simulation panicked: boom in the model"),
+            _ => panic!("a panic must fail the job"),
+        }
+    }
+
+    #[tokio::test]
+    async fn a_model_error_fails_the_job() {
+        let outcome = simulate(
+            gearbox(),
+            Arc::new(RunControl::new()),
+            Duration::from_secs(5),
+            |_, _| {
+                Err(SimulationError::NonFinite {
+                    time: 0.5,
+                    what: "film 3rd drive".into(),
+                })
+            },
+        )
+        .await;
+        match outcome {
+            Outcome::Failed(e) => assert!(e.contains("film 3rd drive"), "{e}"),
+            _ => panic!("an error must fail the job"),
+        }
+    }
+
+    #[tokio::test]
+    async fn the_time_limit_stops_the_run() {
+        let outcome = simulate(
+            gearbox(),
+            Arc::new(RunControl::new()),
+            Duration::from_millis(50),
+            until_stopped,
+        )
+        .await;
+        match outcome {
+            Outcome::Failed(e) => assert!(e.contains("time limit of 50ms"), "{e}"),
+            _ => panic!("the time limit must fail the job"),
+        }
+    }
+
+    #[tokio::test]
+    async fn cancel_and_shutdown_stop_the_run() {
+        for (stop, expect_requeue) in [(Stop::Cancel, false), (Stop::Shutdown, true)] {
+            let control = Arc::new(RunControl::new());
+            let remote = control.clone();
+            let run = tokio::spawn(simulate(
+                gearbox(),
+                control,
+                Duration::from_secs(60),
+                until_stopped,
+            ));
+            while remote.progress() == 0.0 {
+                tokio::time::sleep(Duration::from_millis(2)).await;
+            }
+            remote.request_stop(stop);
+            match run.await.unwrap() {
+                Outcome::Requeue => assert!(expect_requeue),
+                Outcome::Cancelled => assert!(!expect_requeue),
+                _ => panic!("unexpected outcome for {stop:?}"),
+            }
+        }
+    }
 }

@@ -54,6 +54,9 @@ pub struct Simulation {
     pub finished_at: Option<String>,
     /// Why it failed.
     pub error: Option<String>,
+    /// How many times a worker started it (more than one: it was resumed after the
+    /// server stopped during a run).
+    pub attempts: i64,
     /// True when a submission found this identical configuration already computed under the
     /// same model version: the stored result is returned instead of computing again.
     pub reused: bool,
@@ -129,6 +132,7 @@ fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
         started_at: job.started_at.map(rfc3339),
         finished_at: job.finished_at.map(rfc3339),
         error: job.error,
+        attempts: job.attempts,
         reused,
     }
 }

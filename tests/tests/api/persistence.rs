@@ -33,9 +33,11 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
     // Kill it mid-run.
     let app = app.crash().restart().await;
 
-    for id in &pending {
+    for (i, id) in pending.iter().enumerate() {
         let s = app.wait_final(id, JOB_WAIT).await;
         assert_eq!(s["status"], "succeeded", "{s}");
+        // The first was interrupted mid-run and run again; the others ran once.
+        assert_eq!(s["attempts"], if i == 0 { 2 } else { 1 }, "{s}");
         let r: Value = app
             .get_json(&format!("/api/v1/simulations/{id}/result"))
             .await;
@@ -64,5 +66,7 @@ async fn graceful_shutdown_puts_running_jobs_back_in_the_queue() {
     for id in [&id, &queued] {
         let s = app.wait_final(id, JOB_WAIT).await;
         assert_eq!(s["status"], "succeeded", "{s}");
+        // An attempt stopped by a graceful shutdown does not count.
+        assert_eq!(s["attempts"], 1, "{s}");
     }
 }
