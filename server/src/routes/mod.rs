@@ -1,6 +1,6 @@
 //! HTTP routes, one module per resource, each with its own `router()`. The API routes are
 //! collected with their OpenAPI descriptions (utoipa), so `/api/openapi.json` always lists
-//! exactly what is served.
+//! exactly what is served (the page at `/` aside).
 
 pub mod health;
 pub mod modal;
@@ -11,10 +11,10 @@ pub mod simulations;
 use crate::app::AppState;
 use crate::error::ApiError;
 use crate::openapi;
-use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{HeaderValue, header};
-use axum::routing::get;
+use axum::response::{IntoResponse, Response};
+use axum::{Extension, Router};
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
 use tower_http::services::ServeDir;
@@ -29,32 +29,49 @@ pub fn api() -> OpenApiRouter<AppState> {
         .merge(modal::router())
         .merge(simulations::router())
         .merge(health::router())
+        .merge(share::router())
+        .routes(utoipa_axum::routes!(openapi_json))
 }
+
+/// This document (OpenAPI 3.1).
+#[utoipa::path(
+    get,
+    path = "/api/openapi.json",
+    tag = "service",
+    responses((status = OK, description = "The OpenAPI document", body = Object))
+)]
+async fn openapi_json(Extension(spec): Extension<OpenApiJson>) -> Response {
+    (
+        [(header::CONTENT_TYPE, "application/json")],
+        spec.0.as_ref().clone(),
+    )
+        .into_response()
+}
+
+/// The OpenAPI document, serialised once.
+#[derive(Debug, Clone)]
+struct OpenApiJson(Arc<String>);
 
 /// The whole service: API, OpenAPI document, share page and the static web page.
 pub fn router(state: AppState) -> Router {
     let (api, spec) = api().split_for_parts();
-    let spec = Arc::new(spec);
+    let spec = OpenApiJson(Arc::new(spec.to_json().unwrap_or_else(|e| {
+        tracing::error!(error = %e, "cannot serialise the OpenAPI document");
+        String::from("{}")
+    })));
     let web =
         ServeDir::new(&state.settings.web_dir).not_found_service(axum::routing::any(|| async {
             ApiError::NotFound("no such page or resource".to_string())
         }));
-    api.route(
-        "/api/openapi.json",
-        get(move || {
-            let spec = spec.clone();
-            async move { axum::Json(spec.as_ref().clone()) }
-        }),
-    )
-    .merge(share::router())
-    .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
-    .fallback_service(web)
-    .layer(DefaultBodyLimit::max(state.settings.max_body_bytes))
-    .layer(SetResponseHeaderLayer::if_not_present(
-        header::X_CONTENT_TYPE_OPTIONS,
-        HeaderValue::from_static("nosniff"),
-    ))
-    .layer(CompressionLayer::new())
-    .layer(TraceLayer::new_for_http())
-    .with_state(state)
+    api.layer(Extension(spec))
+        .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
+        .fallback_service(web)
+        .layer(DefaultBodyLimit::max(state.settings.max_body_bytes))
+        .layer(SetResponseHeaderLayer::if_not_present(
+            header::X_CONTENT_TYPE_OPTIONS,
+            HeaderValue::from_static("nosniff"),
+        ))
+        .layer(CompressionLayer::new())
+        .layer(TraceLayer::new_for_http())
+        .with_state(state)
 }

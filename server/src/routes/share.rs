@@ -3,19 +3,32 @@
 
 use crate::app::AppState;
 use crate::error::ApiError;
+use crate::error::Problem;
 use crate::jobs;
-use axum::Router;
 use axum::extract::{Path, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use axum::routing::get;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
 
-/// Routes of this resource (an HTML page, so not part of the OpenAPI document).
-pub fn router() -> Router<AppState> {
-    Router::new().route("/r/{id}", get(share_page))
+/// Routes of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(share_page))
 }
 
-/// The page, with status 404 when no job has this id (the page then shows its own message).
+/// The share page of a job: the web page, which loads the job's result through the API.
+/// Status 404 (still the page) when no job has this id.
+#[utoipa::path(
+    get,
+    path = "/r/{id}",
+    tag = "simulations",
+    params(("id" = String, Path, description = "Job id")),
+    responses(
+        (status = OK, description = "The page", body = String, content_type = "text/html"),
+        (status = NOT_FOUND, description = "No such job (the page), or the page is not \
+            installed (a problem)", body = Problem, content_type = "application/problem+json"),
+    )
+)]
 async fn share_page(
     State(state): State<AppState>,
     Path(id): Path<String>,

@@ -24,6 +24,9 @@ pub const IDEMPOTENCY_KEY: HeaderName = HeaderName::from_static("idempotency-key
 /// Header set on the answer to a retried submission.
 pub const IDEMPOTENT_REPLAYED: HeaderName = HeaderName::from_static("idempotent-replayed");
 
+/// A result never changes once stored: caches may keep it.
+const IMMUTABLE: &str = "public, max-age=31536000, immutable";
+
 /// Routes of this resource.
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
@@ -362,7 +365,14 @@ async fn result(
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
     let body = stored_result(&state, &id).await?;
-    Ok(([(header::CONTENT_TYPE, "application/json")], body).into_response())
+    Ok((
+        [
+            (header::CONTENT_TYPE, "application/json"),
+            (header::CACHE_CONTROL, IMMUTABLE),
+        ],
+        body,
+    )
+        .into_response())
 }
 
 async fn csv(
@@ -400,6 +410,7 @@ async fn csv(
         [
             (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
             (header::CONTENT_DISPOSITION, disposition),
+            (header::CACHE_CONTROL, IMMUTABLE.to_string()),
         ],
         csv,
     )

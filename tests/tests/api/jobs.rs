@@ -43,6 +43,12 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     let r = app.get(&format!("/api/v1/simulations/{id}/result")).await;
     assert_eq!(r.status(), StatusCode::OK);
     assert_eq!(r.headers()["content-type"], "application/json");
+    assert!(
+        r.headers()["cache-control"]
+            .to_str()
+            .unwrap()
+            .contains("immutable")
+    );
     let text = r.text().await.unwrap();
     assert!(!text.contains("NaN"));
     let result: model::SimulationResult = serde_json::from_str(&text).unwrap();

@@ -22,6 +22,8 @@ async fn openapi_document_is_valid_and_complete() {
         ("get", "/api/v1/simulations/{id}/result/spectra.csv"),
         ("post", "/api/v1/simulations/{id}/cancel"),
         ("get", "/healthz"),
+        ("get", "/api/openapi.json"),
+        ("get", "/r/{id}"),
     ];
     for (method, path) in expected {
         let item = paths

@@ -214,3 +214,20 @@ async fn tokens_guard_submit_and_cancel_but_not_reads() {
         .unwrap();
     assert_eq!(r.status(), StatusCode::OK);
 }
+
+#[tokio::test]
+async fn modal_endpoint_validates_its_input() {
+    let app = spawn_app().await;
+    let mut c = config("modal, invalid", 0.03);
+    c["gear_pairs"]["5th"]["wheel_teeth"] = json!(-3);
+    let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["errors"][0]["field"], "gear_pairs.5th.wheel_teeth");
+    // The model does not offer modal analysis yet: a clear 501, not a 500.
+    let r = app
+        .post_raw("/api/v1/modal", config("modal", 0.03).to_string())
+        .await;
+    assert_eq!(r.status(), StatusCode::NOT_IMPLEMENTED);
+    assert!(is_problem(&r));
+}
