@@ -43,6 +43,11 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_MAX_BODY_BYTES", default_value_t = 256 * 1024)]
     pub max_body_bytes: usize,
 
+    /// Most output samples per channel a submitted simulation may record,
+    /// `(duration_s - discard_s) x sample_rate_hz` (results grow by about 1 kB per sample).
+    #[arg(long, env = "RATTLE_MAX_OUTPUT_SAMPLES", default_value_t = 240_000)]
+    pub max_output_samples: u64,
+
     /// Bearer tokens allowed to submit and cancel simulations, comma-separated. Unset or
     /// empty: anyone may. Reading results by id stays open either way.
     #[arg(
@@ -67,6 +72,7 @@ impl Settings {
             job_timeout: Duration::from_secs(15 * 60),
             web_dir: PathBuf::from("web"),
             max_body_bytes: 256 * 1024,
+            max_output_samples: 240_000,
             api_tokens: Vec::new(),
         }
     }

@@ -225,6 +225,7 @@ async fn submit(
     GearboxBody(gearbox): GearboxBody,
 ) -> Result<Response, ApiError> {
     let key = idempotency_key(&headers)?;
+    check_output_size(&gearbox, state.settings.max_output_samples)?;
     let config = serde_json::to_string(&gearbox).map_err(ApiError::internal)?;
     let config_hash = jobs::config_hash(model::MODEL_VERSION, &config);
     if let Some(key) = &key {
@@ -275,6 +276,23 @@ async fn submit(
             replay(&state, job, &config_hash, &key)
         }
     }
+}
+
+/// The service's own limit on the size of a result (the model allows far more).
+fn check_output_size(gearbox: &model::Gearbox, max_samples: u64) -> Result<(), ApiError> {
+    let sim = &gearbox.config().simulation;
+    let samples = ((sim.duration_s - sim.discard_s) * sim.sample_rate_hz).floor() + 1.0;
+    if samples > max_samples as f64 {
+        return Err(ApiError::Validation(vec![model::FieldError {
+            field: "simulation.duration_s".to_string(),
+            message: format!(
+                "(duration_s - discard_s) x sample_rate_hz gives {samples:.0} samples per \
+                 channel; this server records at most {max_samples} (shorten the run or \
+                 lower simulation.sample_rate_hz)"
+            ),
+        }]));
+    }
+    Ok(())
 }
 
 /// Recent jobs, newest first.

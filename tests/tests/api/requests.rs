@@ -49,6 +49,22 @@ async fn validation_errors_list_every_field_path() {
 }
 
 #[tokio::test]
+async fn results_larger_than_the_service_allows_are_refused() {
+    let app = spawn_app_with(|s| s.max_output_samples = 1000).await;
+    let c = config("too long for this server", 0.2);
+    let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["errors"][0]["field"], "simulation.duration_s");
+    assert!(
+        body["errors"][0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("1000")
+    );
+}
+
+#[tokio::test]
 async fn wrong_type_is_422_with_the_path() {
     let app = spawn_app().await;
     let mut c = config("wrong type", 0.03);
