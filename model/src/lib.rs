@@ -24,6 +24,7 @@
 //! - The bearing reaction A (eq 18) is what the shaft passes to the housing; it acts on the
 //!   shaft as -A.
 
+pub mod analysis;
 pub mod bearing;
 pub mod config;
 pub mod eigen;
@@ -33,6 +34,7 @@ pub mod film;
 pub mod gear;
 pub mod integrate;
 pub mod metrics;
+pub mod modal;
 pub mod reference;
 pub mod simulate;
 pub mod spectrum;

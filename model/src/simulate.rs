@@ -1,12 +1,16 @@
 //! A run of the gearbox: integrate, sample the time histories after the transient, and
 //! accumulate the metrics.
 
+use crate::analysis::analyse;
 use crate::config::{Gearbox, IntegratorKind, MeshId};
 use crate::error::SimulationError;
 use crate::integrate::newmark::{self, NewmarkSettings};
 use crate::integrate::{SolverStats, StepObserver, StepState};
 use crate::metrics::{GearData, Metrics, MetricsAccumulator};
+use crate::modal::{FilmSource, ModalResult, modal, modal_with};
+use crate::spectrum::{Peak, Spectra};
 use crate::system::{DOF_NAMES, Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
+use crate::timefreq::TimeFrequencyMap;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -58,6 +62,18 @@ pub struct SimulationResult {
     pub solver: SolverStats,
     /// Per-pair geometry.
     pub geometry: BTreeMap<MeshId, MeshSummary>,
+    /// One-sided amplitude spectra (see [`crate::analysis`]).
+    pub spectra: Spectra,
+    /// The largest peaks of each spectrum channel.
+    pub peaks: BTreeMap<String, Vec<Peak>>,
+    /// Time-frequency maps of the shaft accelerations and the first bearing of each shaft.
+    pub time_frequency: BTreeMap<String, TimeFrequencyMap>,
+    /// Linearised modes with the configured reference film (`modal.reference_film`).
+    pub modal: Option<ModalResult>,
+    /// Linearised modes with each film's time-mean stiffness over this run.
+    pub modal_run_mean: Option<ModalResult>,
+    /// What could not be computed, and why.
+    pub warnings: Vec<String>,
 }
 
 /// The fixed data the metrics need of each gear.
@@ -133,11 +149,16 @@ impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
                 )
             })
             .collect();
-        names.extend(
-            DOF_NAMES[..7]
-                .iter()
-                .map(|n| (format!("accel_{n}"), "rad/s^2")),
-        );
+        names.extend(DOF_NAMES.iter().map(|n| {
+            (
+                format!("accel_{n}"),
+                if n.starts_with("phi") {
+                    "rad/s^2"
+                } else {
+                    "m/s^2"
+                },
+            )
+        }));
         for id in MeshId::ALL {
             for flank in ["drive", "coast"] {
                 names.push((format!("film_{id}_{flank}"), "m"));
@@ -170,7 +191,7 @@ impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
             c += 1;
         };
         q.iter().for_each(|&x| push(x));
-        a.iter().take(7).for_each(|&x| push(x));
+        a.iter().for_each(|&x| push(x));
         e.films[..e.film_count].iter().for_each(|f| push(f.h));
         e.films[..e.film_count].iter().for_each(|f| push(f.load));
         e.bearing_forces[..e.bearing_count]
@@ -305,17 +326,55 @@ pub fn simulate_with(
             )
         })
         .collect();
+    let time_histories = TimeHistories {
+        sample_rate_hz: sim.sample_rate_hz,
+        time_s: recorder.time,
+        channels,
+        units,
+    };
+    let map_channels: Vec<String> = [&cfg.output_shafts.shaft_1, &cfg.output_shafts.shaft_2]
+        .iter()
+        .filter_map(|s| s.bearings.first())
+        .flat_map(|b| {
+            [
+                format!("bearing_{}_x", b.name),
+                format!("bearing_{}_y", b.name),
+            ]
+        })
+        .collect();
+    let analysis = analyse(&time_histories, &map_channels);
+    let mut warnings = analysis.warnings;
+    let modal_result = modal(gearbox)
+        .map_err(|e| warnings.push(format!("no linearised modes: {e}")))
+        .ok();
+    let run_mean = metrics
+        .gears
+        .iter()
+        .map(|(id, g)| {
+            (
+                *id,
+                [
+                    g.mean_film_stiffness_drive_n_per_m,
+                    g.mean_film_stiffness_coast_n_per_m,
+                ],
+            )
+        })
+        .collect();
+    let modal_run_mean = modal_with(gearbox, &FilmSource::Stiffness(run_mean))
+        .map_err(|e| warnings.push(format!("no run-mean linearised modes: {e}")))
+        .ok();
     Ok(SimulationResult {
         model_version: MODEL_VERSION.to_string(),
         metrics,
-        time_histories: TimeHistories {
-            sample_rate_hz: sim.sample_rate_hz,
-            time_s: recorder.time,
-            channels,
-            units,
-        },
+        time_histories,
         solver,
         geometry,
+        spectra: analysis.spectra,
+        peaks: analysis.peaks,
+        time_frequency: analysis.time_frequency,
+        modal: modal_result,
+        modal_run_mean,
+        warnings,
     })
 }
 

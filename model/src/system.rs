@@ -143,6 +143,11 @@ impl<const N: usize> MeshModel<N> {
     pub fn gradient(&self, flank: usize) -> &SVector<f64, N> {
         &self.gradient[flank]
     }
+    /// dh/d(phi_in) of the drive (0) and coast (1) films (0 unless the pinion is an input
+    /// pinion).
+    pub fn input_gradient(&self, flank: usize) -> f64 {
+        self.input_gradient[flank]
+    }
     /// The wheel's degree of freedom.
     pub fn wheel(&self) -> usize {
         self.wheel

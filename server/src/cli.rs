@@ -28,6 +28,12 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Natural frequencies and mode shapes of the linearised model (JSON on standard output).
+    Modal {
+        /// Configuration file (JSON).
+        #[arg(long)]
+        config: PathBuf,
+    },
 }
 
 /// Runs the command line; failures print a message on standard error and exit non-zero.
@@ -56,6 +62,13 @@ fn execute(command: Command) -> Result<(), String> {
                 model::simulate(&gearbox).map_err(|e| format!("simulation failed: {e}"))?;
             let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
             write_output(out.as_deref(), &json)
+        }
+        Command::Modal { config } => {
+            let gearbox = load_gearbox(&config)?;
+            let result =
+                model::modal::modal(&gearbox).map_err(|e| format!("modal analysis failed: {e}"))?;
+            let json = serde_json::to_vec_pretty(&result).map_err(|e| e.to_string())?;
+            write_output(None, &json)
         }
     }
 }

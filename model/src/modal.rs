@@ -1,0 +1,365 @@
+//! The linearised model and its natural modes (paper eqs 19-32, MODEL.md section 8).
+//!
+//! Twelve coordinates: `phi_in` (the input shaft with inertia I_in) and the eleven of the
+//! nonlinear model. Each film contributes its mean rolling stiffness K0 (eq 19 averaged over
+//! one mesh cycle, eq 20's constant term) along its gap gradient g = dh/dq, so that
+//! K = sum K0 g g^T + bearing tangents. The gradients are those of the nonlinear model
+//! (base radii, cos(beta_b), the line-of-action vectors of both shafts), which differs from
+//! the paper's printed eqs 21-28 (pitch radii, y only): MODEL.md section 10 asks for the
+//! consistent linearisation. Friction and squeeze terms are damping and are left out, as in
+//! the paper. Bearings are linearised at the centred shaft (finite with a preload).
+//!
+//! The reference film thickness at which K0 is taken is explicit (`modal.reference_film`):
+//! - `per_mesh`: each pair's `reference_film_um` on the drive flank (the coast film is the
+//!   rest of the backlash);
+//! - `drag_balance`: the static drive film at which the rolling reaction balances the drag of
+//!   the wheel (and, for the 1st wheel, of the reverse wheel it drives);
+//! - the time-mean of each film's rolling stiffness over a simulated run
+//!   ([`FilmSource::Stiffness`], from the metrics of a run).
+//!
+//! Each mode's dominant DOF is the one with the largest share of its kinetic energy,
+//! M_ii phi_i^2 (shapes mix rad and m, so the largest component would not do).
+
+use crate::config::{Gearbox, MeshId, ReferenceFilm};
+use crate::eigen::{self, EigenError};
+use crate::gear::Flank;
+use crate::system::{GEARBOX_DOF, MeshModel, Pinion, System};
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// Number of coordinates of the linearised model.
+pub const MODAL_DOF: usize = GEARBOX_DOF + 1;
+/// Names of the linearised coordinates.
+pub const MODAL_DOF_NAMES: [&str; MODAL_DOF] = [
+    "phi_in", "phi_1", "phi_2", "phi_3", "phi_4", "phi_5", "phi_6", "phi_rev", "x1", "y1", "x2",
+    "y2",
+];
+
+/// Where the film stiffness of the linearisation comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FilmSource {
+    /// Each pair's `reference_film_um`.
+    PerMesh,
+    /// The static drag-balance film.
+    DragBalance,
+    /// Given mean stiffness per mesh, [drive, coast], N/m (e.g. the time mean of a run).
+    Stiffness(BTreeMap<MeshId, [f64; 2]>),
+}
+
+impl FilmSource {
+    fn name(&self) -> &'static str {
+        match self {
+            FilmSource::PerMesh => "per_mesh",
+            FilmSource::DragBalance => "drag_balance",
+            FilmSource::Stiffness(_) => "run_mean",
+        }
+    }
+}
+
+/// One natural mode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModeResult {
+    /// Natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// The coordinate with the largest share of the mode's kinetic energy.
+    pub dominant_dof: String,
+    /// That share (0..1).
+    pub dominant_energy_fraction: f64,
+    /// Mass-normalised shape (phi^T M phi = 1) over the named coordinates, largest component
+    /// positive.
+    pub shape: BTreeMap<String, f64>,
+    /// The rigid-body mode (all rotations together), at 0 Hz.
+    pub rigid_body: bool,
+}
+
+/// Film data of one mesh used by the linearisation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshFilm {
+    /// Drive-flank reference film, um (for `run_mean`: the film whose cycle-mean stiffness
+    /// equals the time-mean stiffness).
+    pub reference_film_um: f64,
+    /// Mean film stiffness K0 of the drive and coast flanks, N/m.
+    pub stiffness_n_per_m: [f64; 2],
+}
+
+/// The result of `rattle modal`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModalResult {
+    /// Modes by increasing frequency.
+    pub modes: Vec<ModeResult>,
+    /// Mesh frequency of every pair at the mean input speed, Hz (paper Table 1).
+    pub mesh_frequencies_hz: BTreeMap<MeshId, f64>,
+    /// How the reference film was chosen (`per_mesh`, `drag_balance`, `run_mean`).
+    pub reference_film: String,
+    /// Film data per mesh.
+    pub films: BTreeMap<MeshId, MeshFilm>,
+}
+
+/// Why the modes could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModalError {
+    /// The eigen solver refused the matrices.
+    #[error("eigen analysis failed: {0}")]
+    Eigen(#[from] EigenError),
+    /// A reference film is not inside the backlash.
+    #[error("the reference film of the {mesh} pair ({film_um} um) must lie inside its backlash")]
+    FilmOutsideBacklash {
+        /// The pair.
+        mesh: MeshId,
+        /// The film, um.
+        film_um: f64,
+    },
+}
+
+/// Nominal speeds (pinion, wheel) of every mesh at the mean input speed, rad/s.
+pub fn nominal_speeds(system: &System<GEARBOX_DOF>) -> Vec<(f64, f64)> {
+    let omega_in = system.excitation().mean_speed();
+    let mut wheel = [0.0; GEARBOX_DOF];
+    let mut speeds = Vec::new();
+    for pass in [Pinion::Input, Pinion::Dof(0)] {
+        for m in system.meshes() {
+            if (m.pinion() == Pinion::Input) != (pass == Pinion::Input) {
+                continue;
+            }
+            let (rbp, rbw) = m.contact().geometry().base_radius;
+            let wp = match m.pinion() {
+                Pinion::Input => omega_in,
+                Pinion::Dof(p) => wheel[p],
+            };
+            wheel[m.wheel()] = wp * rbp / rbw;
+        }
+    }
+    for m in system.meshes() {
+        let wp = match m.pinion() {
+            Pinion::Input => omega_in,
+            Pinion::Dof(p) => wheel[p],
+        };
+        speeds.push((wp, wheel[m.wheel()]));
+    }
+    speeds
+}
+
+/// Cycle means of the rolling sums sum(L r_eq u) of both flanks of a mesh at the given
+/// speeds, m^3/s (over one tooth period of the pinion, 256 points).
+pub fn cycle_mean_rolling_sums<const N: usize>(
+    mesh: &MeshModel<N>,
+    speeds: (f64, f64),
+) -> [f64; 2] {
+    let n = 256;
+    let period = 2.0 * PI / f64::from(mesh.contact().geometry().teeth.0);
+    let mut sums = [0.0; 2];
+    for i in 0..n {
+        let theta = period * (i as f64 + 0.5) / n as f64;
+        for (k, flank) in [(0, Flank::Drive), (1, Flank::Coast)] {
+            let s = mesh.contact().flank_sums(flank, theta);
+            sums[k] += (speeds.0 * s.s_up + speeds.1 * s.s_uw) / n as f64;
+        }
+    }
+    sums
+}
+
+/// The drive films (m) at which the rolling reactions balance the drag of every wheel at its
+/// nominal speed (cycle-mean sums): cos(beta_b) r_bw (W_d - W_c) = T, a quadratic in h.
+pub fn drag_balance_films(system: &System<GEARBOX_DOF>) -> Vec<f64> {
+    let speeds = nominal_speeds(system);
+    let eta = system.viscosity();
+    let drag_of = |dof: usize| {
+        if system.physics().needle_drag {
+            system
+                .drags()
+                .iter()
+                .find(|(d, _)| *d == dof)
+                .map_or(0.0, |(_, c)| *c)
+        } else {
+            0.0
+        }
+    };
+    let meshes = system.meshes();
+    // Torque each wheel must transmit: its own drag, plus what it passes on as a pinion.
+    let mut torque: Vec<f64> = meshes
+        .iter()
+        .zip(&speeds)
+        .map(|(m, s)| drag_of(m.wheel()) * s.1)
+        .collect();
+    for (i, m) in meshes.iter().enumerate() {
+        if let Pinion::Dof(p) = m.pinion() {
+            let (rbp, rbw) = m.contact().geometry().base_radius;
+            let carried = torque[i] * rbp / rbw;
+            if let Some(j) = meshes
+                .iter()
+                .position(|o| o.wheel() == p && o.pinion() == Pinion::Input)
+            {
+                torque[j] += carried;
+            }
+        }
+    }
+    meshes
+        .iter()
+        .zip(&speeds)
+        .zip(torque)
+        .map(|((m, s), t)| {
+            let g = m.contact().geometry();
+            let sums = cycle_mean_rolling_sums(m, *s);
+            let j = 2.0 * m.half_backlash();
+            let (a, b) = (2.0 * eta * sums[0], 2.0 * eta * sums[1]);
+            let t = t / (g.beta_b.cos() * g.base_radius.1);
+            if t <= 0.0 {
+                return a * j / (a + b);
+            }
+            let bb = t * j + a + b;
+            (bb - (bb * bb - 4.0 * t * a * j).sqrt()) / (2.0 * t)
+        })
+        .collect()
+}
+
+/// The 12-coordinate gradient dh/dq of film `k` of a mesh, `phi_in` first.
+pub fn modal_gradient(mesh: &MeshModel<GEARBOX_DOF>, k: usize) -> SVector<f64, MODAL_DOF> {
+    let mut g = SVector::<f64, MODAL_DOF>::zeros();
+    g[0] = mesh.input_gradient(k);
+    g.fixed_rows_mut::<GEARBOX_DOF>(1)
+        .copy_from(mesh.gradient(k));
+    g
+}
+
+/// Mass and stiffness matrices of the linearised model for the given film stiffness per mesh
+/// ([drive, coast], N/m).
+pub fn linear_matrices(
+    gearbox: &Gearbox,
+    system: &System<GEARBOX_DOF>,
+    stiffness: &[[f64; 2]],
+) -> (
+    SMatrix<f64, MODAL_DOF, MODAL_DOF>,
+    SMatrix<f64, MODAL_DOF, MODAL_DOF>,
+) {
+    use crate::system::Dynamics;
+    let mut k = SMatrix::<f64, MODAL_DOF, MODAL_DOF>::zeros();
+    for (m, kf) in system.meshes().iter().zip(stiffness) {
+        for (f, k0) in kf.iter().enumerate() {
+            let g = modal_gradient(m, f);
+            k.ger(*k0, &g, &g, 1.0);
+        }
+    }
+    for (dof, _, da) in system.bearing_reactions(SVector::zeros()) {
+        k[(dof + 1, dof + 1)] += da;
+    }
+    let mut mass = SMatrix::<f64, MODAL_DOF, MODAL_DOF>::zeros();
+    mass[(0, 0)] = gearbox.config().input_shaft.inertia_kg_m2;
+    let m = system.mass();
+    for i in 0..GEARBOX_DOF {
+        mass[(i + 1, i + 1)] = m[i];
+    }
+    (mass, k)
+}
+
+/// The modes with the film source named in the configuration (`modal.reference_film`).
+pub fn modal(gearbox: &Gearbox) -> Result<ModalResult, ModalError> {
+    let source = match gearbox.config().modal.reference_film {
+        ReferenceFilm::PerMesh => FilmSource::PerMesh,
+        ReferenceFilm::DragBalance => FilmSource::DragBalance,
+    };
+    modal_with(gearbox, &source)
+}
+
+/// The modes with the given film source.
+pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult, ModalError> {
+    let system = System::gearbox(gearbox);
+    let speeds = nominal_speeds(&system);
+    let eta = system.viscosity();
+    let drag_films = match source {
+        FilmSource::DragBalance => drag_balance_films(&system),
+        _ => Vec::new(),
+    };
+    let mut stiffness = Vec::new();
+    let mut films = BTreeMap::new();
+    for (i, (m, s)) in system.meshes().iter().zip(&speeds).enumerate() {
+        let sums = cycle_mean_rolling_sums(m, *s);
+        let j = 2.0 * m.half_backlash();
+        let k_at = |h: f64| {
+            [
+                2.0 * eta * sums[0] / (h * h),
+                2.0 * eta * sums[1] / ((j - h) * (j - h)),
+            ]
+        };
+        let (h, k) = match source {
+            FilmSource::PerMesh | FilmSource::DragBalance => {
+                let h = match source {
+                    FilmSource::PerMesh => {
+                        gearbox
+                            .config()
+                            .gear_pairs
+                            .get(m.id)
+                            .reference_film_um
+                            .unwrap_or(f64::NAN)
+                            * 1e-6
+                    }
+                    _ => drag_films[i],
+                };
+                if !(h > 0.0 && h < j) {
+                    return Err(ModalError::FilmOutsideBacklash {
+                        mesh: m.id,
+                        film_um: h * 1e6,
+                    });
+                }
+                (h, k_at(h))
+            }
+            FilmSource::Stiffness(given) => {
+                let k = given.get(&m.id).copied().unwrap_or_else(|| k_at(0.5 * j));
+                ((2.0 * eta * sums[0] / k[0]).sqrt(), k)
+            }
+        };
+        films.insert(
+            m.id,
+            MeshFilm {
+                reference_film_um: h * 1e6,
+                stiffness_n_per_m: k,
+            },
+        );
+        stiffness.push(k);
+    }
+    let (mass, k) = linear_matrices(gearbox, &system, &stiffness);
+    let modes = eigen::natural_modes(&k, &mass)?
+        .into_iter()
+        .map(|mode| {
+            let energy: Vec<f64> = (0..MODAL_DOF)
+                .map(|i| mass[(i, i)] * mode.shape[i] * mode.shape[i])
+                .collect();
+            let total: f64 = energy.iter().sum();
+            let (dominant, e) = energy
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(i, e)| (i, *e))
+                .unwrap_or((0, 0.0));
+            ModeResult {
+                frequency_hz: mode.frequency_hz,
+                dominant_dof: MODAL_DOF_NAMES[dominant].to_string(),
+                dominant_energy_fraction: e / total,
+                shape: MODAL_DOF_NAMES
+                    .iter()
+                    .zip(mode.shape.iter())
+                    .map(|(n, x)| (n.to_string(), *x))
+                    .collect(),
+                rigid_body: mode.rigid_body,
+            }
+        })
+        .collect();
+    Ok(ModalResult {
+        modes,
+        mesh_frequencies_hz: mesh_frequencies(&system),
+        reference_film: source.name().to_string(),
+        films,
+    })
+}
+
+/// Mesh frequency of every pair at the mean input speed, Hz: z_p times the pinion's
+/// rotational frequency (the reverse pinion turns with wheel 1).
+pub fn mesh_frequencies(system: &System<GEARBOX_DOF>) -> BTreeMap<MeshId, f64> {
+    system
+        .meshes()
+        .iter()
+        .zip(nominal_speeds(system))
+        .map(|(m, (wp, _))| (m.id, m.contact().geometry().mesh_frequency_hz(wp)))
+        .collect()
+}

@@ -1,0 +1,134 @@
+//! The linearised model of the reference gearbox against the paper, and the linearisation
+//! against finite differences of the nonlinear forces.
+
+use model::MeshId;
+use model::config::PhysicsOptions;
+use model::modal::{FilmSource, MODAL_DOF, ModalResult, linear_matrices, modal, modal_with};
+use model::system::{Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
+use model::{reference_config, reference_gearbox};
+
+fn frequency_of(r: &ModalResult, dof: &str) -> f64 {
+    let modes: Vec<_> = r.modes.iter().filter(|m| m.dominant_dof == dof).collect();
+    assert_eq!(modes.len(), 1, "one mode dominated by {dof}: {modes:?}");
+    modes[0].frequency_hz
+}
+
+#[test]
+fn calibrated_reference_reproduces_the_papers_natural_frequencies() {
+    // Paper section 4: 3rd pair 367 Hz, 6th pair 436 Hz, shaft 1 x 1775 / y 1800 Hz, shaft 2
+    // x 1989 / y 2146 Hz. Tolerance 3 % (issue 3).
+    let r = modal(&reference_gearbox()).unwrap();
+    for (dof, paper) in [
+        ("phi_3", 367.0),
+        ("phi_6", 436.0),
+        ("x1", 1775.0),
+        ("y1", 1800.0),
+        ("x2", 1989.0),
+        ("y2", 2146.0),
+    ] {
+        let f = frequency_of(&r, dof);
+        assert!(
+            (f - paper).abs() < 0.03 * paper,
+            "{dof}: {f:.1} Hz vs paper {paper} Hz"
+        );
+    }
+    // One rigid-body mode: everything turning together.
+    let rigid: Vec<_> = r.modes.iter().filter(|m| m.rigid_body).collect();
+    assert_eq!(rigid.len(), 1);
+    assert!(rigid[0].frequency_hz.abs() < 1e-3);
+    assert_eq!(r.modes.len(), MODAL_DOF);
+    // Mass-normalised shapes: sum M_ii phi_i^2 = 1 (checked through the energy fractions).
+    for m in &r.modes {
+        assert!(m.dominant_energy_fraction > 0.0 && m.dominant_energy_fraction <= 1.0);
+        assert_eq!(m.shape.len(), MODAL_DOF);
+    }
+}
+
+#[test]
+fn mesh_frequencies_of_the_modal_result_match_table_1() {
+    let r = modal(&reference_gearbox()).unwrap();
+    let paper = [172.0, 291.0, 384.0, 504.0, 464.0, 504.0, 107.0];
+    for (id, expected) in MeshId::ALL.into_iter().zip(paper) {
+        let f = r.mesh_frequencies_hz[&id];
+        assert!(
+            (f - expected).abs() < 0.01 * expected,
+            "{id}: {f} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn the_static_drag_balance_film_puts_the_pair_modes_far_below_the_papers() {
+    // MODEL.md 10: at the drag-balance film (several um) the 3rd pair sits far below 367 Hz.
+    let r = modal_with(&reference_gearbox(), &FilmSource::DragBalance).unwrap();
+    let f3 = frequency_of(&r, "phi_3");
+    assert!(f3 < 0.5 * 367.0, "3rd pair at {f3} Hz");
+    let film = r.films[&MeshId::Third].reference_film_um;
+    assert!(film > 3.0 && film < 30.0, "drag-balance film {film} um");
+    // The shafts hardly notice the films.
+    assert!((frequency_of(&r, "x1") - 1775.0).abs() < 0.03 * 1775.0);
+}
+
+#[test]
+fn linearisation_matches_a_finite_difference_jacobian_of_the_nonlinear_forces() {
+    // The nonlinear forces with the rolling term only (no squeeze, no friction, no drag), at a
+    // state with every drive film at its reference film and the wheels at nominal speed.
+    let mut c = reference_config();
+    c.physics = PhysicsOptions {
+        squeeze_film: false,
+        flank_friction: false,
+        needle_drag: false,
+        ..PhysicsOptions::default()
+    };
+    let gearbox = c.clone().validate().unwrap();
+    let system = System::gearbox(&gearbox);
+    let t = 0.01;
+    let input = system.excitation().eval(t);
+    let (mut q, mut v) = system.initial_state();
+    for m in system.meshes() {
+        let (rbp, rbw) = m.contact().geometry().base_radius;
+        let (theta_p, omega_p) = match m.pinion() {
+            Pinion::Input => (input.angle, input.speed),
+            Pinion::Dof(p) => (q[p], v[p]),
+        };
+        // Place the wheel so that its drive film is the reference film.
+        let h_ref = c.gear_pairs.get(m.id).reference_film_um.unwrap() * 1e-6;
+        let cb = m.contact().geometry().beta_b.cos();
+        q[m.wheel()] = (h_ref - m.half_backlash()) / (cb * rbw) + theta_p * rbp / rbw;
+        v[m.wheel()] = omega_p * rbp / rbw;
+    }
+    let mut e = Evaluation::<GEARBOX_DOF>::default();
+    system.evaluate(t, &q, &v, false, &mut e);
+    // The linear stiffness with the films' instantaneous rolling stiffness.
+    let k_now: Vec<[f64; 2]> = (0..7)
+        .map(|i| {
+            [
+                e.films[2 * i].rolling_stiffness,
+                e.films[2 * i + 1].rolling_stiffness,
+            ]
+        })
+        .collect();
+    let (_, k_lin) = linear_matrices(&gearbox, &system, &k_now);
+    let scale = system.length_scale();
+    for j in 0..GEARBOX_DOF {
+        let step = 1e-10 / scale[j];
+        let (mut qp, mut qm) = (q, q);
+        qp[j] += step;
+        qm[j] -= step;
+        let (mut ep, mut em) = (Evaluation::default(), Evaluation::default());
+        system.evaluate(t, &qp, &v, false, &mut ep);
+        system.evaluate(t, &qm, &v, false, &mut em);
+        let fd = -(ep.force - em.force) / (2.0 * step);
+        let column_max = fd.amax();
+        for i in 0..GEARBOX_DOF {
+            let lin = k_lin[(i + 1, j + 1)];
+            // Tolerance 0.5 % of the column: the linear model holds the contact sums fixed,
+            // the nonlinear forces move them with the reverse pinion's angle (~0.3 %).
+            assert!(
+                (lin - fd[i]).abs() <= 5e-3 * column_max,
+                "({i},{j}): linear {lin:.6e} vs finite difference {:.6e}",
+                fd[i]
+            );
+        }
+    }
+}
