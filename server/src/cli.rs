@@ -28,6 +28,12 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run the reference gearbox and write the paper-versus-model validation report (Markdown).
+    ValidationReport {
+        /// Where to write it (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Natural frequencies and mode shapes of the linearised model (JSON on standard output).
     Modal {
         /// Configuration file (JSON).
@@ -62,6 +68,10 @@ fn execute(command: Command) -> Result<(), String> {
                 model::simulate(&gearbox).map_err(|e| format!("simulation failed: {e}"))?;
             let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
             write_output(out.as_deref(), &json)
+        }
+        Command::ValidationReport { out } => {
+            let report = crate::report::validation_report(&model::reference_gearbox())?;
+            write_output(out.as_deref(), report.as_bytes())
         }
         Command::Modal { config } => {
             let gearbox = load_gearbox(&config)?;
