@@ -344,6 +344,13 @@ pub fn simulate_with(
         .collect();
     let analysis = analyse(&time_histories, &map_channels);
     let mut warnings = analysis.warnings;
+    if solver.film_floor_steps > 0 {
+        warnings.push(format!(
+            "{} accepted steps ended with a film below the floor of {} nm: the loads there were \
+             evaluated at the floor (physics.film_floor_nm)",
+            solver.film_floor_steps, cfg.physics.film_floor_nm
+        ));
+    }
     let modal_result = modal(gearbox)
         .map_err(|e| warnings.push(format!("no linearised modes: {e}")))
         .ok();
