@@ -85,8 +85,10 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         .split(',')
         .map(|x| x.parse().unwrap())
         .collect();
-    assert_eq!(first[0], th.time_s[0]);
-    assert_eq!(first[1], th.channels[header[1]][0]);
+    // (serde_json's default float parsing may be an ulp off; Rust's is exact.)
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs());
+    assert!(close(first[0], th.time_s[0]));
+    assert!(close(first[1], th.channels[header[1]][0]));
     // A selection of channels, and an unknown one.
     let name = header[2];
     let r = app
@@ -105,24 +107,24 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         .await;
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
 
-    // Spectra and modes: there once the model computes them.
+    // Spectra and modes.
+    let spectra = &raw["spectra"];
+    let bins = spectra["frequency_hz"].as_array().unwrap().len();
+    assert!(bins > 1, "{spectra}");
+    assert!(!spectra["channels"].as_object().unwrap().is_empty());
     let r = app
         .get(&format!("/api/v1/simulations/{id}/result/spectra.csv"))
         .await;
-    match raw.get("spectra") {
-        Some(spectra) => {
-            assert_eq!(r.status(), StatusCode::OK);
-            let csv = r.text().await.unwrap();
-            assert!(csv.starts_with("frequency_hz,"));
-            let bins = spectra["frequency_hz"].as_array().unwrap().len();
-            assert!(bins > 1);
-            assert_eq!(csv.lines().count(), bins + 1);
-        }
-        None => assert_eq!(r.status(), StatusCode::NOT_FOUND),
-    }
-    if let Some(modal) = raw.get("modal") {
-        assert!(modal.is_object(), "{modal}");
-    }
+    assert_eq!(r.status(), StatusCode::OK);
+    let csv = r.text().await.unwrap();
+    assert!(csv.starts_with("frequency_hz,"));
+    assert_eq!(csv.lines().count(), bins + 1);
+    let modes = result.modal.as_ref().expect("modes in the result");
+    assert!(!modes.modes.is_empty());
+    assert_eq!(
+        raw["modal"]["modes"].as_array().unwrap().len(),
+        modes.modes.len()
+    );
 
     // The same configuration again: the stored result, not a new run.
     let r = app.submit(&c).await;

@@ -232,18 +232,48 @@ async fn tokens_guard_submit_and_cancel_but_not_reads() {
 }
 
 #[tokio::test]
+async fn modal_endpoint_answers_the_models_modes() {
+    let app = spawn_app().await;
+    let c = config("modal", 0.03);
+    let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+    assert_eq!(r.status(), StatusCode::OK);
+    let text = r.text().await.unwrap();
+    // Exactly what the model (and `rattle modal`) gives. (Compared as text: serde_json's
+    // default float parsing may be off by an ulp, its printing is exact.)
+    let gearbox = model::Gearbox::from_json(&c.to_string()).unwrap();
+    let expected = serde_json::to_string(&model::modal::modal(&gearbox).unwrap()).unwrap();
+    assert_eq!(text, expected);
+    let got: Value = serde_json::from_str(&text).unwrap();
+    let modes = got["modes"].as_array().unwrap();
+    assert!(!modes.is_empty());
+    let freqs: Vec<f64> = modes
+        .iter()
+        .map(|m| m["frequency_hz"].as_f64().unwrap())
+        .collect();
+    assert!(freqs.windows(2).all(|w| w[0] <= w[1]), "{freqs:?}");
+}
+
+#[tokio::test]
 async fn modal_endpoint_validates_its_input() {
     let app = spawn_app().await;
     let mut c = config("modal, invalid", 0.03);
     c["gear_pairs"]["5th"]["wheel_teeth"] = json!(-3);
     let r = app.post_raw("/api/v1/modal", c.to_string()).await;
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(is_problem(&r));
     let body: Value = r.json().await.unwrap();
     assert_eq!(body["errors"][0]["field"], "gear_pairs.5th.wheel_teeth");
-    // The model does not offer modal analysis yet: a clear 501, not a 500.
-    let r = app
-        .post_raw("/api/v1/modal", config("modal", 0.03).to_string())
-        .await;
-    assert_eq!(r.status(), StatusCode::NOT_IMPLEMENTED);
-    assert!(is_problem(&r));
+    // A per-mesh reference film is required for the linearised model.
+    let mut c = config("modal, no film", 0.03);
+    c["gear_pairs"]["4th"]
+        .as_object_mut()
+        .unwrap()
+        .remove("reference_film_um");
+    let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(
+        body["errors"][0]["field"],
+        "gear_pairs.4th.reference_film_um"
+    );
 }
