@@ -86,8 +86,9 @@ impl PartialSchema for SimulationResultSchema {
             .description(Some(
                 "The result of a simulation, exactly as `rattle simulate` writes it: \
                  `model_version`, `metrics`, `time_histories` (`sample_rate_hz`, `time_s`, \
-                 `channels`, `units`), `solver`, `geometry`, and in newer models `spectra` \
-                 and `modal`.",
+                 `channels`, `units`), `solver`, `geometry`, `spectra` (`frequency_hz`, \
+                 `channels`), `peaks`, `time_frequency`, `modal`, `modal_run_mean`, \
+                 `warnings`. See docs/model.md for their meaning.",
             ))
             .into()
     }

@@ -84,7 +84,11 @@ impl TestApp {
     /// nothing is written to the database any more.
     pub fn crash(mut self) -> Restartable {
         self.runtime.take().unwrap().shutdown_background();
-        drop(self.server.take());
+        // The runtime is gone, so nothing reaches the database any more; this only stops the
+        // simulation threads left behind, to save the CPU.
+        if let Some(server) = self.server.take() {
+            server.app().runner.stop();
+        }
         Restartable {
             settings: self.settings.clone(),
             dir: self.dir.clone(),

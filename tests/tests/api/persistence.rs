@@ -20,8 +20,10 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
 
     let mut pending = Vec::new();
     for i in 0..3 {
+        // The first one long enough to be surely caught mid-run.
+        let duration = if i == 0 { 0.15 } else { 0.04 };
         pending.push(
-            app.submit_ok(&config(&format!("in flight {i}"), 0.06))
+            app.submit_ok(&config(&format!("in flight {i}"), duration))
                 .await,
         );
     }
