@@ -83,6 +83,7 @@ pub struct Problem {
 
 /// One problem of a configuration.
 #[derive(Debug, Serialize, ToSchema)]
+#[schema(as = FieldError)]
 pub struct FieldErrorDoc {
     /// Path of the offending field, e.g. `gear_pairs.3rd.backlash_um`.
     pub field: String,
