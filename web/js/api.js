@@ -1,0 +1,147 @@
+// The HTTP client of the page: one function per endpoint of the Rattle API (/api/v1, issue 5).
+//
+// Every failure is thrown as an ApiError carrying the HTTP status and, for
+// application/problem+json answers, the problem document, whose `errors` list
+// ({field, message}) the configuration form shows next to the named fields.
+
+const BASE = '/api/v1';
+
+/** An HTTP or network failure; `problem` is the problem+json body when there is one. */
+export class ApiError extends Error {
+  constructor(message, { status = 0, problem = null } = {}) {
+    super(message);
+    this.name = 'ApiError';
+    this.status = status;
+    this.problem = problem;
+  }
+
+  /** The field-level validation problems, `[{field, message}]` (empty when none). */
+  get fieldErrors() {
+    const list = this.problem && Array.isArray(this.problem.errors) ? this.problem.errors : [];
+    return list.map((e) => ({ field: String(e.field ?? ''), message: String(e.message ?? '') }));
+  }
+}
+
+async function request(method, path, { body, signal, accept = 'application/json' } = {}) {
+  const headers = { Accept: `${accept}, application/problem+json` };
+  let payload;
+  if (body !== undefined) {
+    headers['Content-Type'] = 'application/json';
+    payload = typeof body === 'string' ? body : JSON.stringify(body);
+  }
+  let response;
+  try {
+    response = await fetch(path.startsWith('/') ? path : `${BASE}/${path}`, {
+      method,
+      headers,
+      body: payload,
+      signal,
+    });
+  } catch (err) {
+    if (err.name === 'AbortError') throw err;
+    throw new ApiError(`cannot reach the server (${err.message})`);
+  }
+  const type = response.headers.get('Content-Type') || '';
+  if (!response.ok) {
+    let problem = null;
+    if (type.includes('json')) {
+      try {
+        problem = await response.json();
+      } catch {
+        problem = null;
+      }
+    }
+    const detail = problem && (problem.detail || problem.title);
+    throw new ApiError(detail || `${method} ${path}: HTTP ${response.status}`, {
+      status: response.status,
+      problem,
+    });
+  }
+  if (response.status === 204) return null;
+  return type.includes('json') ? response.json() : response.text();
+}
+
+/** GET /api/v1/reference-config: the reference gearbox configuration. */
+export function referenceConfig(opts) {
+  return request('GET', 'reference-config', opts);
+}
+
+/** POST /api/v1/modal: the linearised modes of a configuration. */
+export function modal(config, opts) {
+  return request('POST', 'modal', { ...opts, body: config });
+}
+
+/** POST /api/v1/simulations: submits a run; answers `{id, status, links, ...}`. */
+export function submit(config, opts) {
+  return request('POST', 'simulations', { ...opts, body: config });
+}
+
+/** GET /api/v1/simulations/{id}: status, progress (0..1), timestamps, error. */
+export function job(id, opts) {
+  return request('GET', `simulations/${encodeURIComponent(id)}`, opts);
+}
+
+/** GET /api/v1/simulations/{id}/result: the result JSON (as `rattle simulate` writes it). */
+export function result(id, opts) {
+  return request('GET', `simulations/${encodeURIComponent(id)}/result`, opts);
+}
+
+/** POST /api/v1/simulations/{id}/cancel. */
+export function cancel(id, opts) {
+  return request('POST', `simulations/${encodeURIComponent(id)}/cancel`, opts);
+}
+
+/** GET /api/v1/simulations?limit=N: recent jobs, newest first. */
+export async function recent(limit = 20, opts) {
+  const body = await request('GET', `simulations?limit=${limit}`, opts);
+  // Accept a bare list or a list wrapped in an object.
+  if (Array.isArray(body)) return body;
+  for (const key of ['items', 'simulations', 'jobs', 'data']) {
+    if (body && Array.isArray(body[key])) return body[key];
+  }
+  return [];
+}
+
+/** URL of the stored result JSON, for a download link. */
+export function resultUrl(id) {
+  return `${BASE}/simulations/${encodeURIComponent(id)}/result`;
+}
+
+/** The permanent share link of a result. */
+export function shareUrl(id) {
+  return `${location.origin}/r/${encodeURIComponent(id)}`;
+}
+
+/**
+ * The job id named by a share link, a result URL or a bare id; null when none is found.
+ * Accepts `https://host/r/ID`, `/r/ID`, `/api/v1/simulations/ID[/result]` and `ID`.
+ */
+export function idFromLink(text) {
+  const s = String(text || '').trim();
+  if (!s) return null;
+  let path = s;
+  try {
+    path = new URL(s, location.origin).pathname;
+  } catch {
+    path = s;
+  }
+  const m = path.match(/\/r\/([^/?#]+)/) || path.match(/\/simulations\/([^/?#]+)/);
+  if (m) return decodeURIComponent(m[1]);
+  return /^[A-Za-z0-9_-]+$/.test(s) ? s : null;
+}
+
+/** Polls a job until it leaves queued/running; calls onUpdate with every status read. */
+export async function pollUntilDone(id, { onUpdate, signal, intervalMs = 250 } = {}) {
+  for (;;) {
+    const status = await job(id, { signal });
+    onUpdate?.(status);
+    if (!['queued', 'running'].includes(status.status)) return status;
+    await new Promise((resolve, reject) => {
+      const t = setTimeout(resolve, intervalMs);
+      signal?.addEventListener('abort', () => {
+        clearTimeout(t);
+        reject(new DOMException('aborted', 'AbortError'));
+      });
+    });
+  }
+}

@@ -1,0 +1,354 @@
+// The page: three views (Configure, Runs, Result) as keyboard-navigable tabs, the run
+// status bar, and routing (`/` configures, `/r/{id}` opens a result by its share link).
+
+import * as api from './api.js';
+import { h, fmt, download, announce } from './dom.js';
+import { ConfigForm } from './form.js';
+import { ResultView } from './results.js';
+import { renderShareBar } from './share.js';
+
+const $ = (id) => document.getElementById(id);
+
+const state = {
+  reference: null,
+  config: null,
+  jsonDirty: false,
+  watching: null, // {id, abort}
+  shownId: null,
+};
+
+let form, resultView;
+
+// ---- tabs -------------------------------------------------------------------------------
+
+const TABS = ['configure', 'runs', 'result'];
+
+function selectTab(name, { focus = false } = {}) {
+  for (const t of TABS) {
+    const tab = $(`tab-${t}`), panel = $(`panel-${t}`);
+    const on = t === name;
+    tab.setAttribute('aria-selected', String(on));
+    tab.tabIndex = on ? 0 : -1;
+    panel.hidden = !on;
+  }
+  if (focus) $(`tab-${name}`).focus();
+  if (name === 'runs') refreshRuns();
+}
+
+function setupTabs() {
+  for (const t of TABS) {
+    const tab = $(`tab-${t}`);
+    tab.addEventListener('click', () => {
+      selectTab(t);
+      if (t === 'configure' && location.pathname !== '/') history.pushState({}, '', '/');
+      if (t === 'result' && state.shownId && location.pathname !== `/r/${state.shownId}`) history.pushState({}, '', `/r/${state.shownId}`);
+    });
+    tab.addEventListener('keydown', (e) => {
+      const i = TABS.indexOf(t);
+      const next = { ArrowRight: i + 1, ArrowLeft: i - 1, Home: 0, End: TABS.length - 1 }[e.key];
+      if (next === undefined) return;
+      e.preventDefault();
+      const name = TABS[(next + TABS.length) % TABS.length];
+      $(`tab-${name}`).click();
+      $(`tab-${name}`).focus();
+    });
+  }
+}
+
+// ---- configuration ----------------------------------------------------------------------
+
+function updateJson() {
+  if (state.jsonDirty) return;
+  $('json-editor').value = JSON.stringify(state.config, null, 2);
+}
+
+function setConfig(config) {
+  state.config = config;
+  state.jsonDirty = false;
+  $('json-status').textContent = '';
+  form.setConfig(config);
+  updateJson();
+  clearProblems();
+}
+
+/** Applies the JSON editor's text to the form; returns false when it does not parse. */
+function applyJson() {
+  const text = $('json-editor').value;
+  try {
+    const config = JSON.parse(text);
+    if (!config || typeof config !== 'object' || Array.isArray(config)) throw new Error('the configuration must be a JSON object');
+    setConfig(config);
+    $('json-status').textContent = 'Applied to the form.';
+    return true;
+  } catch (err) {
+    $('json-status').textContent = `Not applied: ${err.message}`;
+    $('json-editor').setAttribute('aria-invalid', 'true');
+    return false;
+  }
+}
+
+function clearProblems() {
+  form.clearErrors();
+  const box = $('general-errors');
+  box.hidden = true;
+  box.replaceChildren();
+}
+
+/** Shows the API's validation problems: next to their fields, the rest in a list on top. */
+function showProblems(errors, title) {
+  const { unplaced, first } = form.showErrors(errors);
+  const box = $('general-errors');
+  box.replaceChildren(
+    h('p', {}, title ?? `The configuration has ${errors.length} problem${errors.length === 1 ? '' : 's'}${unplaced.length < errors.length ? ', shown next to the fields' : ''}.`),
+    unplaced.length ? h('ul', {}, unplaced.map((e) => h('li', {}, e.field ? h('code', {}, e.field) : null, e.field ? ': ' : '', e.message))) : null,
+  );
+  box.hidden = false;
+  (first ?? box).scrollIntoView({ block: 'center' });
+  first?.focus?.();
+}
+
+function setupConfigure() {
+  form = new ConfigForm($('config-form'), {
+    onChange: () => {
+      updateJson();
+      if (state.jsonDirty) $('json-status').textContent = 'The JSON editor has edits not applied; the form changes are not shown in it.';
+    },
+  });
+  $('config-form').addEventListener('submit', (e) => { e.preventDefault(); runSimulation(); });
+  $('run-button').addEventListener('click', () => runSimulation());
+  $('reset-reference').addEventListener('click', () => {
+    if (state.reference) setConfig(structuredClone(state.reference));
+    announce('Reference gearbox loaded');
+  });
+  const editor = $('json-editor');
+  editor.addEventListener('input', () => {
+    state.jsonDirty = true;
+    editor.removeAttribute('aria-invalid');
+    $('json-status').textContent = 'Edited: apply to use it.';
+  });
+  $('json-apply').addEventListener('click', () => applyJson());
+  $('json-export').addEventListener('click', () => {
+    if (state.jsonDirty && !applyJson()) return;
+    const name = (state.config.name || 'rattle-config').replace(/[^A-Za-z0-9._-]+/g, '-').slice(0, 60);
+    download(`${name}.json`, JSON.stringify(state.config, null, 2) + '\n');
+  });
+  $('json-import').addEventListener('click', () => $('json-file').click());
+  $('json-file').addEventListener('change', async (e) => {
+    const file = e.target.files[0];
+    if (!file) return;
+    editor.value = await file.text();
+    state.jsonDirty = true;
+    if (applyJson()) $('json-status').textContent = `Imported ${file.name}.`;
+    e.target.value = '';
+  });
+}
+
+async function loadReference() {
+  try {
+    state.reference = await api.referenceConfig();
+    setConfig(structuredClone(state.reference));
+  } catch (err) {
+    $('config-form').replaceChildren(h('p', { class: 'error' }, `Cannot load the reference gearbox: ${err.message}`));
+  }
+}
+
+// ---- running ----------------------------------------------------------------------------
+
+async function runSimulation() {
+  if (state.jsonDirty && !applyJson()) {
+    showProblems([], 'The JSON editor does not hold valid JSON; fix it or reset to the reference.');
+    return;
+  }
+  clearProblems();
+  const status = $('submit-status');
+  status.textContent = 'Submitting…';
+  let job;
+  try {
+    job = await api.submit(state.config);
+  } catch (err) {
+    status.textContent = '';
+    if (err.fieldErrors.length) showProblems(err.fieldErrors);
+    else showProblems([], `Not submitted: ${err.message}${err.status === 429 ? ' (the queue is full, try again shortly)' : ''}`);
+    return;
+  }
+  const reused = Object.entries(job).some(([k, v]) => /cache|reuse|dedup/i.test(k) && v === true);
+  status.textContent = `Submitted as ${job.id}${reused ? ' (an identical run is stored; its result is reused)' : ''}.`;
+  announce('Simulation submitted');
+  watchJob(job.id, job);
+}
+
+/** Shows a job's progress in the status bar until it ends, then opens its result. */
+async function watchJob(id, first) {
+  state.watching?.abort.abort();
+  const abort = new AbortController();
+  state.watching = { id, abort };
+  const bar = $('run-status');
+  bar.hidden = false;
+  bar.dataset.state = 'active';
+  $('run-id').textContent = id;
+  $('cancel-run').disabled = false;
+  const show = (job) => {
+    const p = Math.max(0, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
+    $('run-progress').value = p;
+    $('run-percent').textContent = `${job.status} ${Math.round(p * 100)} %`;
+    bar.dataset.status = job.status;
+  };
+  if (first) show(first);
+  let final;
+  try {
+    final = await api.pollUntilDone(id, { onUpdate: show, signal: abort.signal });
+  } catch (err) {
+    if (err.name === 'AbortError') return;
+    $('run-percent').textContent = `cannot follow the run: ${err.message}`;
+    bar.dataset.state = 'done';
+    return;
+  }
+  if (state.watching?.id === id) state.watching = null;
+  bar.dataset.state = 'done';
+  $('cancel-run').disabled = true;
+  refreshRuns();
+  if (final.status === 'succeeded') {
+    announce('Simulation finished');
+    await openResult(id, { push: true });
+  } else {
+    const msg = errorText(final);
+    $('run-percent').textContent = `${final.status}${msg ? `: ${msg}` : ''}`;
+    announce(`Simulation ${final.status}`);
+    if (state.shownId === id) await openResult(id, { push: false });
+  }
+}
+
+function errorText(job) {
+  const e = job?.error;
+  if (!e) return '';
+  return typeof e === 'string' ? e : e.message ?? e.detail ?? JSON.stringify(e);
+}
+
+async function cancelRun() {
+  const w = state.watching;
+  if (!w) return;
+  $('cancel-run').disabled = true;
+  try {
+    await api.cancel(w.id);
+    $('run-percent').textContent = 'cancelling…';
+  } catch (err) {
+    $('run-percent').textContent = `cannot cancel: ${err.message}`;
+    $('cancel-run').disabled = false;
+  }
+}
+
+// ---- recent runs ------------------------------------------------------------------------
+
+function timeOf(job) {
+  const t = job.created_at ?? job.submitted_at ?? job.queued_at ?? job.created;
+  if (!t) return '–';
+  const d = new Date(t);
+  return Number.isNaN(d.getTime()) ? String(t) : d.toLocaleString();
+}
+
+async function refreshRuns() {
+  const body = $('runs-body');
+  const note = $('runs-note');
+  let jobs;
+  try {
+    jobs = await api.recent(25);
+  } catch (err) {
+    note.textContent = `Cannot list the runs: ${err.message}`;
+    return;
+  }
+  note.textContent = jobs.length ? '' : 'No runs yet.';
+  body.replaceChildren(...jobs.map((j) => h('tr', { class: j.id === state.shownId ? 'current' : null },
+    h('td', {}, h('a', {
+      href: `/r/${encodeURIComponent(j.id)}`,
+      onclick: (e) => { if (e.ctrlKey || e.metaKey || e.shiftKey) return; e.preventDefault(); openResult(j.id, { push: true }); },
+    }, j.id)),
+    h('td', {}, j.name ?? j.config_name ?? ''),
+    h('td', { class: `status-${j.status}` }, j.status),
+    h('td', { class: 'num' }, j.progress != null ? `${Math.round(j.progress * 100)} %` : '–'),
+    h('td', {}, timeOf(j)))));
+}
+
+// ---- result -----------------------------------------------------------------------------
+
+async function openResult(id, { push }) {
+  state.shownId = id;
+  if (push && location.pathname !== `/r/${id}`) history.pushState({}, '', `/r/${encodeURIComponent(id)}`);
+  selectTab('result');
+  const head = $('result-header');
+  const view = $('result-view');
+  head.replaceChildren(h('h2', {}, 'Result ', h('code', {}, id)), h('p', { id: 'result-state' }, 'Loading…'));
+  let job;
+  try {
+    job = await api.job(id);
+  } catch (err) {
+    $('result-state').textContent = err.status === 404 ? 'No result has this id.' : `Cannot load: ${err.message}`;
+    view.replaceChildren();
+    $('share-bar').replaceChildren();
+    return;
+  }
+  if (job.status === 'queued' || job.status === 'running') {
+    $('result-state').textContent = `This run is ${job.status}; the result opens when it finishes.`;
+    view.replaceChildren();
+    if (state.watching?.id !== id) watchJob(id, job);
+    return;
+  }
+  if (job.status !== 'succeeded') {
+    $('result-state').textContent = `This run ${job.status === 'failed' ? 'failed' : `was ${job.status}`}${errorText(job) ? `: ${errorText(job)}` : '.'}`;
+    view.replaceChildren();
+    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
+    return;
+  }
+  let result;
+  try {
+    result = await api.result(id);
+  } catch (err) {
+    $('result-state').textContent = `Cannot load the result: ${err.message}`;
+    return;
+  }
+  if (state.shownId !== id) return;
+  const name = job.name ?? job.config_name ?? result.name ?? '';
+  const bits = [name && `“${name}”`, result.model_version, job.finished_at && `finished ${new Date(job.finished_at).toLocaleString()}`].filter(Boolean);
+  $('result-state').textContent = bits.join(' · ');
+  const config = job.config ?? result.config;
+  if (config && typeof config === 'object') {
+    head.append(h('button', { type: 'button', onclick: () => { setConfig(structuredClone(config)); selectTab('configure', { focus: true }); history.pushState({}, '', '/'); } }, 'Edit this configuration'));
+  }
+  renderShareBar($('share-bar'), {
+    id, job, result,
+    onOverlay: async (other) => {
+      if (!other) { resultView.setOverlay(null); return; }
+      const o = await api.result(other);
+      resultView.setOverlay(o, { id: other });
+    },
+  });
+  const t0 = performance.now();
+  resultView.show(result, { id, name });
+  document.body.dataset.resultId = id;
+  $('result-view').dataset.renderMs = String(Math.round(performance.now() - t0));
+}
+
+function route() {
+  const m = location.pathname.match(/^\/r\/([^/]+)\/?$/);
+  if (m) openResult(decodeURIComponent(m[1]), { push: false });
+  else selectTab('configure');
+}
+
+// ---- start ------------------------------------------------------------------------------
+
+async function main() {
+  setupTabs();
+  setupConfigure();
+  resultView = new ResultView($('result-view'));
+  $('cancel-run').addEventListener('click', cancelRun);
+  $('refresh-runs').addEventListener('click', refreshRuns);
+  window.addEventListener('popstate', route);
+  route();
+  await loadReference();
+  refreshRuns();
+  document.body.dataset.ready = 'true';
+}
+
+main();
+
+// for the console and the browser test
+window.rattle = { state, api, fmt };

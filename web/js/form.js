@@ -1,0 +1,321 @@
+// The configuration form: the parameters engineers change most as labelled inputs with
+// units, bound by field path to one configuration object (the same JSON the API takes),
+// and the API's validation problems shown next to the field they name.
+
+import { h } from './dom.js';
+import { getPath, setPath, normalisePath, parentPath, parsePath, formatPath, pathId } from './paths.js';
+
+export const GEARS = ['1st', '2nd', '3rd', '4th', '5th', '6th', 'reverse'];
+
+/** Viscosity-temperature line offered when switching from a fixed viscosity: a 75W-80 gear
+ * oil roughly matching the reference's 0.05122 Pa s at 39.4 C. */
+const DEFAULT_VT = {
+  points: [
+    { temperature_c: 40, kinematic_viscosity_cst: 58 },
+    { temperature_c: 100, kinematic_viscosity_cst: 9.6 },
+  ],
+  density_kg_m3: 870,
+  oil_temperature_c: 40,
+};
+
+const PAIR_COLUMNS = [
+  { key: 'backlash_um', label: 'Backlash', unit: 'µm', min: 0 },
+  { key: 'needle_bearing.shaft_radius_mm', label: 'Needle bearing shaft radius', short: 'Needle r', unit: 'mm', min: 0 },
+  { key: 'needle_bearing.length_mm', label: 'Needle bearing length', short: 'Needle length', unit: 'mm', min: 0 },
+  { key: 'needle_bearing.radial_clearance_um', label: 'Needle bearing radial clearance', short: 'Needle clearance', unit: 'µm', min: 0 },
+  { key: 'wheel_inertia_kg_m2', label: 'Wheel inertia', unit: 'kg·m²', min: 0 },
+];
+
+const BEARING_COLUMNS = [
+  { key: 'x.clearance_um', label: 'x clearance', unit: 'µm' },
+  { key: 'y.clearance_um', label: 'y clearance', unit: 'µm' },
+  { key: 'x.stiffness', label: 'x stiffness', unit: 'N/mⁿ', min: 0 },
+  { key: 'y.stiffness', label: 'y stiffness', unit: 'N/mⁿ', min: 0 },
+];
+
+export class ConfigForm {
+  /**
+   * @param {HTMLElement} root where the form is drawn
+   * @param {{onChange: (config: object) => void}} options called after every edit
+   */
+  constructor(root, { onChange }) {
+    this.root = root;
+    this.onChange = onChange;
+    this.config = null;
+    /** normalised path -> {input, error} */
+    this.fields = new Map();
+    /** normalised path -> error element of a group (fieldset or table) */
+    this.groups = new Map();
+    this.stash = {};
+  }
+
+  /** Draws the form for a configuration (the object is edited in place). */
+  setConfig(config) {
+    this.config = config;
+    this.render();
+  }
+
+  render() {
+    const focusedPath = document.activeElement?.dataset?.path;
+    this.fields.clear();
+    this.groups.clear();
+    const c = this.config;
+    this.root.replaceChildren(
+      h('div', { class: 'form-grid' },
+        this.runSection(c),
+        this.lubricantSection(c),
+        this.excitationSection(c),
+        this.pairsSection(c),
+        this.bearingsSection(c),
+      ),
+    );
+    if (focusedPath) this.root.querySelector(`[data-path="${CSS.escape(focusedPath)}"]`)?.focus();
+  }
+
+  // ---- sections ---------------------------------------------------------------------
+
+  runSection(c) {
+    return this.group('simulation', 'Run', [
+      h('div', { class: 'field' },
+        h('label', { for: 'f-name' }, 'Name'),
+        h('input', {
+          id: 'f-name', type: 'text', value: c.name ?? '', dataset: { path: 'name' },
+          oninput: (e) => { c.name = e.target.value; this.changed(); },
+        })),
+      this.numberField('simulation.duration_s', 'Run length (duration)', 's', { min: 0 }),
+      this.numberField('simulation.discard_s', 'Discarded start-up', 's', { min: 0 }),
+      this.numberField('simulation.sample_rate_hz', 'Output sample rate', 'Hz', { min: 0 }),
+      this.numberField('simulation.step_s', 'Largest time step', 's', { min: 0 }),
+    ]);
+  }
+
+  lubricantSection(c) {
+    const lub = c.lubricant ?? (c.lubricant = {});
+    const vt = lub.viscosity_temperature != null;
+    const mode = (value, text) => h('label', { class: 'radio' },
+      h('input', {
+        type: 'radio', name: 'lub-mode', value, checked: (value === 'vt') === vt,
+        dataset: { path: `lubricant#${value}` },
+        onchange: () => this.setLubricantMode(value),
+      }), text);
+    const fields = vt
+      ? [
+        this.numberField('lubricant.viscosity_temperature.oil_temperature_c', 'Oil temperature', '°C'),
+        this.numberField('lubricant.viscosity_temperature.points[0].temperature_c', 'Point 1 temperature', '°C'),
+        this.numberField('lubricant.viscosity_temperature.points[0].kinematic_viscosity_cst', 'Point 1 kinematic viscosity', 'cSt', { min: 0 }),
+        this.numberField('lubricant.viscosity_temperature.points[1].temperature_c', 'Point 2 temperature', '°C'),
+        this.numberField('lubricant.viscosity_temperature.points[1].kinematic_viscosity_cst', 'Point 2 kinematic viscosity', 'cSt', { min: 0 }),
+        this.numberField('lubricant.viscosity_temperature.density_kg_m3', 'Density', 'kg/m³', { min: 0 }),
+      ]
+      : [this.numberField('lubricant.viscosity_pa_s', 'Dynamic viscosity η₀', 'Pa·s', { min: 0 })];
+    return this.group('lubricant', 'Lubricant', [
+      h('div', { class: 'radios', role: 'radiogroup', 'aria-label': 'Viscosity given as' },
+        mode('direct', 'Viscosity'), mode('vt', 'Oil temperature + viscosity line')),
+      ...fields,
+    ]);
+  }
+
+  setLubricantMode(mode) {
+    const lub = this.config.lubricant;
+    if (mode === 'vt' && lub.viscosity_temperature == null) {
+      this.stash.viscosity_pa_s = lub.viscosity_pa_s;
+      delete lub.viscosity_pa_s;
+      lub.viscosity_temperature = this.stash.viscosity_temperature ?? structuredClone(DEFAULT_VT);
+    } else if (mode === 'direct' && lub.viscosity_temperature != null) {
+      this.stash.viscosity_temperature = lub.viscosity_temperature;
+      delete lub.viscosity_temperature;
+      lub.viscosity_pa_s = this.stash.viscosity_pa_s ?? 0.05122;
+    }
+    this.render();
+    this.changed();
+  }
+
+  excitationSection(c) {
+    const ex = c.excitation ?? {};
+    if (ex.kind !== 'fourier') {
+      return this.group('excitation', 'Excitation', [
+        h('p', { class: 'note' }, `A "${ex.kind}" excitation: edit it in the JSON editor below.`),
+      ]);
+    }
+    const orders = ex.orders ?? (ex.orders = []);
+    const rows = orders.map((o, i) => h('tr', {},
+      h('th', { scope: 'row' }, `#${i + 1}`),
+      this.numberCell(`excitation.orders[${i}].order`, `Order #${i + 1}`, '', { step: 0.5 }),
+      this.numberCell(`excitation.orders[${i}].amplitude_rpm`, `Order #${i + 1} amplitude`, 'rpm', { min: 0 }),
+      this.numberCell(`excitation.orders[${i}].phase_deg`, `Order #${i + 1} phase`, '°'),
+      h('td', {}, h('button', {
+        type: 'button', class: 'small', 'aria-label': `Remove order #${i + 1}`,
+        onclick: () => { orders.splice(i, 1); this.render(); this.changed(); this.root.querySelector('#add-order')?.focus(); },
+      }, 'Remove')),
+    ));
+    return this.group('excitation', 'Excitation (input-shaft speed)', [
+      this.numberField('excitation.mean_speed_rpm', 'Idle speed (mean)', 'rpm', { min: 0 }),
+      h('table', { class: 'grid-table', 'aria-label': 'Engine orders of the speed fluctuation' },
+        h('thead', {}, h('tr', {},
+          h('th', { scope: 'col' }, ''),
+          h('th', { scope: 'col' }, 'Engine order'),
+          h('th', { scope: 'col' }, 'Amplitude ', h('span', { class: 'unit' }, 'rpm')),
+          h('th', { scope: 'col' }, 'Phase ', h('span', { class: 'unit' }, '°')),
+          h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Actions')))),
+        h('tbody', {}, rows)),
+      this.groupError('excitation.orders'),
+      h('button', {
+        type: 'button', id: 'add-order', class: 'small',
+        onclick: () => {
+          const last = orders[orders.length - 1];
+          orders.push({ order: last ? last.order + 2 : 2, amplitude_rpm: 1, phase_deg: 0 });
+          this.render();
+          this.changed();
+          this.root.querySelector(`[data-path="excitation.orders[${orders.length - 1}].order"]`)?.focus();
+        },
+      }, 'Add order'),
+    ]);
+  }
+
+  pairsSection(c) {
+    const rows = GEARS.filter((g) => c.gear_pairs?.[g]).map((g) => h('tr', { dataset: { gear: g } },
+      h('th', { scope: 'row' }, g),
+      PAIR_COLUMNS.map((col) => this.numberCell(`gear_pairs.${g}.${col.key}`, `${g} ${col.label}`, col.unit, col)),
+    ));
+    return this.group('gear_pairs', 'Gear pairs: backlash and needle-bearing drag', [
+      h('div', { class: 'table-scroll' },
+        h('table', { class: 'grid-table' },
+          h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Pair'),
+            PAIR_COLUMNS.map((col) => h('th', { scope: 'col', title: col.label },
+              col.short ?? col.label, ' ', h('span', { class: 'unit' }, col.unit))))),
+          h('tbody', {}, rows))),
+    ], true);
+  }
+
+  bearingsSection(c) {
+    const rows = [];
+    for (const shaft of ['shaft_1', 'shaft_2']) {
+      (c.output_shafts?.[shaft]?.bearings ?? []).forEach((b, i) => {
+        const base = `output_shafts.${shaft}.bearings[${i}]`;
+        const name = `${shaft.replace('_', ' ')} bearing ${b.name ?? i + 1}`;
+        rows.push(h('tr', {},
+          h('th', { scope: 'row' }, name),
+          BEARING_COLUMNS.map((col) => this.numberCell(`${base}.${col.key}`, `${name} ${col.label}`, col.unit, col)),
+        ));
+      });
+    }
+    return this.group('output_shafts', 'Output-shaft rolling bearings', [
+      h('p', { class: 'note' }, 'Clearance per axis; a negative clearance is a preload.'),
+      h('div', { class: 'table-scroll' },
+        h('table', { class: 'grid-table' },
+          h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Bearing'),
+            BEARING_COLUMNS.map((col) => h('th', { scope: 'col' }, col.label, ' ', h('span', { class: 'unit' }, col.unit))))),
+          h('tbody', {}, rows))),
+    ], true);
+  }
+
+  // ---- building blocks --------------------------------------------------------------
+
+  group(path, title, children, wide = false) {
+    return h('fieldset', { class: wide ? 'group wide' : 'group', dataset: { group: path } },
+      h('legend', {}, title),
+      children,
+      this.groupError(path));
+  }
+
+  groupError(path) {
+    const el = h('div', { class: 'field-error group-error', role: 'alert', hidden: true, id: `${pathId(path)}-err` });
+    this.groups.set(normalisePath(path), el);
+    return el;
+  }
+
+  numberInput(path, label, opts = {}) {
+    const id = pathId(path);
+    const value = getPath(this.config, path);
+    const error = h('p', { class: 'field-error', id: `${id}-err`, role: 'alert', hidden: true });
+    const input = h('input', {
+      id, type: 'number', step: opts.step ?? 'any', inputmode: 'decimal',
+      value: value == null ? '' : String(value),
+      dataset: { path: normalisePath(path) },
+      'aria-describedby': `${id}-err`,
+      'aria-label': opts.ariaLabel ?? null,
+      oninput: (e) => {
+        const text = e.target.value.trim();
+        setPath(this.config, path, text === '' ? null : Number(text));
+        this.clearFieldError(path);
+        this.changed();
+      },
+    });
+    this.fields.set(normalisePath(path), { input, error, label });
+    return { input, error };
+  }
+
+  numberField(path, label, unit, opts = {}) {
+    const { input, error } = this.numberInput(path, label, opts);
+    return h('div', { class: 'field' },
+      h('label', { for: input.id }, label, unit ? h('span', { class: 'unit' }, ` (${unit})`) : null),
+      input,
+      error);
+  }
+
+  numberCell(path, label, unit, opts = {}) {
+    const { input, error } = this.numberInput(path, label, { ...opts, ariaLabel: unit ? `${label} (${unit})` : label });
+    return h('td', {}, input, error);
+  }
+
+  changed() {
+    this.onChange?.(this.config);
+  }
+
+  // ---- validation problems ------------------------------------------------------------
+
+  clearFieldError(path) {
+    const f = this.fields.get(normalisePath(path));
+    if (f) {
+      f.error.hidden = true;
+      f.error.textContent = '';
+      f.input.removeAttribute('aria-invalid');
+    }
+  }
+
+  clearErrors() {
+    for (const { input, error } of this.fields.values()) {
+      error.hidden = true;
+      error.textContent = '';
+      input.removeAttribute('aria-invalid');
+    }
+    for (const el of this.groups.values()) {
+      el.hidden = true;
+      el.replaceChildren();
+    }
+  }
+
+  /**
+   * Shows each problem next to the input of its field, or else in the smallest enclosing
+   * group that is on the form. Returns the problems that have no place on the form and the
+   * first element shown, to focus.
+   */
+  showErrors(errors) {
+    this.clearErrors();
+    const unplaced = [];
+    let first = null;
+    for (const e of errors) {
+      const path = normalisePath(e.field);
+      const f = path ? this.fields.get(path) : null;
+      if (f) {
+        f.error.hidden = false;
+        f.error.textContent = f.error.textContent ? `${f.error.textContent}; ${e.message}` : e.message;
+        f.input.setAttribute('aria-invalid', 'true');
+        first ??= f.input;
+        continue;
+      }
+      let p = path;
+      let g = null;
+      while (p && !(g = this.groups.get(p))) p = parentPath(p);
+      if (g) {
+        const rest = formatPath(parsePath(path).slice(parsePath(p).length));
+        g.hidden = false;
+        g.append(h('p', {}, rest ? h('code', {}, rest) : null, rest ? ': ' : null, e.message));
+        first ??= g;
+      } else {
+        unplaced.push(e);
+      }
+    }
+    return { unplaced, first };
+  }
+}

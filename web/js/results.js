@@ -1,0 +1,428 @@
+// The result view: rattle metrics per gear, mesh and natural frequencies, spectra with
+// peaks and overlay, time histories, the time-frequency map and the mode shapes.
+//
+// Sections the result does not carry are shown as "not available"; spectra, peaks and the
+// time-frequency map fall back to being computed here from the time histories, labelled so.
+
+import { h, svg, fmt } from './dom.js';
+import { LinePlot, PALETTE } from './plots.js';
+import { HeatMap } from './heatmap.js';
+import { spectraFromHistories, findPeaks, stft } from './spectrum.js';
+import { GEARS } from './form.js';
+
+const SPECTRUM_GROUPS = [
+  { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
+  { key: 'bearing', label: 'Bearing forces', unit: 'N', match: (n) => n.startsWith('bearing_') },
+  { key: 'accel', label: 'Wheel accelerations', unit: 'rad/s²', match: (n) => n.startsWith('accel_') },
+];
+
+const HISTORY_GROUPS = [
+  { key: 'displacement', label: 'Shaft displacements', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
+  { key: 'film', label: 'Film thickness per flank and mesh', unit: 'm', match: (n) => n.startsWith('film_'), logY: true, firstShown: 2 },
+  { key: 'accel', label: 'Wheel accelerations', unit: 'rad/s²', match: (n) => n.startsWith('accel_') },
+  { key: 'load', label: 'Mesh loads per flank', unit: 'N', match: (n) => n.startsWith('load_'), firstShown: 2 },
+  { key: 'bearing', label: 'Bearing forces', unit: 'N', match: (n) => n.startsWith('bearing_') },
+  { key: 'angle', label: 'Wheel angles and input speed', unit: '', match: (n) => n.startsWith('phi_') || n === 'speed_in' },
+];
+
+const ORDER = ['x1', 'y1', 'x2', 'y2'];
+function channelOrder(a, b) {
+  const ia = ORDER.indexOf(a), ib = ORDER.indexOf(b);
+  if (ia >= 0 || ib >= 0) return (ia < 0 ? 99 : ia) - (ib < 0 ? 99 : ib);
+  const key = (n) => n.replace(/1st|2nd|3rd|4th|5th|6th|rev(erse)?/, (g) => String(GEARS.findIndex((x) => x.startsWith(g.slice(0, 3))) + 1));
+  return key(a).localeCompare(key(b), 'en', { numeric: true });
+}
+
+const notAvailable = (what) => h('p', { class: 'not-available' }, `${what}: not available in this result.`);
+
+/** The natural frequencies of a result's modal section (elastic modes only). */
+function naturalFrequencies(result) {
+  const modes = result?.modal?.modes;
+  if (!Array.isArray(modes)) return [];
+  return modes.filter((m) => !m.rigid_body && Number.isFinite(m.frequency_hz) && m.frequency_hz > 0);
+}
+
+/** Mesh frequency per pair: the modal section's, else the geometry's. */
+function meshFrequencies(result) {
+  const out = {};
+  const modal = result?.modal?.mesh_frequencies_hz;
+  for (const g of GEARS) {
+    const v = modal?.[g] ?? result?.geometry?.[g]?.mesh_frequency_hz;
+    if (Number.isFinite(v)) out[g] = v;
+  }
+  return out;
+}
+
+export class ResultView {
+  constructor(root) {
+    this.root = root;
+    this.result = null;
+    this.overlay = null;
+    this.spectrumCache = new WeakMap();
+  }
+
+  /** Shows a result (`meta`: {id, name}). */
+  show(result, meta) {
+    this.result = result;
+    this.meta = meta;
+    this.overlay = null;
+    this.render();
+  }
+
+  /** Overlays a second result on the spectra (null removes it). */
+  setOverlay(result, meta) {
+    this.overlay = result ? { result, meta } : null;
+    this.renderSpectra();
+    this.renderOverlayNote();
+  }
+
+  render() {
+    const r = this.result;
+    this.spectraBox = h('div', { class: 'card-body' });
+    this.historyBox = h('div', { class: 'card-body' });
+    this.tfBox = h('div', { class: 'card-body' });
+    this.overlayNote = h('p', { class: 'overlay-note', 'aria-live': 'polite' });
+    this.root.replaceChildren(
+      h('section', { class: 'card', 'aria-labelledby': 'h-metrics' },
+        h('h3', { id: 'h-metrics' }, 'Rattle metrics per gear'),
+        this.metricsSection(r)),
+      h('section', { class: 'card', 'aria-labelledby': 'h-spectra' },
+        h('h3', { id: 'h-spectra' }, 'Spectra'),
+        this.overlayNote,
+        this.spectraBox),
+      h('section', { class: 'card', 'aria-labelledby': 'h-history' },
+        h('h3', { id: 'h-history' }, 'Time histories'),
+        this.historyBox),
+      h('div', { class: 'two-col' },
+        h('section', { class: 'card', 'aria-labelledby': 'h-tf' },
+          h('h3', { id: 'h-tf' }, 'Time-frequency map'),
+          this.tfBox),
+        h('section', { class: 'card', 'aria-labelledby': 'h-modes' },
+          h('h3', { id: 'h-modes' }, 'Linearised modes'),
+          this.modesSection(r))),
+    );
+    this.renderSpectra();
+    this.renderHistories();
+    this.renderTimeFrequency();
+  }
+
+  renderOverlayNote() {
+    const o = this.overlay;
+    this.overlayNote.textContent = o
+      ? `Dashed: overlay ${o.meta?.name ? `“${o.meta.name}” ` : ''}(${o.meta?.id ?? ''}), rattling gears: ${(o.result.metrics?.rattling_gears ?? []).join(', ') || 'none'}.`
+      : '';
+  }
+
+  // ---- metrics ------------------------------------------------------------------------
+
+  metricsSection(r) {
+    const m = r?.metrics;
+    if (!m?.gears) return notAvailable('Metrics');
+    const mesh = meshFrequencies(r);
+    const um = (v) => (Number.isFinite(v) ? fmt(v * 1e6) : '–');
+    const cols = [
+      ['Rattles', (g) => (g.rattles ? 'yes' : 'no')],
+      ['Impacts / cycle, drive', (g) => fmt(g.impacts_per_cycle_drive)],
+      ['Impacts / cycle, coast', (g) => fmt(g.impacts_per_cycle_coast)],
+      ['Mean impact velocity (m/s)', (g) => fmt(g.mean_impact_velocity_m_s)],
+      ['Rattle power (W)', (g) => fmt(g.rattle_power_w)],
+      ['RMS acceleration (rad/s²)', (g) => fmt(g.rms_acceleration_rad_s2)],
+      ['Peak acceleration (rad/s²)', (g) => fmt(g.peak_acceleration_rad_s2)],
+      ['Min film, drive (µm)', (g) => um(g.min_film_drive_m)],
+      ['Min film, coast (µm)', (g) => um(g.min_film_coast_m)],
+      ['Rattle ratio', (g) => fmt(g.rattle_ratio)],
+    ];
+    const rattling = new Set(m.rattling_gears ?? GEARS.filter((g) => m.gears[g]?.rattles));
+    const rows = GEARS.filter((g) => m.gears[g]).map((gear) => {
+      const g = m.gears[gear];
+      const rattles = rattling.has(gear);
+      return h('tr', { class: rattles ? 'rattling' : null, dataset: { gear } },
+        h('th', { scope: 'row' }, gear, rattles ? h('span', { class: 'badge' }, 'rattles') : null),
+        cols.map(([, f]) => h('td', { class: 'num' }, f(g))),
+        h('td', { class: 'num' }, mesh[gear] != null ? fmt(mesh[gear], 5) : '–'));
+    });
+    const summary = [
+      `Rattling gears: ${[...rattling].join(', ') || 'none'}.`,
+      Number.isFinite(m.total_rattle_power_w) ? ` Total rattle power ${fmt(m.total_rattle_power_w)} W.` : '',
+      Number.isFinite(m.engine_cycles) ? ` ${fmt(m.engine_cycles)} engine cycles in ${fmt(m.recorded_s)} s recorded.` : '',
+      m.film_floor_steps ? ` ${m.film_floor_steps} steps reached the film floor.` : '',
+    ].join('');
+    return h('div', {},
+      h('p', { id: 'rattling-summary', class: 'summary' }, summary),
+      h('div', { class: 'table-scroll' },
+        h('table', { id: 'metrics-table', class: 'data-table' },
+          h('caption', { class: 'sr-only' }, 'Rattle metrics per gear; rattling gears are marked'),
+          h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Gear'),
+            cols.map(([t]) => h('th', { scope: 'col' }, t)),
+            h('th', { scope: 'col' }, 'Mesh frequency (Hz)'))),
+          h('tbody', {}, rows))));
+  }
+
+  // ---- spectra ------------------------------------------------------------------------
+
+  /** The spectra of a result for one group: from the result, else computed here. */
+  spectraOf(result, group) {
+    let cache = this.spectrumCache.get(result);
+    if (!cache) this.spectrumCache.set(result, (cache = {}));
+    if (cache[group.key] !== undefined) return cache[group.key];
+    let out = null;
+    const sp = result?.spectra;
+    if (sp?.frequency_hz && sp.channels) {
+      const names = Object.keys(sp.channels).filter(group.match).sort(channelOrder);
+      if (names.length) out = { frequency_hz: sp.frequency_hz, channels: Object.fromEntries(names.map((n) => [n, sp.channels[n]])), fromResult: true };
+    } else if (result?.time_histories?.channels) {
+      const th = result.time_histories;
+      const names = Object.keys(th.channels).filter(group.match).sort(channelOrder);
+      if (names.length) out = spectraFromHistories(th, names);
+    }
+    cache[group.key] = out;
+    return out;
+  }
+
+  renderSpectra() {
+    const box = this.spectraBox;
+    if (!box) return;
+    const r = this.result;
+    this.spectrumState ??= { group: 'displacement', logX: false, logY: true, hidden: new Set(), marks: { natural: true, mesh: true, peaks: true } };
+    const st = this.spectrumState;
+    const group = SPECTRUM_GROUPS.find((g) => g.key === st.group);
+    const sp = this.spectraOf(r, group);
+    const controls = h('div', { class: 'controls' },
+      h('label', {}, 'Channels ',
+        h('select', {
+          id: 'spectrum-group',
+          onchange: (e) => { st.group = e.target.value; this.renderSpectra(); },
+        }, SPECTRUM_GROUPS.map((g) => h('option', { value: g.key, selected: g.key === st.group }, g.label)))),
+      h('label', { class: 'check' }, h('input', {
+        type: 'checkbox', id: 'spectrum-logx', checked: st.logX,
+        onchange: (e) => { st.logX = e.target.checked; this.plot?.setOptions({ logX: st.logX }); },
+      }), 'Log frequency'),
+      h('label', { class: 'check' }, h('input', {
+        type: 'checkbox', id: 'spectrum-logy', checked: st.logY,
+        onchange: (e) => { st.logY = e.target.checked; this.plot?.setOptions({ logY: st.logY }); },
+      }), 'Log amplitude'),
+      ['natural', 'mesh', 'peaks'].map((k) => h('label', { class: 'check' }, h('input', {
+        type: 'checkbox', checked: st.marks[k],
+        onchange: (e) => { st.marks[k] = e.target.checked; this.renderSpectra(); },
+      }), { natural: 'Natural frequencies', mesh: 'Mesh frequencies', peaks: 'Peaks' }[k])),
+    );
+    if (!sp) {
+      box.replaceChildren(controls, notAvailable(`Spectra of ${group.label.toLowerCase()}`));
+      this.plot = null;
+      return;
+    }
+    const names = Object.keys(sp.channels);
+    const colourOf = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
+    const tables = [{
+      x: sp.frequency_hz,
+      series: names.map((n) => ({ label: n, values: sp.channels[n], stroke: colourOf(n), show: !st.hidden.has(n) })),
+    }];
+    let overlayNames = [];
+    if (this.overlay) {
+      const osp = this.spectraOf(this.overlay.result, group);
+      if (osp) {
+        overlayNames = Object.keys(osp.channels).filter((n) => names.includes(n));
+        tables.push({
+          x: osp.frequency_hz,
+          series: overlayNames.map((n) => ({ label: `${n} (B)`, values: osp.channels[n], stroke: colourOf(n), dash: [6, 4], show: !st.hidden.has(n) })),
+        });
+      }
+    }
+    // peaks: the result's, else the largest local maxima here
+    const peaks = [];
+    for (const n of names) {
+      const list = Array.isArray(r.peaks?.[n]) ? r.peaks[n] : findPeaks(sp.frequency_hz, sp.channels[n], 3);
+      for (const p of list.slice(0, 5)) peaks.push({ channel: n, ...p });
+    }
+    const markers = [];
+    const natural = naturalFrequencies(r);
+    if (st.marks.natural) natural.forEach((m, i) => markers.push({ x: m.frequency_hz, label: `f${i + 1}`, color: '#555', dash: [2, 3], row: 0 }));
+    const mesh = meshFrequencies(r);
+    if (st.marks.mesh) Object.entries(mesh).forEach(([g, f]) => markers.push({ x: f, label: `${g} mesh`, color: '#8a4f00', dash: [8, 3], row: 1 }));
+    const points = st.marks.peaks ? peaks.map((p) => ({ x: p.frequency_hz, y: p.amplitude, series: p.channel })) : [];
+
+    const toggles = h('fieldset', { class: 'toggles' }, h('legend', {}, 'Show channels'),
+      names.map((n) => h('label', { class: 'check' },
+        h('input', {
+          type: 'checkbox', checked: !st.hidden.has(n), dataset: { channel: n },
+          onchange: (e) => {
+            if (e.target.checked) st.hidden.delete(n); else st.hidden.add(n);
+            this.plot.setShow(n, e.target.checked);
+            if (overlayNames.includes(n)) this.plot.setShow(`${n} (B)`, e.target.checked);
+          },
+        }),
+        h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
+    const plotBox = h('div', { id: 'spectrum-plot', 'aria-label': `Amplitude spectra of ${group.label}; keys: + and − zoom, arrows pan, 0 resets` });
+    const source = sp.fromResult ? '' : ' Computed in the browser from the time histories (Hann window, one-sided amplitude): this result has no spectra section.';
+    box.replaceChildren(controls, toggles,
+      h('p', { class: 'hint' }, `Amplitude (${group.unit}) against frequency. Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
+      plotBox,
+      zoomButtons(() => this.plot),
+      this.peaksTable(peaks, group.unit, natural, mesh));
+    this.plot?.destroy();
+    this.plot = new LinePlot(plotBox, {
+      xLabel: 'frequency (Hz)', yLabel: `amplitude (${group.unit})`,
+      logX: st.logX, logY: st.logY, markers, points,
+    });
+    this.plot.setTables(tables);
+  }
+
+  peaksTable(peaks, unit, natural, mesh) {
+    const peakRows = peaks.map((p) => h('tr', {}, h('td', {}, p.channel), h('td', { class: 'num' }, fmt(p.frequency_hz, 5)), h('td', { class: 'num' }, fmt(p.amplitude))));
+    return h('div', { class: 'side-tables' },
+      h('details', {}, h('summary', {}, `Main peaks (${peaks.length})`),
+        h('table', { class: 'data-table compact', id: 'peaks-table' },
+          h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Channel'), h('th', { scope: 'col' }, 'Frequency (Hz)'), h('th', { scope: 'col' }, `Amplitude (${unit})`))),
+          h('tbody', {}, peakRows))),
+      h('details', {}, h('summary', {}, `Natural frequencies (${natural.length})`),
+        natural.length
+          ? h('ol', { class: 'freq-list' }, natural.map((m) => h('li', {}, `${fmt(m.frequency_hz, 5)} Hz${m.dominant_dof ? ` (${m.dominant_dof})` : ''}`)))
+          : notAvailable('Natural frequencies')),
+      h('details', {}, h('summary', {}, 'Mesh frequencies'),
+        h('ul', { class: 'freq-list', id: 'mesh-frequencies' }, Object.entries(mesh).map(([g, f]) => h('li', {}, `${g}: ${fmt(f, 5)} Hz`)))));
+  }
+
+  // ---- time histories -----------------------------------------------------------------
+
+  renderHistories() {
+    const box = this.historyBox;
+    const th = this.result?.time_histories;
+    if (!th?.time_s?.length || !th.channels) {
+      box.replaceChildren(notAvailable('Time histories'));
+      return;
+    }
+    this.historyState ??= { group: 'displacement', hidden: {} };
+    const st = this.historyState;
+    const groups = HISTORY_GROUPS.filter((g) => Object.keys(th.channels).some(g.match));
+    if (!groups.some((g) => g.key === st.group)) st.group = groups[0]?.key;
+    const group = groups.find((g) => g.key === st.group);
+    const names = Object.keys(th.channels).filter(group.match).sort(channelOrder);
+    if (!st.hidden[group.key]) {
+      st.hidden[group.key] = new Set(group.firstShown ? names.slice(group.firstShown) : []);
+    }
+    const hidden = st.hidden[group.key];
+    const unitOf = (n) => (th.units?.[n] ?? group.unit).replace('^2', '²');
+    const unit = group.unit || [...new Set(names.map(unitOf))].join(', ');
+    const colourOf = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
+    let logY = !!group.logY && names.every((n) => th.channels[n].every((v) => v > 0));
+    const controls = h('div', { class: 'controls' },
+      h('label', {}, 'Channels ', h('select', {
+        id: 'history-group',
+        onchange: (e) => { st.group = e.target.value; this.renderHistories(); },
+      }, groups.map((g) => h('option', { value: g.key, selected: g.key === st.group }, g.label)))),
+      group.logY ? h('label', { class: 'check' }, h('input', {
+        type: 'checkbox', checked: logY,
+        onchange: (e) => { logY = e.target.checked; this.historyPlot.setOptions({ logY }); },
+      }), 'Log scale') : null);
+    const toggles = h('fieldset', { class: 'toggles' }, h('legend', {}, 'Show channels'),
+      names.map((n) => h('label', { class: 'check' },
+        h('input', {
+          type: 'checkbox', checked: !hidden.has(n),
+          onchange: (e) => { if (e.target.checked) hidden.delete(n); else hidden.add(n); this.historyPlot.setShow(n, e.target.checked); },
+        }),
+        h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
+    const plotBox = h('div', { id: 'history-plot', 'aria-label': `Time histories of ${group.label}; keys: + and − zoom, arrows pan, 0 resets` });
+    box.replaceChildren(controls, toggles,
+      h('p', { class: 'hint' }, `${th.time_s.length.toLocaleString('en')} samples per channel at ${fmt(th.sample_rate_hz)} Hz, after the discarded start-up; drawn decimated to the screen width.`),
+      plotBox, zoomButtons(() => this.historyPlot));
+    this.historyPlot?.destroy();
+    this.historyPlot = new LinePlot(plotBox, { xLabel: 'time (s)', yLabel: unit ? `${group.label.toLowerCase()} (${unit})` : group.label, logY });
+    this.historyPlot.setTables([{
+      x: th.time_s,
+      series: names.map((n) => ({ label: n, values: th.channels[n], stroke: colourOf(n), show: !hidden.has(n) })),
+    }]);
+  }
+
+  // ---- time-frequency map ---------------------------------------------------------------
+
+  renderTimeFrequency() {
+    const box = this.tfBox;
+    const r = this.result;
+    const fromResult = r?.time_frequency && typeof r.time_frequency === 'object' ? Object.keys(r.time_frequency) : [];
+    const th = r?.time_histories;
+    const computable = th?.channels ? Object.keys(th.channels).filter((n) => /^[xy][12]$|^accel_|^bearing_/.test(n)).sort(channelOrder) : [];
+    const channels = fromResult.length ? fromResult : computable;
+    if (!channels.length) {
+      box.replaceChildren(notAvailable('Time-frequency map'));
+      return;
+    }
+    this.tfChannel = channels.includes(this.tfChannel) ? this.tfChannel : channels.find((c) => c.startsWith('accel_')) ?? channels[0];
+    const readout = h('p', { class: 'readout', 'aria-live': 'polite' }, 'Point at the map, or focus it and use the arrow keys, to read a value.');
+    const canvas = h('canvas', { id: 'tf-canvas', class: 'heatmap', 'aria-label': 'Time-frequency map; arrow keys move the readout cursor' });
+    const method = h('p', { class: 'hint' });
+    const load = () => {
+      let map;
+      if (fromResult.length) {
+        map = r.time_frequency[this.tfChannel];
+        method.textContent = map?.method ? `Method: ${map.method}.` : '';
+      } else {
+        const t0 = th.time_s[0] ?? 0;
+        map = this.tfCache?.[this.tfChannel] ?? stft(th.channels[this.tfChannel], th.sample_rate_hz, t0);
+        (this.tfCache ??= {})[this.tfChannel] = map;
+        method.textContent = `${map?.method ?? 'STFT'}: this result has no time-frequency section.`;
+      }
+      this.heat.setMap(map, this.tfChannel);
+    };
+    box.replaceChildren(
+      h('div', { class: 'controls' },
+        h('label', {}, 'Channel ', h('select', {
+          id: 'tf-channel',
+          onchange: (e) => { this.tfChannel = e.target.value; load(); },
+        }, channels.map((c) => h('option', { value: c, selected: c === this.tfChannel }, c)))),
+        h('label', {}, 'Range ', h('select', {
+          onchange: (e) => this.heat.setRange(Number(e.target.value)),
+        }, [40, 60, 80, 100].map((d) => h('option', { value: d, selected: d === 60 }, `${d} dB`))))),
+      h('div', { class: 'heatmap-box' }, canvas),
+      readout, method);
+    this.heat = new HeatMap(canvas, readout);
+    load();
+  }
+
+  // ---- modes --------------------------------------------------------------------------
+
+  modesSection(r) {
+    const modes = r?.modal?.modes;
+    if (!Array.isArray(modes) || !modes.length) return notAvailable('Modes');
+    const rows = modes.map((m, i) => h('tr', { class: m.rigid_body ? 'rigid' : null },
+      h('th', { scope: 'row' }, String(i + 1)),
+      h('td', { class: 'num' }, fmt(m.frequency_hz, 5)),
+      h('td', {}, m.dominant_dof ?? '–', m.rigid_body ? ' (rigid body)' : ''),
+      h('td', {}, m.shape && typeof m.shape === 'object' ? shapeDrawing(m.shape, i + 1) : '–')));
+    return h('div', { class: 'table-scroll' },
+      h('table', { class: 'data-table', id: 'modes-table' },
+        h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Mode'), h('th', { scope: 'col' }, 'Frequency (Hz)'),
+          h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Shape (normalised to the largest component)'))),
+        h('tbody', {}, rows)));
+  }
+}
+
+/** A mode shape as a bar per coordinate, normalised to the largest magnitude. */
+function shapeDrawing(shape, index) {
+  const entries = Object.entries(shape).filter(([, v]) => Number.isFinite(v));
+  const max = Math.max(...entries.map(([, v]) => Math.abs(v)), 1e-300);
+  const bw = 22, H = 70, mid = 34;
+  const width = entries.length * bw + 4;
+  const el = svg('svg', { viewBox: `0 0 ${width} ${H + 14}`, width, height: H + 14, role: 'img', class: 'shape',
+    'aria-label': `Mode ${index} shape: ` + entries.map(([k, v]) => `${k} ${(v / max).toFixed(2)}`).join(', ') });
+  el.append(svg('line', { x1: 0, x2: width, y1: mid, y2: mid, stroke: 'currentColor', 'stroke-width': 0.5 }));
+  entries.forEach(([k, v], i) => {
+    const a = v / max;
+    const hgt = Math.abs(a) * (mid - 4);
+    el.append(svg('rect', {
+      x: 2 + i * bw + 3, width: bw - 6, y: a >= 0 ? mid - hgt : mid, height: Math.max(0.5, hgt),
+      fill: a >= 0 ? '#0072B2' : '#D55E00',
+    }, svg('title', {}, `${k}: ${a.toFixed(3)}`)));
+    el.append(svg('text', { x: 2 + i * bw + bw / 2, y: H + 10, 'text-anchor': 'middle', 'font-size': 8, fill: 'currentColor' }, k.replace('phi_', 'φ')));
+  });
+  return el;
+}
+
+function zoomButtons(getPlot) {
+  const b = (text, label, f) => h('button', { type: 'button', class: 'small', 'aria-label': label, onclick: () => { const p = getPlot(); if (p?.plot) f(p); } }, text);
+  return h('div', { class: 'zoom-buttons', role: 'toolbar', 'aria-label': 'Zoom' },
+    b('Zoom in', 'Zoom in', (p) => p.zoomBy(0.5)),
+    b('Zoom out', 'Zoom out', (p) => p.zoomBy(2)),
+    b('◀', 'Pan left', (p) => p.panBy(-0.25)),
+    b('▶', 'Pan right', (p) => p.panBy(0.25)),
+    b('Reset zoom', 'Reset zoom', (p) => p.reset()));
+}

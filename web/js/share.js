@@ -1,0 +1,87 @@
+// The share bar of a result: its permanent link /r/{id} with a copy button, downloads
+// (result JSON and CSV), and overlaying a second result, named by its link, on the spectra.
+
+import * as api from './api.js';
+import { h, download, announce } from './dom.js';
+
+/** Links of a job to the CSV exports the server offers, by label. */
+function csvLinks(id, job) {
+  const out = [];
+  const links = job?.links ?? {};
+  for (const [key, value] of Object.entries(links)) {
+    const href = typeof value === 'string' ? value : value?.href;
+    if (href && /csv/i.test(key + href)) out.push({ label: key.replace(/_/g, ' '), href });
+  }
+  if (!out.length) {
+    // the paths of docs/service.md
+    const base = api.resultUrl(id);
+    out.push({ label: 'spectra CSV', href: `${base}/spectra.csv` }, { label: 'time histories CSV', href: `${base}/time-histories.csv` });
+  }
+  return out;
+}
+
+/** A CSV of the time histories, made here from the result JSON. */
+export function historiesCsv(result) {
+  const th = result.time_histories;
+  const names = Object.keys(th.channels);
+  const lines = [['time_s', ...names.map((n) => (th.units?.[n] ? `${n} (${th.units[n]})` : n))].join(',')];
+  for (let i = 0; i < th.time_s.length; i++) lines.push([th.time_s[i], ...names.map((n) => th.channels[n][i])].join(','));
+  return lines.join('\n') + '\n';
+}
+
+/**
+ * Draws the share bar.
+ * @param {HTMLElement} root
+ * @param {{id, job, result, onOverlay: (id|null) => Promise<void>}} opts
+ */
+export function renderShareBar(root, { id, job, result, onOverlay }) {
+  const url = api.shareUrl(id);
+  const status = h('span', { class: 'copy-status', role: 'status' });
+  const link = h('input', { id: 'share-link', type: 'text', readOnly: true, value: url, 'aria-label': 'Permanent link to this result', onfocus: (e) => e.target.select() });
+  const copy = h('button', {
+    type: 'button', id: 'copy-link',
+    onclick: async () => {
+      try {
+        await navigator.clipboard.writeText(url);
+      } catch {
+        link.select();
+        document.execCommand?.('copy');
+      }
+      status.textContent = 'Link copied.';
+      announce('Link copied');
+      setTimeout(() => (status.textContent = ''), 3000);
+    },
+  }, 'Copy link');
+  const overlayInput = h('input', { id: 'overlay-link', type: 'text', placeholder: 'link /r/… or id of another result', 'aria-label': 'Link of a result to overlay on the spectra' });
+  const overlayStatus = h('span', { class: 'overlay-status', role: 'status' });
+  const overlayForm = h('form', {
+    class: 'overlay-form',
+    onsubmit: async (e) => {
+      e.preventDefault();
+      const other = api.idFromLink(overlayInput.value);
+      if (!other) { overlayStatus.textContent = 'Give a share link or a result id.'; return; }
+      overlayStatus.textContent = 'Loading…';
+      try {
+        await onOverlay(other);
+        overlayStatus.textContent = 'Overlaid on the spectra (dashed).';
+      } catch (err) {
+        overlayStatus.textContent = `Cannot overlay: ${err.message}`;
+      }
+    },
+  },
+  h('label', { for: 'overlay-link' }, 'Compare with'), overlayInput,
+  h('button', { type: 'submit' }, 'Overlay'),
+  h('button', { type: 'button', onclick: async () => { await onOverlay(null); overlayStatus.textContent = 'Overlay removed.'; overlayInput.value = ''; } }, 'Remove overlay'),
+  overlayStatus);
+
+  root.replaceChildren(
+    h('div', { class: 'share-row' },
+      h('label', { for: 'share-link' }, 'Share'), link, copy, status),
+    h('div', { class: 'share-row' },
+      h('span', { class: 'label' }, 'Download'),
+      h('a', { class: 'button', id: 'download-json', href: api.resultUrl(id), download: `rattle-${id}.json` }, 'Result JSON'),
+      csvLinks(id, job).map((l) => h('a', { class: 'button', href: l.href, download: '' }, l.label)),
+      result?.time_histories ? h('button', { type: 'button', onclick: () => download(`rattle-${id}-time-histories.csv`, historiesCsv(result), 'text/csv') }, 'Time histories CSV (made here)') : null),
+    overlayForm,
+  );
+}
