@@ -150,7 +150,7 @@ export class ConfigForm {
     ));
     return this.group('excitation', 'Excitation (input-shaft speed)', [
       this.numberField('excitation.mean_speed_rpm', 'Idle speed (mean)', 'rpm', { min: 0 }),
-      h('table', { class: 'grid-table', 'aria-label': 'Engine orders of the speed fluctuation' },
+      h('table', { class: 'grid-table orders', 'aria-label': 'Engine orders of the speed fluctuation' },
         h('thead', {}, h('tr', {},
           h('th', { scope: 'col' }, ''),
           h('th', { scope: 'col' }, 'Engine order'),

@@ -328,8 +328,9 @@ export class LinePlot {
     ctx.rect(left, top, width, height);
     ctx.clip();
     ctx.font = `${11 * pr}px system-ui, sans-serif`;
-    let lastLabelX = -Infinity;
-    for (const m of this.options.markers ?? []) {
+    const lastLabelX = [];
+    const markers = [...(this.options.markers ?? [])].sort((a, b) => a.x - b.x);
+    for (const m of markers) {
       if (m.x < this.view.min || m.x > this.view.max) continue;
       const px = u.valToPos(m.x, 'x', true);
       ctx.strokeStyle = m.color ?? '#666';
@@ -339,10 +340,13 @@ export class LinePlot {
       ctx.moveTo(px, top);
       ctx.lineTo(px, top + height);
       ctx.stroke();
-      if (m.label && px - lastLabelX > 40 * pr) {
+      // a label only where it does not run into the previous one of its row
+      const row = m.row ?? 0;
+      const w = ctx.measureText(m.label ?? '').width;
+      if (m.label && px >= (lastLabelX[row] ?? -Infinity)) {
         ctx.fillStyle = m.color ?? '#666';
-        ctx.fillText(m.label, px + 3 * pr, top + (m.row ?? 0) * 13 * pr + 12 * pr);
-        lastLabelX = px;
+        ctx.fillText(m.label, px + 3 * pr, top + row * 13 * pr + 12 * pr);
+        lastLabelX[row] = px + w + 8 * pr;
       }
     }
     ctx.setLineDash([]);

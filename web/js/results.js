@@ -86,13 +86,14 @@ export class ResultView {
       h('section', { class: 'card', 'aria-labelledby': 'h-metrics' },
         h('h3', { id: 'h-metrics' }, 'Rattle metrics per gear'),
         this.metricsSection(r)),
-      h('section', { class: 'card', 'aria-labelledby': 'h-spectra' },
-        h('h3', { id: 'h-spectra' }, 'Spectra'),
-        this.overlayNote,
-        this.spectraBox),
-      h('section', { class: 'card', 'aria-labelledby': 'h-history' },
-        h('h3', { id: 'h-history' }, 'Time histories'),
-        this.historyBox),
+      h('div', { class: 'plots' },
+        h('section', { class: 'card', 'aria-labelledby': 'h-spectra' },
+          h('h3', { id: 'h-spectra' }, 'Spectra'),
+          this.overlayNote,
+          this.spectraBox),
+        h('section', { class: 'card', 'aria-labelledby': 'h-history' },
+          h('h3', { id: 'h-history' }, 'Time histories'),
+          this.historyBox)),
       h('div', { class: 'two-col' },
         h('section', { class: 'card', 'aria-labelledby': 'h-tf' },
           h('h3', { id: 'h-tf' }, 'Time-frequency map'),
@@ -137,8 +138,8 @@ export class ResultView {
       const g = m.gears[gear];
       const rattles = rattling.has(gear);
       return h('tr', { class: rattles ? 'rattling' : null, dataset: { gear } },
-        h('th', { scope: 'row' }, gear, rattles ? h('span', { class: 'badge' }, 'rattles') : null),
-        cols.map(([, f]) => h('td', { class: 'num' }, f(g))),
+        h('th', { scope: 'row' }, gear),
+        cols.map(([, f], i) => h('td', { class: i === 0 ? 'rattles' : 'num' }, f(g))),
         h('td', { class: 'num' }, mesh[gear] != null ? fmt(mesh[gear], 5) : '–'));
     });
     const summary = [

@@ -1,0 +1,267 @@
+// End-to-end test of the page in Debian's headless Chromium, against the real server:
+// `rattle serve` on port 0 with a temporary SQLite database, serving web/.
+//
+//   node --test tests/browser/          (after `npm ci` here and in web/, and cargo build)
+//
+// RATTLE_BIN overrides the binary (default target/debug/rattle); RATTLE_TEST_SERVER=mock
+// runs tests/browser/mock-server.mjs instead (only for working on the page before the
+// service exists). Screenshots of the result view go to tests/browser/artifacts/.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, mkdirSync, rmSync, existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const root = resolve(here, '../..');
+const artifacts = join(here, 'artifacts');
+const BIN = process.env.RATTLE_BIN ?? join(root, 'target/debug/rattle');
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const ARGS = [
+  '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+];
+
+let server, base, browser, tmp;
+const serverLog = [];
+
+/** Starts the server and resolves with the address it prints. */
+function startServer() {
+  tmp = mkdtempSync(join(tmpdir(), 'rattle-browser-'));
+  const [cmd, args] = process.env.RATTLE_TEST_SERVER === 'mock'
+    ? [process.execPath, [join(here, 'mock-server.mjs'), '--bin', BIN, '--web', join(root, 'web')]]
+    : [BIN, ['serve', '--addr', '127.0.0.1:0', '--database', `sqlite://${join(tmp, 'rattle.db')}`, '--web-dir', join(root, 'web')]];
+  if (!existsSync(cmd)) throw new Error(`${cmd} is missing: build it with cargo build -p rattle-server --bin rattle`);
+  server = spawn(cmd, args, { cwd: root, stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, RUST_LOG: process.env.RUST_LOG ?? 'info' } });
+  return new Promise((resolveAddr, reject) => {
+    const timer = setTimeout(() => reject(new Error(`server printed no address in 60 s:\n${serverLog.join('')}`)), 60_000);
+    let buffer = '';
+    server.stdout.on('data', (chunk) => {
+      buffer += chunk;
+      serverLog.push(String(chunk));
+      const m = buffer.match(/rattle listening on (http:\/\/\S+)/);
+      if (m) { clearTimeout(timer); resolveAddr(m[1].replace(/\/$/, '')); }
+    });
+    server.stderr.on('data', (chunk) => serverLog.push(String(chunk)));
+    server.on('exit', (code) => { clearTimeout(timer); reject(new Error(`server exited with ${code}:\n${serverLog.join('')}`)); });
+  });
+}
+
+before(async () => {
+  mkdirSync(artifacts, { recursive: true });
+  base = await startServer();
+  // launch() gives every run a fresh temporary profile (user-data-dir)
+  browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS });
+});
+
+after(async () => {
+  await browser?.close();
+  if (server && server.exitCode === null) {
+    server.removeAllListeners('exit');
+    server.kill('SIGTERM');
+    await new Promise((r) => { server.on('exit', r); setTimeout(r, 5000); });
+  }
+  if (tmp) rmSync(tmp, { recursive: true, force: true });
+});
+
+/** A new context and page that fail the test on any page error or failed request. */
+async function openPage(viewport = { width: 1440, height: 900 }) {
+  const context = await browser.newContext({ viewport });
+  const page = await context.newPage();
+  const problems = [];
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('console', (msg) => { if (msg.type() === 'error' && !/status of 422/.test(msg.text())) problems.push(`console: ${msg.text()}`); });
+  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
+  return { context, page, problems };
+}
+
+/** The input bound to a configuration field path. */
+const field = (page, path) => page.locator(`[data-path="${path}"]`);
+
+/** Number of canvas pixels close to a colour (the plot's first series is #0072B2). */
+async function pixelsOfColour(page, selector, [r, g, b]) {
+  return page.$eval(selector, (el, [r, g, b]) => {
+    const canvas = el.querySelector('canvas');
+    const ctx = canvas.getContext('2d');
+    const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (Math.abs(data[i] - r) < 40 && Math.abs(data[i + 1] - g) < 40 && Math.abs(data[i + 2] - b) < 40 && data[i + 3] > 128) n++;
+    }
+    return n;
+  }, [r, g, b]);
+}
+
+/** Finite values per series of the uPlot instance of a plot box (index 0 is x). */
+async function seriesData(page, selector) {
+  return page.$eval(selector, (el) => {
+    const u = el.__plot;
+    return u.series.map((s, i) => ({
+      label: s.label,
+      show: s.show,
+      finite: i === 0 ? u.data[0].length : u.data[i].filter((v) => v != null && Number.isFinite(v)).length,
+      positive: i === 0 ? 0 : u.data[i].filter((v) => v > 0).length,
+    }));
+  });
+}
+
+test('configure, run a short reference run, read the spectra, share the link', { timeout: 300_000 }, async () => {
+  const { context, page, problems } = await openPage();
+  await page.goto(`${base}/`);
+  await page.waitForSelector('body[data-ready="true"]');
+
+  // the reference gearbox is loaded into the form and the JSON editor
+  const backlash = field(page, 'gear_pairs.1st.backlash_um');
+  await assert.doesNotReject(backlash.waitFor());
+  assert.equal(await backlash.inputValue(), '150');
+  assert.match(await page.inputValue('#json-editor'), /"backlash_um": 150/);
+
+  // change parameters: a parameter of the model, and the run length for a quick run
+  await backlash.fill('140');
+  await field(page, 'excitation.mean_speed_rpm').fill('800');
+  await field(page, 'simulation.duration_s').fill('0.05');
+  await field(page, 'simulation.discard_s').fill('0.01');
+  const json = JSON.parse(await page.inputValue('#json-editor'));
+  assert.equal(json.gear_pairs['1st'].backlash_um, 140, 'the form edit reaches the configuration JSON');
+  assert.equal(json.excitation.mean_speed_rpm, 800);
+  assert.equal(json.simulation.duration_s, 0.05);
+
+  // record every value the progress bar takes
+  await page.evaluate(() => {
+    const bar = document.getElementById('run-progress');
+    window.progressLog = [];
+    new MutationObserver(() => window.progressLog.push(Number(bar.value)))
+      .observe(bar, { attributes: true, attributeFilter: ['value'] });
+  });
+  const submitted = page.waitForResponse((r) => r.url().endsWith('/api/v1/simulations') && r.request().method() === 'POST');
+  await page.click('#run-button');
+  const response = await submitted;
+  assert.equal(response.status(), 202, `submission answered ${response.status()}: ${await response.text()}`);
+  const job = await response.json();
+  assert.ok(job.id, 'the 202 body names the job');
+  await assert.doesNotReject(page.locator('#run-status').waitFor({ state: 'visible' }));
+
+  // the finished run opens its share URL with the metrics
+  await page.waitForURL(`**/r/${job.id}`, { timeout: 240_000 });
+  await page.waitForSelector('#metrics-table tbody tr');
+  const progress = await page.evaluate(() => window.progressLog);
+  assert.ok(progress.length >= 1, 'the progress bar was updated');
+  for (let i = 1; i < progress.length; i++) assert.ok(progress[i] >= progress[i - 1], `progress never goes back: ${progress}`);
+  assert.equal(Math.max(...progress), 1, `progress ends full: ${progress}`);
+  assert.equal(await page.$eval('#run-progress', (el) => el.value), 1);
+  const first = await page.$eval('#run-progress', () => window.progressLog[0]);
+  console.log(`# progress values seen: ${progress.map((v) => v.toFixed(2)).join(' ')}`);
+  assert.ok(first < 1 || progress.length === 1, 'the bar starts below full');
+  await page.evaluate(() => window.progressLog.unshift(0));
+
+  // metrics: a row per gear, rattling gears marked
+  const rows = await page.$$eval('#metrics-table tbody tr', (trs) => trs.map((tr) => ({ gear: tr.dataset.gear, rattling: tr.classList.contains('rattling'), text: tr.innerText })));
+  assert.deepEqual(rows.map((r) => r.gear), ['1st', '2nd', '3rd', '4th', '5th', '6th', 'reverse']);
+  const result = await (await context.request.get(`${base}/api/v1/simulations/${job.id}/result`)).json();
+  assert.deepEqual(rows.filter((r) => r.rattling).map((r) => r.gear), result.metrics.rattling_gears, 'the highlighted rows are the rattling gears');
+  assert.ok(rows.every((r) => /\d/.test(r.text)));
+
+  // spectra drawn with data: series hold positive amplitudes and the canvas shows them
+  await page.waitForSelector('#spectrum-plot canvas');
+  const spectra = await seriesData(page, '#spectrum-plot');
+  assert.deepEqual(spectra.slice(1).map((s) => s.label), ['x1', 'y1', 'x2', 'y2']);
+  assert.ok(spectra[0].finite > 20, `frequency points: ${spectra[0].finite}`);
+  for (const s of spectra.slice(1)) assert.ok(s.positive > 20, `${s.label} has amplitudes: ${JSON.stringify(s)}`);
+  assert.ok(Number(await page.getAttribute('#spectrum-plot', 'data-points')) > 80);
+  assert.ok(await pixelsOfColour(page, '#spectrum-plot', [0, 114, 178]) > 100, 'the x1 line is drawn on the canvas');
+
+  // channel toggle hides a series; log frequency re-draws with data
+  await page.uncheck('input[data-channel="x1"]');
+  assert.equal((await seriesData(page, '#spectrum-plot'))[1].show, false);
+  await page.check('input[data-channel="x1"]');
+  await page.check('#spectrum-logx');
+  assert.ok((await seriesData(page, '#spectrum-plot'))[1].positive > 20);
+  // zoom with the keyboard narrows the frequency range
+  const before = await page.$eval('#spectrum-plot', (el) => el.__plot.scales.x.max - el.__plot.scales.x.min);
+  await page.uncheck('#spectrum-logx');
+  await page.focus('#spectrum-plot');
+  await page.keyboard.press('+');
+  const afterZoom = await page.$eval('#spectrum-plot', (el) => el.__plot.scales.x.max - el.__plot.scales.x.min);
+  assert.ok(afterZoom < before * 0.6, `zoom: ${before} -> ${afterZoom}`);
+  await page.keyboard.press('0');
+
+  // time histories and the time-frequency map have data
+  const history = await seriesData(page, '#history-plot');
+  assert.ok(history[0].finite > 100 && history[1].finite > 100, `time history points: ${JSON.stringify(history.slice(0, 2))}`);
+  assert.ok(Number(await page.getAttribute('#tf-canvas', 'data-cells')) > 10);
+
+  const metricsText = await page.innerText('#metrics-table');
+  await page.screenshot({ path: join(artifacts, 'result-1440.png'), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.screenshot({ path: join(artifacts, 'result-laptop-1280.png'), fullPage: false });
+  await page.setViewportSize({ width: 2560, height: 1440 });
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(artifacts, 'result-monitor-2560.png'), fullPage: true });
+
+  // share: the permanent link opens the same result for someone else
+  const link = await page.inputValue('#share-link');
+  assert.equal(link, `${base}/r/${job.id}`);
+  const jsonHref = await page.getAttribute('#download-json', 'href');
+  const downloaded = await (await context.request.get(new URL(jsonHref, base).href)).json();
+  assert.deepEqual(downloaded.metrics, result.metrics, 'the JSON download is the result');
+
+  const other = await openPage({ width: 1366, height: 768 });
+  await other.page.goto(link);
+  await other.page.waitForSelector('#metrics-table tbody tr');
+  assert.equal(await other.page.innerText('#metrics-table'), metricsText, 'the share link shows the same metrics');
+  assert.equal(await other.page.getAttribute('#tab-result', 'aria-selected'), 'true');
+  // overlay a second result by its link on the spectra
+  await other.page.fill('#overlay-link', link);
+  await other.page.click('.overlay-form button[type="submit"]');
+  await other.page.waitForFunction(() => document.querySelector('#spectrum-plot').__plot?.series.some((s) => s.label === 'x1 (B)'));
+  const overlaid = await seriesData(other.page, '#spectrum-plot');
+  assert.ok(overlaid.find((s) => s.label === 'x1 (B)').positive > 20, 'the overlay has data');
+  await other.page.screenshot({ path: join(artifacts, 'share-overlay-1366.png'), fullPage: true });
+  assert.deepEqual(other.problems, []);
+  await other.context.close();
+
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('an invalid value shows the API error next to its field', { timeout: 120_000 }, async () => {
+  const { context, page, problems } = await openPage();
+  await page.goto(`${base}/`);
+  await page.waitForSelector('body[data-ready="true"]');
+  const input = field(page, 'gear_pairs.3rd.backlash_um');
+  await input.fill('-5');
+  await field(page, 'excitation.orders[0].amplitude_rpm').fill('-1');
+  const answered = page.waitForResponse((r) => r.url().endsWith('/api/v1/simulations') && r.request().method() === 'POST');
+  await page.click('#run-button');
+  const response = await answered;
+  assert.equal(response.status(), 422);
+  assert.match(response.headers()['content-type'], /application\/problem\+json/);
+  const body = await response.json();
+  assert.ok(body.errors.some((e) => e.field === 'gear_pairs.3rd.backlash_um'), JSON.stringify(body));
+
+  const error = page.locator('#f-gear_pairs_3rd_backlash_um-err');
+  await error.waitFor({ state: 'visible' });
+  const apiMessage = body.errors.find((e) => e.field === 'gear_pairs.3rd.backlash_um').message;
+  assert.ok((await error.innerText()).includes(apiMessage), 'the API message is shown');
+  assert.equal(await input.getAttribute('aria-invalid'), 'true');
+  // next to the field: the message sits in the same table cell as the input, just below it
+  assert.ok(await page.$eval('#f-gear_pairs_3rd_backlash_um', (el) => el.parentElement.contains(document.getElementById('f-gear_pairs_3rd_backlash_um-err'))));
+  const [ib, eb] = await Promise.all([input.boundingBox(), error.boundingBox()]);
+  assert.ok(eb.y >= ib.y + ib.height - 1 && eb.y - (ib.y + ib.height) < 40 && Math.abs(eb.x - ib.x) < 40, `error box ${JSON.stringify(eb)} below input ${JSON.stringify(ib)}`);
+  // the other named field is marked too, and the rest of the form is not
+  const orderError = body.errors.find((e) => e.field === 'excitation.orders[0].amplitude_rpm');
+  if (orderError) await page.locator('#f-excitation_orders_0__amplitude_rpm-err').waitFor({ state: 'visible' });
+  assert.equal(await field(page, 'gear_pairs.2nd.backlash_um').getAttribute('aria-invalid'), null);
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.path), 'gear_pairs.3rd.backlash_um', 'focus moves to the first field named');
+  await page.screenshot({ path: join(artifacts, 'field-error.png') });
+
+  // correcting the value clears its message
+  await input.fill('110');
+  assert.equal(await error.isVisible(), false);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
