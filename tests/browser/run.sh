@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The browser end-to-end test, from a fresh machine: installs Debian's Chromium when it is
+# missing, the page's and the test's npm packages (from their lockfiles), builds the
+# server, and runs the test against it in headless Chromium.
+#
+#   bash tests/browser/run.sh
+#
+# Environment: CHROMIUM (default /usr/bin/chromium), RATTLE_BIN (default: the debug build).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+cd "$root"
+
+chromium="${CHROMIUM:-/usr/bin/chromium}"
+if [ ! -x "$chromium" ]; then
+  echo "browser test: installing chromium with apt-get"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq chromium >/dev/null
+fi
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "browser test: installing nodejs and npm with apt-get"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq nodejs npm >/dev/null
+fi
+
+# page assets (uPlot into web/vendor/ by the postinstall script) and the test driver
+(cd web && npm ci --no-audit --no-fund --loglevel=error)
+(cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+
+if [ -z "${RATTLE_BIN:-}" ]; then
+  cargo build -p rattle-server --bin rattle
+  export RATTLE_BIN="$root/target/debug/rattle"
+fi
+
+cd tests/browser
+node --test --test-concurrency=1 page.test.mjs
