@@ -51,7 +51,7 @@ function view(job) {
     job.progress = job.outcome === 'succeeded' ? 1 : job.progress;
   }
   const { id, status, progress, error, created_at, name } = job;
-  return { id, status, progress, error, created_at, name, links: { self: `/api/v1/simulations/${id}`, result: `/api/v1/simulations/${id}/result`, share: `/r/${id}` } };
+  return { id, status, progress, error, created_at, name, links: { self: `/api/v1/simulations/${id}`, result: `/api/v1/simulations/${id}/result`, time_histories_csv: `/api/v1/simulations/${id}/result/time-histories.csv`, share: `/r/${id}` } };
 }
 
 function synthetic(result) {
@@ -137,13 +137,19 @@ const server = createServer(async (req, res) => {
       return send(res, 202, view(job));
     }
     if (p === '/api/v1/simulations' && req.method === 'GET') {
-      return send(res, 200, [...jobs.values()].reverse().slice(0, Number(url.searchParams.get('limit') || 20)).map(view));
+      return send(res, 200, { simulations: [...jobs.values()].reverse().slice(0, Number(url.searchParams.get('limit') || 20)).map(view) });
     }
-    let m = p.match(/^\/api\/v1\/simulations\/([^/]+)(\/result|\/cancel)?$/);
+    let m = p.match(/^\/api\/v1\/simulations\/([^/]+)(\/result|\/cancel|\/result\/time-histories\.csv)?$/);
     if (m) {
       const job = jobs.get(m[1]);
       if (!job) return problem(res, 404, 'not found', []);
       if (m[2] === '/cancel') { job.status = 'cancelled'; return send(res, 200, view(job)); }
+      if (m[2] === '/result/time-histories.csv') {
+        const th = JSON.parse(await readFile(job.resultFile, 'utf8')).time_histories;
+        const names = Object.keys(th.channels);
+        const lines = [['time_s', ...names].join(','), ...th.time_s.map((t, i) => [t, ...names.map((n) => th.channels[n][i])].join(','))];
+        return send(res, 200, lines.join('\n') + '\n', 'text/csv');
+      }
       if (m[2] === '/result') {
         view(job);
         if (job.status !== 'succeeded') return problem(res, 409, 'no result', []);

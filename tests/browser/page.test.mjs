@@ -154,7 +154,7 @@ test('configure, run a short reference run, read the spectra, share the link', {
   assert.equal(Math.max(...progress), 1, `progress ends full: ${progress}`);
   assert.equal(await page.$eval('#run-progress', (el) => el.value), 1);
   const first = await page.$eval('#run-progress', () => window.progressLog[0]);
-  console.log(`# progress values seen: ${progress.map((v) => v.toFixed(2)).join(' ')}`);
+  console.log(`progress values seen: ${progress.map((v) => v.toFixed(2)).join(' ')}`);
   assert.ok(first < 1 || progress.length === 1, 'the bar starts below full');
   await page.evaluate(() => window.progressLog.unshift(0));
 
@@ -208,6 +208,11 @@ test('configure, run a short reference run, read the spectra, share the link', {
   const jsonHref = await page.getAttribute('#download-json', 'href');
   const downloaded = await (await context.request.get(new URL(jsonHref, base).href)).json();
   assert.deepEqual(downloaded.metrics, result.metrics, 'the JSON download is the result');
+  const csvHref = await page.getAttribute('a.csv[href*="time-histories"]', 'href');
+  const csv = await (await context.request.get(new URL(csvHref, base).href)).text();
+  const csvLines = csv.trim().split('\n');
+  assert.match(csvLines[0], /^time_s,/);
+  assert.equal(csvLines.length, result.time_histories.time_s.length + 1, 'a CSV row per sample');
 
   const other = await openPage({ width: 1366, height: 768 });
   await other.page.goto(link);
@@ -262,6 +267,57 @@ test('an invalid value shows the API error next to its field', { timeout: 120_00
   // correcting the value clears its message
   await input.fill('110');
   assert.equal(await error.isVisible(), false);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test('a result with 100 000-sample series draws and zooms without freezing', { timeout: 120_000 }, async () => {
+  const { context, page, problems } = await openPage();
+  // a synthetic result served in place of the API's, under an id the server does not know
+  const n = 100_000, fs = 12_000;
+  const time_s = Array.from({ length: n }, (_, i) => +(i / fs).toFixed(7));
+  const wave = (f, a, k) => time_s.map((t) => +(a * Math.sin(2 * Math.PI * f * t + k) + 0.1 * a * Math.sin(2 * Math.PI * 7.3 * f * t)).toPrecision(6));
+  const channels = { x1: wave(173, 1e-6, 0), y1: wave(293, 8e-7, 1), x2: wave(466, 5e-7, 2), y2: wave(506, 4e-7, 3) };
+  for (let g = 1; g <= 6; g++) channels[`accel_phi_${g}`] = wave(100 * g, 1e3, g);
+  const gears = ['1st', '2nd', '3rd', '4th', '5th', '6th', 'reverse'];
+  const gm = { impacts_per_cycle_drive: 1, impacts_per_cycle_coast: 2, mean_impact_velocity_m_s: 0.02, rattle_power_w: 0.01, rms_acceleration_rad_s2: 700, peak_acceleration_rad_s2: 3e4, min_film_drive_m: 1e-7, min_film_coast_m: 2e-7, rattle_ratio: 4, rattles: true };
+  const big = {
+    model_version: 'synthetic',
+    metrics: { gears: Object.fromEntries(gears.map((g) => [g, gm])), rattling_gears: gears, engine_cycles: 55, recorded_s: n / fs, total_rattle_power_w: 0.07, film_floor_steps: 0 },
+    time_histories: { sample_rate_hz: fs, time_s, channels, units: Object.fromEntries(Object.keys(channels).map((k) => [k, k.startsWith('accel') ? 'rad/s^2' : 'm'])) },
+    geometry: Object.fromEntries(gears.map((g, i) => [g, { mesh_frequency_hz: 100 + 60 * i }])),
+  };
+  const body = JSON.stringify(big);
+  // the server answers /r/{unknown id} with the page and status 404; serve it as for a known one
+  await page.route('**/r/synthetic-big', async (r) => r.fulfill({ response: await r.fetch({ url: `${base}/` }) }));
+  await page.route('**/api/v1/simulations/synthetic-big', (r) => r.fulfill({ json: { id: 'synthetic-big', status: 'succeeded', progress: 1 } }));
+  await page.route('**/api/v1/simulations/synthetic-big/result', (r) => r.fulfill({ body, contentType: 'application/json' }));
+  const t0 = Date.now();
+  await page.goto(`${base}/r/synthetic-big`);
+  await page.waitForSelector('#metrics-table tbody tr');
+  await page.waitForSelector('#history-plot canvas');
+  const loadMs = Date.now() - t0;
+  const renderMs = Number(await page.getAttribute('#result-view', 'data-render-ms'));
+  console.log(`100k samples x ${Object.keys(channels).length} channels: page ${loadMs} ms, result view built in ${renderMs} ms`);
+  assert.ok(renderMs < 8000, `result view built in ${renderMs} ms`);
+  // drawn decimated: far fewer points than samples, and still the whole signal range
+  const drawn = Number(await page.getAttribute('#history-plot', 'data-points'));
+  assert.ok(drawn > 1000 && drawn < 4 * 4 * 1500, `history points drawn: ${drawn}`);
+  const yRange = await page.$eval('#history-plot', (el) => [el.__plot.scales.y.min, el.__plot.scales.y.max]);
+  assert.ok(yRange[1] >= 1e-6 && yRange[0] <= -1e-6, `peaks survive decimation: ${yRange}`);
+  // a zoom step re-decimates the full series quickly, and shows more detail
+  const zoomMs = await page.$eval('#history-plot', (el) => {
+    const t = performance.now();
+    el.dispatchEvent(new KeyboardEvent('keydown', { key: '+', bubbles: true }));
+    for (let i = 0; i < 5; i++) el.dispatchEvent(new KeyboardEvent('keydown', { key: '+', bubbles: true }));
+    return (performance.now() - t) / 6;
+  });
+  assert.ok(zoomMs < 250, `one zoom step took ${zoomMs} ms`);
+  const span = await page.$eval('#history-plot', (el) => el.__plot.scales.x.max - el.__plot.scales.x.min);
+  assert.ok(span < (n / fs) / 50, `zoomed to ${span} s`);
+  // the spectra computed here from 100 000 samples are drawn too
+  assert.ok(Number(await page.getAttribute('#spectrum-plot', 'data-points')) > 1000);
+  await page.screenshot({ path: join(artifacts, 'big-result.png'), fullPage: true });
   assert.deepEqual(problems, []);
   await context.close();
 });

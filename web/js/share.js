@@ -4,18 +4,18 @@
 import * as api from './api.js';
 import { h, download, announce } from './dom.js';
 
-/** Links of a job to the CSV exports the server offers, by label. */
-function csvLinks(id, job) {
+/**
+ * The CSV exports the server offers for a job (its `links.*_csv`), by label. The spectra
+ * export is left out for a result without spectra.
+ */
+function csvLinks(job, result) {
   const out = [];
-  const links = job?.links ?? {};
-  for (const [key, value] of Object.entries(links)) {
+  for (const [key, value] of Object.entries(job?.links ?? {})) {
     const href = typeof value === 'string' ? value : value?.href;
-    if (href && /csv/i.test(key + href)) out.push({ label: key.replace(/_/g, ' '), href });
-  }
-  if (!out.length) {
-    // the paths of docs/service.md
-    const base = api.resultUrl(id);
-    out.push({ label: 'spectra CSV', href: `${base}/spectra.csv` }, { label: 'time histories CSV', href: `${base}/time-histories.csv` });
+    if (!href || !/csv/i.test(key + href)) continue;
+    if (/spectr/i.test(key) && result && !result.spectra) continue;
+    const label = key.replace(/_?csv$/i, '').replace(/_/g, ' ');
+    out.push({ label: `${label.charAt(0).toUpperCase()}${label.slice(1)} CSV`, href });
   }
   return out;
 }
@@ -36,6 +36,7 @@ export function historiesCsv(result) {
  */
 export function renderShareBar(root, { id, job, result, onOverlay }) {
   const url = api.shareUrl(id);
+  const csv = csvLinks(job, result);
   const status = h('span', { class: 'copy-status', role: 'status' });
   const link = h('input', { id: 'share-link', type: 'text', readOnly: true, value: url, 'aria-label': 'Permanent link to this result', onfocus: (e) => e.target.select() });
   const copy = h('button', {
@@ -80,8 +81,9 @@ export function renderShareBar(root, { id, job, result, onOverlay }) {
     h('div', { class: 'share-row' },
       h('span', { class: 'label' }, 'Download'),
       h('a', { class: 'button', id: 'download-json', href: api.resultUrl(id), download: `rattle-${id}.json` }, 'Result JSON'),
-      csvLinks(id, job).map((l) => h('a', { class: 'button', href: l.href, download: '' }, l.label)),
-      result?.time_histories ? h('button', { type: 'button', onclick: () => download(`rattle-${id}-time-histories.csv`, historiesCsv(result), 'text/csv') }, 'Time histories CSV (made here)') : null),
+      csv.map((l) => h('a', { class: 'button csv', href: l.href, download: '' }, l.label)),
+      // without the server's export, the page writes the time histories itself
+      !csv.length && result?.time_histories ? h('button', { type: 'button', onclick: () => download(`rattle-${id}-time-histories.csv`, historiesCsv(result), 'text/csv') }, 'Time histories CSV') : null),
     overlayForm,
   );
 }
