@@ -119,6 +119,7 @@ test('configure, run a short reference run, read the spectra, share the link', {
   await assert.doesNotReject(backlash.waitFor());
   assert.equal(await backlash.inputValue(), '150');
   assert.match(await page.inputValue('#json-editor'), /"backlash_um": 150/);
+  await page.screenshot({ path: join(artifacts, 'configure-1440.png'), fullPage: true });
 
   // change parameters: a parameter of the model, and the run length for a quick run
   await backlash.fill('140');

@@ -76,7 +76,7 @@ export class ConfigForm {
 
   runSection(c) {
     return this.group('simulation', 'Run', [
-      h('div', { class: 'field' },
+      h('div', { class: 'field text' },
         h('label', { for: 'f-name' }, 'Name'),
         h('input', {
           id: 'f-name', type: 'text', value: c.name ?? '', dataset: { path: 'name' },
@@ -144,20 +144,20 @@ export class ConfigForm {
       this.numberCell(`excitation.orders[${i}].amplitude_rpm`, `Order #${i + 1} amplitude`, 'rpm', { min: 0 }),
       this.numberCell(`excitation.orders[${i}].phase_deg`, `Order #${i + 1} phase`, '°'),
       h('td', {}, h('button', {
-        type: 'button', class: 'small', 'aria-label': `Remove order #${i + 1}`,
+        type: 'button', class: 'small', 'aria-label': `Remove order #${i + 1}`, title: `Remove order #${i + 1}`,
         onclick: () => { orders.splice(i, 1); this.render(); this.changed(); this.root.querySelector('#add-order')?.focus(); },
-      }, 'Remove')),
+      }, '✕')),
     ));
     return this.group('excitation', 'Excitation (input-shaft speed)', [
       this.numberField('excitation.mean_speed_rpm', 'Idle speed (mean)', 'rpm', { min: 0 }),
-      h('table', { class: 'grid-table orders', 'aria-label': 'Engine orders of the speed fluctuation' },
+      h('div', { class: 'table-scroll' }, h('table', { class: 'grid-table orders', 'aria-label': 'Engine orders of the speed fluctuation' },
         h('thead', {}, h('tr', {},
           h('th', { scope: 'col' }, ''),
           h('th', { scope: 'col' }, 'Engine order'),
           h('th', { scope: 'col' }, 'Amplitude ', h('span', { class: 'unit' }, 'rpm')),
           h('th', { scope: 'col' }, 'Phase ', h('span', { class: 'unit' }, '°')),
           h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Actions')))),
-        h('tbody', {}, rows)),
+        h('tbody', {}, rows))),
       this.groupError('excitation.orders'),
       h('button', {
         type: 'button', id: 'add-order', class: 'small',
