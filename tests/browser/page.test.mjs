@@ -189,6 +189,11 @@ test('configure, run a short reference run, read the spectra, share the link', {
   const afterZoom = await page.$eval('#spectrum-plot', (el) => el.__plot.scales.x.max - el.__plot.scales.x.min);
   assert.ok(afterZoom < before * 0.6, `zoom: ${before} -> ${afterZoom}`);
   await page.keyboard.press('0');
+  // the readout cursor moves by keyboard and reads values
+  await page.keyboard.press('Shift+ArrowRight');
+  const readout = await page.$$eval('#spectrum-plot .u-legend .u-value', (els) => els.map((e) => e.textContent));
+  assert.match(readout[0], /\d/, `frequency readout: ${readout}`);
+  assert.match(readout[1], /\d/, `x1 readout: ${readout}`);
 
   // time histories and the time-frequency map have data
   const history = await seriesData(page, '#history-plot');
@@ -196,6 +201,12 @@ test('configure, run a short reference run, read the spectra, share the link', {
   assert.ok(Number(await page.getAttribute('#tf-canvas', 'data-cells')) > 10);
 
   const metricsText = await page.innerText('#metrics-table');
+  // the run is listed among the recent runs
+  await page.click('#tab-runs');
+  await page.waitForSelector(`#runs-body a[href="/r/${job.id}"]`);
+  assert.match(await page.innerText('#runs-body'), /succeeded/);
+  await page.click('#tab-result');
+  await page.waitForURL(`**/r/${job.id}`);
   await page.screenshot({ path: join(artifacts, 'result-1440.png'), fullPage: true });
   await page.setViewportSize({ width: 1280, height: 720 });
   await page.screenshot({ path: join(artifacts, 'result-laptop-1280.png'), fullPage: false });
@@ -238,6 +249,14 @@ test('an invalid value shows the API error next to its field', { timeout: 120_00
   const { context, page, problems } = await openPage();
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');
+  // the lubricant by oil temperature: the viscosity line replaces the fixed viscosity
+  await page.check('input[name="lub-mode"][value="vt"]');
+  await field(page, 'lubricant.viscosity_temperature.oil_temperature_c').fill('60');
+  const lub = JSON.parse(await page.inputValue('#json-editor')).lubricant;
+  assert.equal(lub.viscosity_pa_s, undefined);
+  assert.equal(lub.viscosity_temperature.oil_temperature_c, 60);
+  assert.equal(lub.viscosity_temperature.points.length, 2);
+
   const input = field(page, 'gear_pairs.3rd.backlash_um');
   await input.fill('-5');
   await field(page, 'excitation.orders[0].amplitude_rpm').fill('-1');

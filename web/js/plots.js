@@ -299,8 +299,24 @@ export class LinePlot {
     this.zoomTo(g(a + d), g(b + d));
   }
 
+  /** Moves the readout cursor by `dx` CSS pixels (keyboard), onto the first shown series. */
+  moveCursor(dx) {
+    const u = this.plot;
+    const w = u.bbox.width / uPlot.pxRatio;
+    const left = Math.max(0, Math.min(w - 1, (u.cursor.left >= 0 ? u.cursor.left : w / 2) + dx));
+    const i = u.posToIdx(left);
+    const s = u.series.findIndex((x, k) => k > 0 && x.show && u.data[k][i] != null);
+    const top = s > 0 ? u.valToPos(u.data[s][i], 'y') : (u.bbox.height / uPlot.pxRatio) / 2;
+    u.setCursor({ left, top });
+  }
+
   onKey(e) {
     if (!this.plot || e.altKey || e.ctrlKey || e.metaKey) return;
+    if (e.shiftKey && (e.key === 'ArrowLeft' || e.key === 'ArrowRight')) {
+      e.preventDefault();
+      this.moveCursor(e.key === 'ArrowLeft' ? -3 : 3);
+      return;
+    }
     const actions = {
       '+': () => this.zoomBy(0.5), '=': () => this.zoomBy(0.5), '-': () => this.zoomBy(2),
       ArrowLeft: () => this.panBy(-0.25), ArrowRight: () => this.panBy(0.25),
