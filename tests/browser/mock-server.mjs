@@ -73,7 +73,9 @@ function synthetic(result) {
   const time_s = Array.from({ length: 40 }, (_, i) => i * 0.01);
   const tf = { time_s, frequency_hz: frequency_hz.slice(0, 200), magnitude: time_s.map((t) => frequency_hz.slice(0, 200).map((f) => Math.exp(-(((f - 800 - 300 * Math.sin(10 * t)) / 80) ** 2)) + 0.01)), method: 'synthetic' };
   const mesh = Object.fromEntries(Object.entries(result.geometry).map(([g, v]) => [g, v.mesh_frequency_hz]));
-  return { spectra, peaks, time_frequency: { x1: tf, accel_phi_1: tf }, modal: { modes, mesh_frequencies_hz: mesh } };
+  const logF = Array.from({ length: 120 }, (_, j) => 50 * 1.04 ** j);
+  const morlet = { time_s, frequency_hz: logF, magnitude: time_s.map((t) => logF.map((f) => Math.exp(-((Math.log(f / (300 + 2000 * t)) / 0.1) ** 2)) + 0.001)), method: 'morlet' };
+  return { spectra, peaks, time_frequency: { accel_phi_1: morlet, x1: tf }, modal: { modes, mesh_frequencies_hz: mesh } };
 }
 
 async function simulate(job, config) {
@@ -116,6 +118,9 @@ const server = createServer(async (req, res) => {
     if (p === '/api/v1/reference-config') {
       const r = await run(['reference-config']);
       return send(res, 200, r.stdout);
+    }
+    if (p === '/api/v1/modal' && req.method === 'POST') {
+      return problem(res, 501, 'modal analysis is not available in the mock', []);
     }
     if (p === '/api/v1/simulations' && req.method === 'POST') {
       let config;

@@ -4,7 +4,7 @@
 import * as api from './api.js';
 import { h, fmt, download, announce } from './dom.js';
 import { ConfigForm } from './form.js';
-import { ResultView } from './results.js';
+import { ResultView, modesTable } from './results.js';
 import { renderShareBar } from './share.js';
 
 const $ = (id) => document.getElementById(id);
@@ -116,6 +116,7 @@ function setupConfigure() {
   });
   $('config-form').addEventListener('submit', (e) => { e.preventDefault(); runSimulation(); });
   $('run-button').addEventListener('click', () => runSimulation());
+  $('modal-button').addEventListener('click', () => computeModes());
   $('reset-reference').addEventListener('click', () => {
     if (state.reference) setConfig(structuredClone(state.reference));
     announce('Reference gearbox loaded');
@@ -234,6 +235,26 @@ async function cancelRun() {
   } catch (err) {
     $('run-percent').textContent = `cannot cancel: ${err.message}`;
     $('cancel-run').disabled = false;
+  }
+}
+
+/** POST /api/v1/modal for the configuration in the form: the natural frequencies now. */
+async function computeModes() {
+  if (state.jsonDirty && !applyJson()) return;
+  clearProblems();
+  const card = $('modal-card'), body = $('modal-body');
+  card.hidden = false;
+  body.replaceChildren(h('p', {}, 'Computing…'));
+  try {
+    const modal = await api.modal(state.config);
+    body.replaceChildren(modesTable(modal, 'config-modes-table'));
+  } catch (err) {
+    if (err.fieldErrors.length) {
+      body.replaceChildren(h('p', {}, 'The configuration has problems; see the fields.'));
+      showProblems(err.fieldErrors);
+    } else {
+      body.replaceChildren(h('p', { class: 'not-available' }, `Not available: ${err.message}`));
+    }
   }
 }
 

@@ -115,22 +115,25 @@ export class HeatMap {
     ctx.imageSmoothingEnabled = false;
     ctx.drawImage(this.image, f.left, f.top, f.width, f.height);
     c.dataset.cells = String(this.map.rows.length * this.map.rows[0].length);
-    // axes
+    // axes: ticks placed by the grid's own values, so that a non-uniform (for example a
+    // wavelet's logarithmic) frequency grid is labelled where its rows are drawn
     const t = this.map.time_s, fr = this.map.frequency_hz;
+    const nt = t.length, nf = fr.length;
     ctx.strokeStyle = fg;
     ctx.strokeRect(f.left, f.top, f.width, f.height);
     ctx.textAlign = 'center';
     ctx.textBaseline = 'top';
-    for (const v of ticks(t[0], t[t.length - 1], 6)) {
-      const x = f.left + ((v - t[0]) / (t[t.length - 1] - t[0] || 1)) * f.width;
+    for (const v of ticks(t[0], t[nt - 1], 6)) {
+      const x = f.left + ((indexOf(t, v) + 0.5) / nt) * f.width;
       ctx.fillRect(x, f.top + f.height, 1, 4);
       ctx.fillText(fmt(v, 3), x, f.top + f.height + 6);
     }
     ctx.fillText('time (s)', f.left + f.width / 2, f.top + f.height + 24);
     ctx.textAlign = 'right';
     ctx.textBaseline = 'middle';
-    for (const v of ticks(fr[0], fr[fr.length - 1], 6)) {
-      const y = f.top + f.height - ((v - fr[0]) / (fr[fr.length - 1] - fr[0] || 1)) * f.height;
+    const logF = isLogSpaced(fr);
+    for (const v of logF ? logTicks(fr[0], fr[nf - 1]) : ticks(fr[0], fr[nf - 1], 6)) {
+      const y = f.top + f.height - ((indexOf(fr, v) + 0.5) / nf) * f.height;
       ctx.fillRect(f.left - 4, y, 4, 1);
       ctx.fillText(fmt(v, 4), f.left - 6, y);
     }
@@ -138,7 +141,7 @@ export class HeatMap {
     ctx.translate(14, f.top + f.height / 2);
     ctx.rotate(-Math.PI / 2);
     ctx.textAlign = 'center';
-    ctx.fillText('frequency (Hz)', 0, 0);
+    ctx.fillText(logF ? 'frequency (Hz, log)' : 'frequency (Hz)', 0, 0);
     ctx.restore();
     // colour bar
     const bx = f.left + f.width + 20, bw = 14;
@@ -154,7 +157,6 @@ export class HeatMap {
     // cursor
     if (this.cursor) {
       const { i, j } = this.cursor;
-      const nt = t.length, nf = fr.length;
       const x = f.left + ((i + 0.5) / nt) * f.width;
       const y = f.top + f.height - ((j + 0.5) / nf) * f.height;
       ctx.strokeStyle = '#fff';
@@ -191,6 +193,32 @@ export class HeatMap {
     this.cursor = { i: Math.max(0, Math.min(nt - 1, c.i + m[0])), j: Math.max(0, Math.min(nf - 1, c.j + m[1])) };
     this.draw();
   }
+}
+
+/** Fractional index of value v in the increasing grid a (linear between grid points). */
+function indexOf(a, v) {
+  let lo = 0, hi = a.length - 1;
+  if (v <= a[0]) return 0;
+  if (v >= a[hi]) return hi;
+  while (hi - lo > 1) { const m = (lo + hi) >> 1; if (a[m] <= v) lo = m; else hi = m; }
+  return lo + (v - a[lo]) / (a[hi] - a[lo] || 1);
+}
+
+/** Whether a grid has (nearly) equal ratios rather than equal steps. */
+function isLogSpaced(a) {
+  if (a.length < 3 || !(a[0] > 0)) return false;
+  const r1 = a[1] / a[0], r2 = a[a.length - 1] / a[a.length - 2];
+  const d1 = a[1] - a[0], d2 = a[a.length - 1] - a[a.length - 2];
+  return Math.abs(r1 - r2) < 1e-3 * r1 && Math.abs(d2 - d1) > 0.1 * d1;
+}
+
+/** 1-2-5 ticks per decade in [a, b]. */
+function logTicks(a, b) {
+  const out = [];
+  for (let e = Math.floor(Math.log10(a)); e <= Math.ceil(Math.log10(b)); e++) {
+    for (const m of [1, 2, 5]) { const v = m * 10 ** e; if (v >= a && v <= b) out.push(Number(v.toPrecision(6))); }
+  }
+  return out;
 }
 
 /** About `count` round tick values in [a, b]. */

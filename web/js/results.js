@@ -382,19 +382,24 @@ export class ResultView {
   // ---- modes --------------------------------------------------------------------------
 
   modesSection(r) {
-    const modes = r?.modal?.modes;
-    if (!Array.isArray(modes) || !modes.length) return notAvailable('Modes');
-    const rows = modes.map((m, i) => h('tr', { class: m.rigid_body ? 'rigid' : null },
-      h('th', { scope: 'row' }, String(i + 1)),
-      h('td', { class: 'num' }, fmt(m.frequency_hz, 5)),
-      h('td', {}, m.dominant_dof ?? '–', m.rigid_body ? ' (rigid body)' : ''),
-      h('td', {}, m.shape && typeof m.shape === 'object' ? shapeDrawing(m.shape, i + 1) : '–')));
-    return h('div', { class: 'table-scroll' },
-      h('table', { class: 'data-table', id: 'modes-table' },
-        h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Mode'), h('th', { scope: 'col' }, 'Frequency (Hz)'),
-          h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Shape (normalised to the largest component)'))),
-        h('tbody', {}, rows)));
+    return modesTable(r?.modal);
   }
+}
+
+/** The modes of a modal result (`{modes: [...]}`) as a table with each shape drawn. */
+export function modesTable(modal, id = 'modes-table') {
+  const modes = modal?.modes;
+  if (!Array.isArray(modes) || !modes.length) return notAvailable('Modes');
+  const rows = modes.map((m, i) => h('tr', { class: m.rigid_body ? 'rigid' : null },
+    h('th', { scope: 'row' }, String(i + 1)),
+    h('td', { class: 'num' }, fmt(m.frequency_hz, 5)),
+    h('td', {}, m.dominant_dof ?? '–', m.rigid_body ? ' (rigid body)' : ''),
+    h('td', {}, m.shape && typeof m.shape === 'object' ? shapeDrawing(m.shape, i + 1) : '–')));
+  return h('div', { class: 'table-scroll' },
+    h('table', { class: 'data-table', id },
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Mode'), h('th', { scope: 'col' }, 'Frequency (Hz)'),
+        h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Shape (normalised to the largest component)'))),
+      h('tbody', {}, rows)));
 }
 
 /** A mode shape as a bar per coordinate, normalised to the largest magnitude. */
