@@ -132,12 +132,22 @@ export function idFromLink(text) {
 
 /** Polls a job until it leaves queued/running; calls onUpdate with every status read. */
 export async function pollUntilDone(id, { onUpdate, signal, intervalMs = 250 } = {}) {
+  let failures = 0;
   for (;;) {
-    const status = await job(id, { signal });
-    onUpdate?.(status);
-    if (!['queued', 'running'].includes(status.status)) return status;
+    let status;
+    try {
+      status = await job(id, { signal });
+      failures = 0;
+    } catch (err) {
+      // ride out a few transient failures (a restarting server, a dropped connection)
+      if (err.name === 'AbortError' || err.status === 404 || ++failures > 8) throw err;
+    }
+    if (status) {
+      onUpdate?.(status);
+      if (!['queued', 'running'].includes(status.status)) return status;
+    }
     await new Promise((resolve, reject) => {
-      const t = setTimeout(resolve, intervalMs);
+      const t = setTimeout(resolve, intervalMs * (1 + 2 * failures));
       signal?.addEventListener('abort', () => {
         clearTimeout(t);
         reject(new DOMException('aborted', 'AbortError'));

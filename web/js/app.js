@@ -278,6 +278,11 @@ async function refreshRuns() {
     return;
   }
   note.textContent = jobs.length ? '' : 'No runs yet.';
+  // while the list is on screen and a run in it is going, refresh it now and then
+  clearTimeout(state.runsTimer);
+  if (!$('panel-runs').hidden && jobs.some((j) => j.status === 'queued' || j.status === 'running')) {
+    state.runsTimer = setTimeout(refreshRuns, 1500);
+  }
   body.replaceChildren(...jobs.map((j) => h('tr', { class: j.id === state.shownId ? 'current' : null },
     h('td', {}, h('a', {
       href: `/r/${encodeURIComponent(j.id)}`,
