@@ -341,3 +341,23 @@ test('a result with 100 000-sample series draws and zooms without freezing', { t
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+test('a long run can be cancelled from the status bar', { timeout: 120_000 }, async () => {
+  const { context, page, problems } = await openPage();
+  await page.goto(`${base}/`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await field(page, 'simulation.duration_s').fill('5');
+  const answered = page.waitForResponse((r) => r.url().endsWith('/api/v1/simulations') && r.request().method() === 'POST');
+  await page.click('#run-button');
+  const job = await (await answered).json();
+  await page.locator('#cancel-run').waitFor({ state: 'visible' });
+  const cancelled = page.waitForResponse((r) => r.url().endsWith(`/api/v1/simulations/${job.id}/cancel`));
+  await page.click('#cancel-run');
+  assert.ok((await cancelled).ok(), 'the cancel request is accepted');
+  await page.waitForFunction(() => document.getElementById('run-status').dataset.status === 'cancelled', null, { timeout: 60_000 });
+  assert.match(await page.innerText('#run-percent'), /cancelled/);
+  const status = await (await context.request.get(`${base}/api/v1/simulations/${job.id}`)).json();
+  assert.equal(status.status, 'cancelled');
+  assert.deepEqual(problems, []);
+  await context.close();
+});
