@@ -7,7 +7,8 @@
 // decimation), which looks the same as the full series at that width, peaks included.
 // Zooming (drag, keys or buttons) decimates the full data again for the new range.
 
-import uPlot from '../vendor/uPlot.esm.js';
+// web/vendor/ is filled by `npm ci` in web/; without it the page works, without plots
+const uPlot = await import('../vendor/uPlot.esm.js').then((m) => m.default, () => null);
 import { fmt, h } from './dom.js';
 
 /** Colour-blind-safe palette (Okabe-Ito, then Tol's muted). */
@@ -170,6 +171,11 @@ export class LinePlot {
   build() {
     this.plot?.destroy();
     this.plot = null;
+    if (!uPlot) {
+      this.canvasBox.replaceChildren(h('p', { class: 'error' }, 'The plotting library is not installed: run `npm ci` in web/ and reload.'));
+      this.container.dataset.points = '0';
+      return;
+    }
     if (!this.tables.length || !this.view) {
       this.canvasBox.replaceChildren(h('p', { class: 'empty' }, this.options.emptyText ?? 'No data.'));
       this.container.dataset.points = '0';
