@@ -154,10 +154,8 @@ test('configure, run a short reference run, read the spectra, share the link', {
   for (let i = 1; i < progress.length; i++) assert.ok(progress[i] >= progress[i - 1], `progress never goes back: ${progress}`);
   assert.equal(Math.max(...progress), 1, `progress ends full: ${progress}`);
   assert.equal(await page.$eval('#run-progress', (el) => el.value), 1);
-  const first = await page.$eval('#run-progress', () => window.progressLog[0]);
   console.log(`progress values seen: ${progress.map((v) => v.toFixed(2)).join(' ')}`);
-  assert.ok(first < 1 || progress.length === 1, 'the bar starts below full');
-  await page.evaluate(() => window.progressLog.unshift(0));
+  assert.ok(progress.length >= 2 && Math.min(...progress) < 1, `the bar advanced from below full: ${progress}`);
 
   // metrics: a row per gear, rattling gears marked
   const rows = await page.$$eval('#metrics-table tbody tr', (trs) => trs.map((tr) => ({ gear: tr.dataset.gear, rattling: tr.classList.contains('rattling'), text: tr.innerText })));

@@ -188,6 +188,7 @@ async function watchJob(id, first) {
   bar.dataset.state = 'active';
   $('run-id').textContent = id;
   $('cancel-run').disabled = false;
+  $('cancel-run').hidden = false;
   const show = (job) => {
     const p = Math.max(0, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
     $('run-progress').value = p;
@@ -206,7 +207,7 @@ async function watchJob(id, first) {
   }
   if (state.watching?.id === id) state.watching = null;
   bar.dataset.state = 'done';
-  $('cancel-run').disabled = true;
+  $('cancel-run').hidden = true;
   refreshRuns();
   if (final.status === 'succeeded') {
     announce('Simulation finished');

@@ -350,6 +350,8 @@ export class LinePlot {
     ctx.rect(left, top, width, height);
     ctx.clip();
     ctx.font = `${11 * pr}px system-ui, sans-serif`;
+    ctx.textAlign = 'left'; // uPlot leaves the axes' alignment set
+    ctx.textBaseline = 'alphabetic';
     const lastLabelX = [];
     const markers = [...(this.options.markers ?? [])].sort((a, b) => a.x - b.x);
     for (const m of markers) {

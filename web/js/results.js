@@ -239,7 +239,7 @@ export class ResultView {
     const natural = naturalFrequencies(r);
     if (st.marks.natural) natural.forEach((m, i) => markers.push({ x: m.frequency_hz, label: `f${i + 1}`, color: '#555', dash: [2, 3], row: 0 }));
     const mesh = meshFrequencies(r);
-    if (st.marks.mesh) Object.entries(mesh).forEach(([g, f]) => markers.push({ x: f, label: `${g} mesh`, color: '#8a4f00', dash: [8, 3], row: 1 }));
+    if (st.marks.mesh) Object.entries(mesh).forEach(([g, f]) => markers.push({ x: f, label: g === 'reverse' ? 'rev' : g, color: '#8a4f00', dash: [8, 3], row: 1 }));
     const points = st.marks.peaks ? peaks.map((p) => ({ x: p.frequency_hz, y: p.amplitude, series: p.channel })) : [];
 
     const toggles = h('fieldset', { class: 'toggles' }, h('legend', {}, 'Show channels'),
