@@ -74,7 +74,8 @@ async function openPage(viewport = { width: 1440, height: 900 }) {
   const page = await context.newPage();
   const problems = [];
   page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  page.on('console', (msg) => { if (msg.type() === 'error' && !/status of 422/.test(msg.text())) problems.push(`console: ${msg.text()}`); });
+  // (the browser logs every 4xx/5xx answer; the tests check those they provoke)
+  page.on('console', (msg) => { if (msg.type() === 'error' && !/status of (422|501)/.test(msg.text())) problems.push(`console: ${msg.text()}`); });
   page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
   return { context, page, problems };
 }
@@ -247,6 +248,18 @@ test('an invalid value shows the API error next to its field', { timeout: 120_00
   const { context, page, problems } = await openPage();
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');
+  // the modes of the configuration in the form (POST /api/v1/modal): a table, or the
+  // server's reason when this model version has no modal analysis
+  const modal = page.waitForResponse((r) => r.url().endsWith('/api/v1/modal'));
+  await page.click('#modal-button');
+  const modalResponse = await modal;
+  if (modalResponse.ok()) {
+    await page.waitForSelector('#config-modes-table tbody tr');
+  } else {
+    const problem = await modalResponse.json();
+    await page.waitForFunction((t) => document.getElementById('modal-body').innerText.includes(t), problem.detail ?? problem.title);
+  }
+
   // the lubricant by oil temperature: the viscosity line replaces the fixed viscosity
   await page.check('input[name="lub-mode"][value="vt"]');
   await field(page, 'lubricant.viscosity_temperature.oil_temperature_c').fill('60');

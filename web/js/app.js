@@ -261,8 +261,7 @@ async function computeModes() {
 
 // ---- recent runs ------------------------------------------------------------------------
 
-function timeOf(job) {
-  const t = job.created_at ?? job.submitted_at ?? job.queued_at ?? job.created;
+function timeOf(t) {
   if (!t) return '–';
   const d = new Date(t);
   return Number.isNaN(d.getTime()) ? String(t) : d.toLocaleString();
@@ -288,11 +287,11 @@ async function refreshRuns() {
     h('td', {}, h('a', {
       href: `/r/${encodeURIComponent(j.id)}`,
       onclick: (e) => { if (e.ctrlKey || e.metaKey || e.shiftKey) return; e.preventDefault(); openResult(j.id, { push: true }); },
-    }, j.id)),
-    h('td', {}, j.name ?? j.config_name ?? ''),
-    h('td', { class: `status-${j.status}` }, j.status),
+    }, j.id), j.name ? ` ${j.name}` : null, j.reused ? ' (reused)' : null),
+    h('td', { class: `status-${j.status}` }, j.status, j.error ? h('span', { class: 'hint' }, `: ${j.error}`) : null),
     h('td', { class: 'num' }, j.progress != null ? `${Math.round(j.progress * 100)} %` : '–'),
-    h('td', {}, timeOf(j)))));
+    h('td', {}, timeOf(j.created_at ?? j.submitted_at)),
+    h('td', {}, timeOf(j.finished_at)))));
 }
 
 // ---- result -----------------------------------------------------------------------------
