@@ -105,10 +105,13 @@ impl TryFrom<JobRow> for Job {
     type Error = sqlx::Error;
     fn try_from(r: JobRow) -> Result<Self, Self::Error> {
         Ok(Job {
-            status: r.status.parse().map_err(|e: String| sqlx::Error::ColumnDecode {
-                index: "status".to_string(),
-                source: e.into(),
-            })?,
+            status: r
+                .status
+                .parse()
+                .map_err(|e: String| sqlx::Error::ColumnDecode {
+                    index: "status".to_string(),
+                    source: e.into(),
+                })?,
             id: r.id,
             config_hash: r.config_hash,
             model_version: r.model_version,
@@ -186,8 +189,11 @@ impl Store {
         if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| {
                 sqlx::Error::Configuration(
-                    format!("cannot create the database directory {}: {e}", dir.display())
-                        .into(),
+                    format!(
+                        "cannot create the database directory {}: {e}",
+                        dir.display()
+                    )
+                    .into(),
                 )
             })?;
         }
@@ -206,7 +212,10 @@ impl Store {
 
     /// Checks that the database answers.
     pub async fn ping(&self) -> Result<(), sqlx::Error> {
-        sqlx::query("SELECT 1").execute(&self.pool).await.map(|_| ())
+        sqlx::query("SELECT 1")
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
     }
 
     /// Stores a new queued job.
@@ -283,9 +292,8 @@ impl Store {
 
     /// The most recent jobs, newest first.
     pub async fn list(&self, limit: u32) -> Result<Vec<Job>, sqlx::Error> {
-        let sql = format!(
-            "SELECT {JOB_COLUMNS} FROM simulations ORDER BY created_at DESC, id LIMIT $1"
-        );
+        let sql =
+            format!("SELECT {JOB_COLUMNS} FROM simulations ORDER BY created_at DESC, id LIMIT $1");
         let rows: Vec<JobRow> = sqlx::query_as(&sql)
             .bind(i64::from(limit))
             .fetch_all(&self.pool)
@@ -421,5 +429,84 @@ impl Store {
                 .fetch_optional(&self.pool)
                 .await?;
         Ok(row.map(|r| r.0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn new_job(id: &str, key: Option<&str>) -> NewJob {
+        NewJob {
+            id: id.to_string(),
+            config: "{}".to_string(),
+            config_hash: format!("hash-{id}"),
+            model_version: "test".to_string(),
+            idempotency_key: key.map(str::to_string),
+        }
+    }
+
+    #[tokio::test]
+    async fn transitions_are_guarded_and_the_queue_is_fifo() {
+        let dir = tempfile::tempdir().unwrap();
+        let url = format!("sqlite://{}", dir.path().join("a/b/test.db").display());
+        let store = Store::connect(&url).await.unwrap();
+        for id in ["first", "second"] {
+            assert!(matches!(
+                store.insert(new_job(id, Some(id))).await.unwrap(),
+                Inserted::Created(_)
+            ));
+            // Keep created_at strictly ordered.
+            tokio::time::sleep(Duration::from_millis(2)).await;
+        }
+        assert!(matches!(
+            store.insert(new_job("third", Some("first"))).await.unwrap(),
+            Inserted::KeyTaken
+        ));
+        assert_eq!(store.count(Status::Queued).await.unwrap(), 2);
+
+        let a = store.claim_next().await.unwrap().unwrap();
+        assert_eq!(
+            (a.job.id.as_str(), a.job.status, a.job.attempts),
+            ("first", Status::Running, 1)
+        );
+        let b = store.claim_next().await.unwrap().unwrap();
+        assert_eq!(b.job.id, "second");
+        assert!(store.claim_next().await.unwrap().is_none());
+
+        // Cancelled while running: the late result is not stored.
+        assert!(store.cancel("second").await.unwrap());
+        assert!(!store.succeed("second", "{\"late\":true}").await.unwrap());
+        assert_eq!(
+            store.get("second").await.unwrap().unwrap().status,
+            Status::Cancelled
+        );
+        assert!(store.result("second").await.unwrap().is_none());
+        assert!(!store.cancel("second").await.unwrap());
+
+        assert!(store.succeed("first", "{\"ok\":1}").await.unwrap());
+        assert_eq!(
+            store.result("first").await.unwrap().as_deref(),
+            Some("{\"ok\":1}")
+        );
+        assert_eq!(
+            store
+                .find_succeeded("hash-first")
+                .await
+                .unwrap()
+                .unwrap()
+                .id,
+            "first"
+        );
+        assert!(!store.fail("first", "too late").await.unwrap());
+        store.close().await;
+
+        // Reopening runs the migrations again harmlessly and keeps everything.
+        let store = Store::connect(&url).await.unwrap();
+        assert_eq!(store.list(10).await.unwrap().len(), 2);
+        assert_eq!(
+            store.get("first").await.unwrap().unwrap().status,
+            Status::Succeeded
+        );
     }
 }

@@ -24,6 +24,9 @@ pub const IDEMPOTENCY_KEY: HeaderName = HeaderName::from_static("idempotency-key
 /// Header set on the answer to a retried submission.
 pub const IDEMPOTENT_REPLAYED: HeaderName = HeaderName::from_static("idempotent-replayed");
 
+/// A result never changes once stored: caches may keep it.
+const IMMUTABLE: &str = "public, max-age=31536000, immutable";
+
 /// Routes of this resource.
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
@@ -54,6 +57,9 @@ pub struct Simulation {
     pub finished_at: Option<String>,
     /// Why it failed.
     pub error: Option<String>,
+    /// How many times a worker started it (more than one: it was resumed after the
+    /// server stopped during a run).
+    pub attempts: i64,
     /// True when a submission found this identical configuration already computed under the
     /// same model version: the stored result is returned instead of computing again.
     pub reused: bool,
@@ -129,6 +135,7 @@ fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
         started_at: job.started_at.map(rfc3339),
         finished_at: job.finished_at.map(rfc3339),
         error: job.error,
+        attempts: job.attempts,
         reused,
     }
 }
@@ -161,8 +168,7 @@ fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
         .filter(|k| !k.is_empty() && k.len() <= 255)
         .ok_or_else(|| {
             ApiError::BadRequest(
-                "the Idempotency-Key header must be 1 to 255 visible ASCII characters"
-                    .to_string(),
+                "the Idempotency-Key header must be 1 to 255 visible ASCII characters".to_string(),
             )
         })?;
     Ok(Some(key.to_string()))
@@ -253,7 +259,10 @@ async fn submit(
         Inserted::Created(job) => {
             tracing::info!(job = %job.id, "simulation queued");
             state.runner.job_queued();
-            Ok(with_location(StatusCode::ACCEPTED, view(&state, job, false)))
+            Ok(with_location(
+                StatusCode::ACCEPTED,
+                view(&state, job, false),
+            ))
         }
         Inserted::KeyTaken => {
             // A concurrent retry with the same key won the race.
@@ -356,7 +365,14 @@ async fn result(
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
     let body = stored_result(&state, &id).await?;
-    Ok(([(header::CONTENT_TYPE, "application/json")], body).into_response())
+    Ok((
+        [
+            (header::CONTENT_TYPE, "application/json"),
+            (header::CACHE_CONTROL, IMMUTABLE),
+        ],
+        body,
+    )
+        .into_response())
 }
 
 async fn csv(
@@ -394,6 +410,7 @@ async fn csv(
         [
             (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
             (header::CONTENT_DISPOSITION, disposition),
+            (header::CACHE_CONTROL, IMMUTABLE.to_string()),
         ],
         csv,
     )
