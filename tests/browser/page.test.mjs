@@ -145,6 +145,7 @@ test('configure, run a short reference run, read the spectra, share the link', {
   assert.equal(response.status(), 202, `submission answered ${response.status()}: ${await response.text()}`);
   const job = await response.json();
   assert.ok(job.id, 'the 202 body names the job');
+  assert.match(response.request().headers()['idempotency-key'] ?? '', /^[0-9a-f]{32}$/, 'each submission carries an Idempotency-Key');
   await assert.doesNotReject(page.locator('#run-status').waitFor({ state: 'visible' }));
 
   // the finished run opens its share URL with the metrics

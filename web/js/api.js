@@ -8,11 +8,13 @@ const BASE = '/api/v1';
 
 /** An HTTP or network failure; `problem` is the problem+json body when there is one. */
 export class ApiError extends Error {
-  constructor(message, { status = 0, problem = null } = {}) {
+  constructor(message, { status = 0, problem = null, retryAfter = null } = {}) {
     super(message);
     this.name = 'ApiError';
     this.status = status;
     this.problem = problem;
+    /** Seconds to wait before retrying (the Retry-After header of a 429 or 503). */
+    this.retryAfter = retryAfter;
   }
 
   /** The field-level validation problems, `[{field, message}]` (empty when none). */
@@ -22,8 +24,8 @@ export class ApiError extends Error {
   }
 }
 
-async function request(method, path, { body, signal, accept = 'application/json' } = {}) {
-  const headers = { Accept: `${accept}, application/problem+json` };
+async function request(method, path, { body, signal, accept = 'application/json', headers: extra = {} } = {}) {
+  const headers = { Accept: `${accept}, application/problem+json`, ...extra };
   let payload;
   if (body !== undefined) {
     headers['Content-Type'] = 'application/json';
@@ -52,9 +54,11 @@ async function request(method, path, { body, signal, accept = 'application/json'
       }
     }
     const detail = problem && (problem.detail || problem.title);
+    const retry = Number(response.headers.get('Retry-After'));
     throw new ApiError(detail || `${method} ${path}: HTTP ${response.status}`, {
       status: response.status,
       problem,
+      retryAfter: Number.isFinite(retry) && retry > 0 ? retry : null,
     });
   }
   if (response.status === 204) return null;
@@ -71,9 +75,17 @@ export function modal(config, opts) {
   return request('POST', 'modal', { ...opts, body: config });
 }
 
-/** POST /api/v1/simulations: submits a run; answers `{id, status, links, ...}`. */
-export function submit(config, opts) {
-  return request('POST', 'simulations', { ...opts, body: config });
+/**
+ * POST /api/v1/simulations: submits a run; answers `{id, status, reused, links, ...}`.
+ * One Idempotency-Key per submission, so a retried request cannot start a second run.
+ */
+export function submit(config, { idempotencyKey = randomKey(), ...opts } = {}) {
+  return request('POST', 'simulations', { ...opts, body: config, headers: { 'Idempotency-Key': idempotencyKey } });
+}
+
+/** 128 random bits as hex (crypto.randomUUID needs a secure context; this does not). */
+function randomKey() {
+  return Array.from(crypto.getRandomValues(new Uint8Array(16)), (b) => b.toString(16).padStart(2, '0')).join('');
 }
 
 /** GET /api/v1/simulations/{id}: status, progress (0..1), timestamps, error. */

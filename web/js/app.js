@@ -169,11 +169,11 @@ async function runSimulation() {
   } catch (err) {
     status.textContent = '';
     if (err.fieldErrors.length) showProblems(err.fieldErrors);
-    else showProblems([], `Not submitted: ${err.message}${err.status === 429 ? ' (the queue is full, try again shortly)' : ''}`);
+    else if (err.status === 429) showProblems([], `Not submitted: the queue is full; try again ${err.retryAfter ? `in ${err.retryAfter} s` : 'shortly'}.`);
+    else showProblems([], `Not submitted: ${err.message}`);
     return;
   }
-  const reused = Object.entries(job).some(([k, v]) => /cache|reuse|dedup/i.test(k) && v === true);
-  status.textContent = `Submitted as ${job.id}${reused ? ' (an identical run is stored; its result is reused)' : ''}.`;
+  status.textContent = `Submitted as ${job.id}${job.reused ? ' (an identical configuration was already computed: its stored result is reused)' : ''}.`;
   announce('Simulation submitted');
   watchJob(job.id, job);
 }
