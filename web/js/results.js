@@ -35,9 +35,9 @@ function channelOrder(a, b) {
 
 const notAvailable = (what) => h('p', { class: 'not-available' }, `${what}: not available in this result.`);
 
-/** The natural frequencies of a result's modal section (elastic modes only). */
-function naturalFrequencies(result) {
-  const modes = result?.modal?.modes;
+/** The natural frequencies of a modal result (elastic modes only). */
+function naturalFrequencies(modal) {
+  const modes = modal?.modes;
   if (!Array.isArray(modes)) return [];
   return modes.filter((m) => !m.rigid_body && Number.isFinite(m.frequency_hz) && m.frequency_hz > 0);
 }
@@ -82,6 +82,7 @@ export class ResultView {
     this.historyBox = h('div', { class: 'card-body' });
     this.tfBox = h('div', { class: 'card-body' });
     this.overlayNote = h('p', { class: 'overlay-note', 'aria-live': 'polite' });
+    this.modesBox = h('div', { class: 'card-body' });
     this.root.replaceChildren(
       h('section', { class: 'card', 'aria-labelledby': 'h-metrics' },
         h('h3', { id: 'h-metrics' }, 'Rattle metrics per gear'),
@@ -100,11 +101,31 @@ export class ResultView {
           this.tfBox),
         h('section', { class: 'card', 'aria-labelledby': 'h-modes' },
           h('h3', { id: 'h-modes' }, 'Linearised modes'),
-          this.modesSection(r))),
+          this.modesBox)),
     );
+    this.renderModes();
     this.renderSpectra();
     this.renderHistories();
     this.renderTimeFrequency();
+  }
+
+  /** The linearisation shown: `modal` (the configured reference film) or `modal_run_mean`. */
+  modalOf(r) {
+    return (this.modalKey && r?.[this.modalKey]) || r?.modal || r?.modal_run_mean || null;
+  }
+
+  renderModes() {
+    const r = this.result;
+    const choices = [
+      ['modal', `configured reference film${r?.modal?.reference_film ? ` (${r.modal.reference_film})` : ''}`],
+      ['modal_run_mean', "each film's time-mean stiffness over this run"],
+    ].filter(([k]) => r?.[k]?.modes);
+    if (!choices.some(([k]) => k === this.modalKey)) this.modalKey = choices[0]?.[0];
+    const pick = choices.length > 1 ? h('label', {}, 'Linearised about ', h('select', {
+      id: 'modal-choice',
+      onchange: (e) => { this.modalKey = e.target.value; this.renderModes(); this.renderSpectra(); },
+    }, choices.map(([k, t]) => h('option', { value: k, selected: k === this.modalKey }, t)))) : null;
+    this.modesBox.replaceChildren(...[pick, modesTable(this.modalOf(r))].filter(Boolean));
   }
 
   renderOverlayNote() {
@@ -148,8 +169,10 @@ export class ResultView {
       Number.isFinite(m.engine_cycles) ? ` ${fmt(m.engine_cycles)} engine cycles in ${fmt(m.recorded_s)} s recorded.` : '',
       m.film_floor_steps ? ` ${m.film_floor_steps} steps reached the film floor.` : '',
     ].join('');
+    const warnings = Array.isArray(r.warnings) ? r.warnings : [];
     return h('div', {},
       h('p', { id: 'rattling-summary', class: 'summary' }, summary),
+      warnings.length ? h('ul', { class: 'warnings', 'aria-label': 'Warnings' }, warnings.map((w) => h('li', {}, w))) : null,
       h('div', { class: 'table-scroll' },
         h('table', { id: 'metrics-table', class: 'data-table' },
           h('caption', { class: 'sr-only' }, 'Rattle metrics per gear; rattling gears are marked'),
@@ -236,7 +259,7 @@ export class ResultView {
       for (const p of list.slice(0, 5)) peaks.push({ channel: n, ...p });
     }
     const markers = [];
-    const natural = naturalFrequencies(r);
+    const natural = naturalFrequencies(this.modalOf(r));
     if (st.marks.natural) natural.forEach((m, i) => markers.push({ x: m.frequency_hz, label: `f${i + 1}`, color: '#555', dash: [2, 3], row: 0 }));
     const mesh = meshFrequencies(r);
     if (st.marks.mesh) Object.entries(mesh).forEach(([g, f]) => markers.push({ x: f, label: g === 'reverse' ? 'rev' : g, color: '#8a4f00', dash: [8, 3], row: 1 }));
@@ -379,11 +402,6 @@ export class ResultView {
     load();
   }
 
-  // ---- modes --------------------------------------------------------------------------
-
-  modesSection(r) {
-    return modesTable(r?.modal);
-  }
 }
 
 /** The modes of a modal result (`{modes: [...]}`) as a table with each shape drawn. */
@@ -393,7 +411,9 @@ export function modesTable(modal, id = 'modes-table') {
   const rows = modes.map((m, i) => h('tr', { class: m.rigid_body ? 'rigid' : null },
     h('th', { scope: 'row' }, String(i + 1)),
     h('td', { class: 'num' }, fmt(m.frequency_hz, 5)),
-    h('td', {}, m.dominant_dof ?? '–', m.rigid_body ? ' (rigid body)' : ''),
+    h('td', {}, m.dominant_dof ?? '–',
+      Number.isFinite(m.dominant_energy_fraction) ? ` (${Math.round(m.dominant_energy_fraction * 100)} % of the energy)` : '',
+      m.rigid_body ? ' (rigid body)' : ''),
     h('td', {}, m.shape && typeof m.shape === 'object' ? shapeDrawing(m.shape, i + 1) : '–')));
   return h('div', { class: 'table-scroll' },
     h('table', { class: 'data-table', id },
