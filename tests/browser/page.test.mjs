@@ -175,6 +175,18 @@ test('configure, run a short reference run, read the spectra, share the link', {
   assert.ok(Number(await page.getAttribute('#spectrum-plot', 'data-points')) > 80);
   assert.ok(await pixelsOfColour(page, '#spectrum-plot', [0, 114, 178]) > 100, 'the x1 line is drawn on the canvas');
 
+  // the model's own sections are used where the result has them
+  const hint = await page.innerText('#spectrum-hint');
+  if (result.spectra?.channels?.x1) assert.doesNotMatch(hint, /Computed in the browser/);
+  else assert.match(hint, /Computed in the browser/);
+  const elastic = (result.modal?.modes ?? []).filter((m) => !m.rigid_body && m.frequency_hz > 0).length;
+  assert.match(await page.innerText('#spectra-side'), new RegExp(`Natural frequencies \\(${elastic}\\)`));
+  if (result.modal?.modes?.length) {
+    assert.equal(await page.locator('#modes-table tbody tr').count(), result.modal.modes.length);
+  } else {
+    assert.match(await page.innerText('#h-modes + *'), /not available/);
+  }
+
   // channel toggle hides a series; log frequency re-draws with data
   await page.uncheck('input[data-channel="x1"]');
   assert.equal((await seriesData(page, '#spectrum-plot'))[1].show, false);

@@ -211,7 +211,8 @@ export class LinePlot {
       height: this.height(),
       series,
       scales: {
-        x: { time: false, auto: false, distr: o.logX ? 3 : 1, log: 10 },
+        // exactly the view (a log scale would otherwise widen it to whole decades)
+        x: { time: false, auto: false, distr: o.logX ? 3 : 1, log: 10, range: (u, min, max) => [min, max] },
         y: { distr: o.logY ? 3 : 1, log: 10 },
       },
       axes: [

@@ -13,13 +13,15 @@ import { GEARS } from './form.js';
 const SPECTRUM_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
   { key: 'bearing', label: 'Bearing forces', unit: 'N', match: (n) => n.startsWith('bearing_') },
-  { key: 'accel', label: 'Wheel accelerations', unit: 'rad/s²', match: (n) => n.startsWith('accel_') },
+  { key: 'accel', label: 'Wheel accelerations', unit: 'rad/s²', match: (n) => n.startsWith('accel_phi') },
+  { key: 'shaft-accel', label: 'Shaft accelerations', unit: 'm/s²', match: (n) => /^accel_[xy][12]$/.test(n) },
 ];
 
 const HISTORY_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
   { key: 'film', label: 'Film thickness per flank and mesh', unit: 'm', match: (n) => n.startsWith('film_'), logY: true, firstShown: 2 },
-  { key: 'accel', label: 'Wheel accelerations', unit: 'rad/s²', match: (n) => n.startsWith('accel_') },
+  { key: 'accel', label: 'Wheel accelerations', unit: 'rad/s²', match: (n) => n.startsWith('accel_phi') },
+  { key: 'shaft-accel', label: 'Shaft accelerations', unit: 'm/s²', match: (n) => /^accel_[xy][12]$/.test(n) },
   { key: 'load', label: 'Mesh loads per flank', unit: 'N', match: (n) => n.startsWith('load_'), firstShown: 2 },
   { key: 'bearing', label: 'Bearing forces', unit: 'N', match: (n) => n.startsWith('bearing_') },
   { key: 'angle', label: 'Wheel angles and input speed', unit: '', match: (n) => n.startsWith('phi_') || n === 'speed_in' },
@@ -194,7 +196,8 @@ export class ResultView {
     if (sp?.frequency_hz && sp.channels) {
       const names = Object.keys(sp.channels).filter(group.match).sort(channelOrder);
       if (names.length) out = { frequency_hz: sp.frequency_hz, channels: Object.fromEntries(names.map((n) => [n, sp.channels[n]])), fromResult: true };
-    } else if (result?.time_histories?.channels) {
+    }
+    if (!out && result?.time_histories?.channels) {
       const th = result.time_histories;
       const names = Object.keys(th.channels).filter(group.match).sort(channelOrder);
       if (names.length) out = spectraFromHistories(th, names);
@@ -277,9 +280,9 @@ export class ResultView {
         }),
         h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
     const plotBox = h('div', { id: 'spectrum-plot', 'aria-label': `Amplitude spectra of ${group.label}; keys: + and − zoom, arrows pan, 0 resets` });
-    const source = sp.fromResult ? '' : ' Computed in the browser from the time histories (Hann window, one-sided amplitude): this result has no spectra section.';
+    const source = sp.fromResult ? '' : ` Computed in the browser from the time histories (Hann window, one-sided amplitude): this result has no spectra of ${group.label.toLowerCase()}.`;
     box.replaceChildren(controls, toggles,
-      h('p', { class: 'hint' }, `Amplitude (${group.unit}) against frequency. Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
+      h('p', { class: 'hint', id: 'spectrum-hint' }, `Amplitude (${group.unit}) against frequency. Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
       plotBox,
       zoomButtons(() => this.plot),
       this.peaksTable(peaks, group.unit, natural, mesh));
@@ -293,7 +296,7 @@ export class ResultView {
 
   peaksTable(peaks, unit, natural, mesh) {
     const peakRows = peaks.map((p) => h('tr', {}, h('td', {}, p.channel), h('td', { class: 'num' }, fmt(p.frequency_hz, 5)), h('td', { class: 'num' }, fmt(p.amplitude))));
-    return h('div', { class: 'side-tables' },
+    return h('div', { class: 'side-tables', id: 'spectra-side' },
       h('details', {}, h('summary', {}, `Main peaks (${peaks.length})`),
         h('table', { class: 'data-table compact', id: 'peaks-table' },
           h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Channel'), h('th', { scope: 'col' }, 'Frequency (Hz)'), h('th', { scope: 'col' }, `Amplitude (${unit})`))),
@@ -411,20 +414,23 @@ export function modesTable(modal, id = 'modes-table') {
   const rows = modes.map((m, i) => h('tr', { class: m.rigid_body ? 'rigid' : null },
     h('th', { scope: 'row' }, String(i + 1)),
     h('td', { class: 'num' }, fmt(m.frequency_hz, 5)),
-    h('td', {}, m.dominant_dof ?? '–',
-      Number.isFinite(m.dominant_energy_fraction) ? ` (${Math.round(m.dominant_energy_fraction * 100)} % of the energy)` : '',
-      m.rigid_body ? ' (rigid body)' : ''),
+    h('td', {}, m.dominant_dof ?? '–', m.rigid_body ? h('span', { class: 'hint' }, ' rigid body') : ''),
+    h('td', { class: 'num' }, Number.isFinite(m.dominant_energy_fraction) ? `${Math.round(m.dominant_energy_fraction * 100)} %` : '–'),
     h('td', {}, m.shape && typeof m.shape === 'object' ? shapeDrawing(m.shape, i + 1) : '–')));
   return h('div', { class: 'table-scroll' },
     h('table', { class: 'data-table', id },
       h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Mode'), h('th', { scope: 'col' }, 'Frequency (Hz)'),
-        h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Shape (normalised to the largest component)'))),
+        h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Its energy share'),
+        h('th', { scope: 'col' }, 'Shape (normalised to the largest component)'))),
       h('tbody', {}, rows)));
 }
 
 /** A mode shape as a bar per coordinate, normalised to the largest magnitude. */
+const SHAPE_ORDER = ['phi_in', 'phi_1', 'phi_2', 'phi_3', 'phi_4', 'phi_5', 'phi_6', 'phi_rev', 'x1', 'y1', 'x2', 'y2'];
+
 function shapeDrawing(shape, index) {
-  const entries = Object.entries(shape).filter(([, v]) => Number.isFinite(v));
+  const rank = (k) => (SHAPE_ORDER.includes(k) ? SHAPE_ORDER.indexOf(k) : 99);
+  const entries = Object.entries(shape).filter(([, v]) => Number.isFinite(v)).sort(([a], [b]) => rank(a) - rank(b) || a.localeCompare(b));
   const max = Math.max(...entries.map(([, v]) => Math.abs(v)), 1e-300);
   const bw = 22, H = 70, mid = 34;
   const width = entries.length * bw + 4;
