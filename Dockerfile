@@ -7,6 +7,12 @@
 ARG RUST_VERSION=1.95
 ARG DEBIAN_RELEASE=bookworm
 
+# ---- page assets: uPlot from npm, by the lockfile --------------------------------------
+FROM node:20-${DEBIAN_RELEASE}-slim AS web
+WORKDIR /web
+COPY web/package.json web/package-lock.json web/vendor.mjs ./
+RUN npm ci --no-audit --no-fund
+
 # ---- build ---------------------------------------------------------------------------
 FROM rust:${RUST_VERSION}-slim-${DEBIAN_RELEASE} AS build
 WORKDIR /src
@@ -34,6 +40,7 @@ RUN apt-get update \
 
 COPY --from=build /out/rattle /usr/local/bin/rattle
 COPY --from=build /out/web /usr/share/rattle/web
+COPY --from=web /web/vendor /usr/share/rattle/web/vendor
 
 ENV RATTLE_ADDR=0.0.0.0:8080 \
     RATTLE_DATA_DIR=/var/lib/rattle \

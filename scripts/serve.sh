@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Runs the service on a fresh machine: installs the page's npm packages (from the lockfile)
+# when they are missing, builds the release binary and starts `rattle serve`. The database is
+# an embedded SQLite file (default data/rattle.db); arguments are passed to `rattle serve`
+# (e.g. --addr 127.0.0.1:9000).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ ! -f web/vendor/uPlot.esm.js ]; then
+  if ! command -v npm >/dev/null; then
+    echo "serve: installing nodejs and npm with apt-get"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq && apt-get install -y -qq nodejs npm >/dev/null
+  fi
+  (cd web && npm ci --no-audit --no-fund --loglevel=error)
+fi
+exec cargo run --release -p rattle-server --bin rattle -- serve "$@"
