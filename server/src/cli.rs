@@ -1,4 +1,5 @@
-//! Command-line interface: `rattle reference-config`, `rattle simulate`, `rattle bench`.
+//! Command-line interface: `rattle reference-config`, `rattle simulate`, `rattle bench`,
+//! `rattle modal`, `rattle validation-report`, `rattle serve`.
 
 // `rattle bench` lives in its own file beside this one.
 #[path = "bench.rs"]
@@ -45,6 +46,20 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Run the reference gearbox and write the paper-versus-model validation report (Markdown).
+    ValidationReport {
+        /// Where to write it (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Natural frequencies and mode shapes of the linearised model (JSON on standard output).
+    Modal {
+        /// Configuration file (JSON).
+        #[arg(long)]
+        config: PathBuf,
+    },
+    /// Run the HTTP service (API, share links, web page) until SIGINT or SIGTERM.
+    Serve(rattle_server::Settings),
 }
 
 /// Runs the command line; failures print a message on standard error and exit non-zero.
@@ -85,6 +100,18 @@ fn execute(command: Command) -> Result<(), String> {
             let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
             write_output(out.as_deref(), &json)
         }
+        Command::ValidationReport { out } => {
+            let report = crate::report::validation_report(&model::reference_gearbox())?;
+            write_output(out.as_deref(), report.as_bytes())
+        }
+        Command::Modal { config } => {
+            let gearbox = load_gearbox(&config)?;
+            let result =
+                model::modal::modal(&gearbox).map_err(|e| format!("modal analysis failed: {e}"))?;
+            let json = serde_json::to_vec_pretty(&result).map_err(|e| e.to_string())?;
+            write_output(None, &json)
+        }
+        Command::Serve(settings) => rattle_server::serve(settings),
     }
 }
 
