@@ -350,6 +350,8 @@ struct Cell {
 pub struct FlankTable {
     /// Base pitch p_bt: the period in phase, m.
     period: f64,
+    /// 1 / period, 1/m.
+    inv_period: f64,
     /// Phase at theta = 0, m.
     phase0: f64,
     /// dp/dtheta: +r_bp on the drive flank, -r_bp on the coast flank, m/rad.
@@ -443,6 +445,7 @@ impl FlankTable {
         }
         FlankTable {
             period: pbt,
+            inv_period: 1.0 / pbt,
             phase0,
             phase_rate,
             starts,
@@ -457,7 +460,7 @@ impl FlankTable {
     fn locate(&self, theta: f64) -> (&Cell, f64) {
         let x = self.phase0 + self.phase_rate * theta;
         // x mod period; the truncating cast is one instruction where floor() is a call.
-        let mut p = x - (x / self.period) as i64 as f64 * self.period;
+        let mut p = x - (x * self.inv_period) as i64 as f64 * self.period;
         if p < 0.0 {
             p += self.period;
         }

@@ -835,6 +835,7 @@ impl<const N: usize> Dynamics<N> for System<N> {
 
 impl<const N: usize> System<N> {
     /// Needle-bearing drag (eqs 16-17) and rolling bearings (eq 18), with their tangents.
+    #[inline]
     fn add_drag_and_bearings(
         &self,
         q: &SVector<f64, N>,

@@ -126,6 +126,10 @@ fn batch(
         .iter()
         .map(|c| load_gearbox(c))
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some(dir) = out_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
     let results = model::integrate::batch::simulate_batch(&gearboxes, threads);
     let mut failures = Vec::new();
     for (path, result) in configs.iter().zip(results) {
