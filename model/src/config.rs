@@ -457,9 +457,10 @@ pub enum IntegratorKind {
     Newmark,
     /// The default: error-controlled explicit Dormand-Prince 5(4) with its continuous
     /// extension for the output samples; `tolerance` is its relative tolerance (errors of
-    /// displacements measured against tolerance x 0.1 mm, `model::integrate::adaptive`).
-    /// Agrees with the linear acceleration method and a converged reference to well under
-    /// 1 nm over the first 20 ms at the default 1e-6, at a fraction of its cost.
+    /// displacements measured against tolerance x 50 um, `model::integrate::adaptive`).
+    /// At the default 1e-6 the first 20 ms of the reference gearbox are within 0.53 nm of a
+    /// converged reference along every line of action and 0.02 nm laterally, at 1/26 of the
+    /// linear acceleration method's cost for the same accuracy (`docs/performance.md`).
     #[default]
     Dopri5,
 }

@@ -11,11 +11,17 @@
 //! err = max_i max(|e_q,i| s_i, tau |e_v,i| s_i) / (tol * L)
 //! ```
 //!
-//! with `L = 0.1 mm` (the order of the backlash) and `tau = 0.1 ms` (a velocity error of
-//! tau^-1 L tol counts like a displacement error of L tol). At the default `tol = 1e-6` this
-//! asks for about 0.1 nm per step. The step is accepted when err <= 1 and the next one is
+//! with `L = 50 um` (half the smallest backlash: the scale of the film gaps) and
+//! `tau = 10 ms` (a wheel's speed error becomes a displacement error over its free flight
+//! between impacts, so a velocity error of L tol / tau counts like a displacement error of
+//! L tol; weighting the shafts' velocities with their 0.1 ms period instead made the
+//! line-of-action error five times larger at equal cost). At the default `tol = 1e-6` this
+//! asks for 0.05 nm per step and gives about 0.5 nm over the first 20 ms of the reference
+//! gearbox (`docs/performance.md`). The step is accepted when err <= 1 and the next one is
 //! chosen by the PI controller of DOPRI5 (exponents 0.2 - 0.75 beta and beta = 0.04, safety
 //! 0.9, change limited to a factor 0.2..10 per step, no growth right after a rejection).
+//! The step is at most 0.1 ms; the output samples come from the continuous extension
+//! ([`super::Dense::Quartic`]), so they never shorten it.
 //!
 //! **Films.** A step whose end state has a negative film gap is rejected and quartered, as in
 //! the linear acceleration method; loads inside a step are evaluated at the film floor when
