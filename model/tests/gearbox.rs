@@ -12,6 +12,7 @@ fn short(duration: f64, step: f64, film_change: f64) -> model::Gearbox {
     let mut c = reference_config();
     c.simulation.duration_s = duration;
     c.simulation.discard_s = 0.0;
+    c.simulation.integrator = model::config::IntegratorKind::Newmark;
     c.simulation.step_s = step;
     c.simulation.max_film_change = film_change;
     c.simulation.sample_rate_hz = 48_000.0;
