@@ -77,6 +77,31 @@ pub struct SimulationResult {
     pub warnings: Vec<String>,
 }
 
+impl SimulationResult {
+    /// Largest absolute differences from `other` over the time-history samples both have, m:
+    /// (along the lines of action: every film; laterally: x1, y1, x2, y2). For comparing
+    /// trajectories of two integrations of the same configuration.
+    pub fn max_trajectory_difference(&self, other: &SimulationResult) -> (f64, f64) {
+        let (mut line_of_action, mut lateral) = (0.0f64, 0.0f64);
+        for (name, x) in &self.time_histories.channels {
+            let Some(y) = other.time_histories.channels.get(name) else {
+                continue;
+            };
+            let d = x
+                .iter()
+                .zip(y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            if name.starts_with("film_") {
+                line_of_action = line_of_action.max(d);
+            } else if ["x1", "y1", "x2", "y2"].contains(&name.as_str()) {
+                lateral = lateral.max(d);
+            }
+        }
+        (line_of_action, lateral)
+    }
+}
+
 /// The fixed data the metrics need of each gear.
 pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData> {
     let mass = system.mass();

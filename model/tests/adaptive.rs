@@ -155,24 +155,13 @@ fn first_20_ms(integrator: IntegratorKind, tolerance: f64, step: f64) -> Gearbox
     c.validate().unwrap()
 }
 
-/// Largest differences (line of action: the 14 films; lateral: x1, y1, x2, y2), m.
+/// Largest differences (line of action: the 14 films; lateral: x1, y1, x2, y2), m, over
+/// channels that must have the same samples in both runs.
 fn max_difference(a: &SimulationResult, b: &SimulationResult) -> (f64, f64) {
-    let (mut los, mut lateral) = (0.0f64, 0.0f64);
     for (name, x) in &a.time_histories.channels {
-        let y = &b.time_histories.channels[name];
-        assert_eq!(x.len(), y.len(), "{name}");
-        let d = x
-            .iter()
-            .zip(y)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max);
-        if name.starts_with("film_") {
-            los = los.max(d);
-        } else if ["x1", "y1", "x2", "y2"].contains(&name.as_str()) {
-            lateral = lateral.max(d);
-        }
+        assert_eq!(x.len(), b.time_histories.channels[name].len(), "{name}");
     }
-    (los, lateral)
+    a.max_trajectory_difference(b)
 }
 
 /// The converged reference: Dormand-Prince at tol 1e-11.

@@ -19,25 +19,6 @@ fn short(duration: f64, step: f64, film_change: f64) -> model::Gearbox {
     c.validate().unwrap()
 }
 
-/// Largest difference over the film and lateral channels, m.
-fn max_difference(a: &model::SimulationResult, b: &model::SimulationResult) -> (f64, f64) {
-    let (mut los, mut lateral) = (0.0f64, 0.0f64);
-    for (name, x) in &a.time_histories.channels {
-        let y = &b.time_histories.channels[name];
-        let d = x
-            .iter()
-            .zip(y)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max);
-        if name.starts_with("film_") {
-            los = los.max(d);
-        } else if ["x1", "y1", "x2", "y2"].contains(&name.as_str()) {
-            lateral = lateral.max(d);
-        }
-    }
-    (los, lateral)
-}
-
 #[test]
 fn linear_acceleration_method_converges_at_second_order() {
     // 20 ms of the reference gearbox; the error of each step size is measured against a run
@@ -51,7 +32,7 @@ fn linear_acceleration_method_converges_at_second_order() {
     let finest = runs.last().unwrap();
     let errors: Vec<(f64, f64)> = runs[..4]
         .iter()
-        .map(|r| max_difference(r, finest))
+        .map(|r| r.max_trajectory_difference(finest))
         .collect();
     for w in errors.windows(2).take(2) {
         let ratio = w[0].0 / w[1].0;

@@ -111,27 +111,6 @@ fn timed(g: &Gearbox, min_wall: f64) -> Result<Timed, String> {
     }
 }
 
-/// Largest differences (line of action: films; lateral: x1..y2), m.
-pub fn max_difference(a: &SimulationResult, b: &SimulationResult) -> (f64, f64) {
-    let (mut los, mut lateral) = (0.0f64, 0.0f64);
-    for (name, x) in &a.time_histories.channels {
-        let Some(y) = b.time_histories.channels.get(name) else {
-            continue;
-        };
-        let d = x
-            .iter()
-            .zip(y)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max);
-        if name.starts_with("film_") {
-            los = los.max(d);
-        } else if ["x1", "y1", "x2", "y2"].contains(&name.as_str()) {
-            lateral = lateral.max(d);
-        }
-    }
-    (los, lateral)
-}
-
 /// Runs the benchmark and returns the tables as text.
 pub fn run(options: BenchOptions) -> Result<String, String> {
     let mut out = String::new();
@@ -151,7 +130,7 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         &gearbox(Setting::Dopri5(reference_tol * 10.0), window, 0.0, rate),
         0.0,
     )?;
-    let (l, x) = max_difference(&check.result, &reference.result);
+    let (l, x) = check.result.max_trajectory_difference(&reference.result);
     w(
         &mut out,
         format!(
@@ -195,7 +174,7 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             &gearbox(*s, window, 0.0, rate),
             if options.quick { 0.0 } else { 0.5 },
         )?;
-        let (l, x) = max_difference(&r.result, &reference.result);
+        let (l, x) = r.result.max_trajectory_difference(&reference.result);
         let st = &r.result.solver;
         w(
             &mut out,

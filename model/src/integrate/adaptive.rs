@@ -143,7 +143,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         v: v0,
         a: accel(t0, &(q0, v0), &mut eval, &mut stats),
     };
-    check_finite(&state, "the initial acceleration")?;
+    state.check_finite("the initial acceleration")?;
     let film_count = eval.film_count;
     let mut dt = settings.initial_step.min(settings.max_step);
     let mut fac_old: f64 = 1e-4;
@@ -292,7 +292,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             v: y1.1,
             a: k7.1,
         };
-        check_finite(&next, "the state")?;
+        next.check_finite("the state")?;
         stats.steps += 1;
         stats.smallest_step_s = stats.smallest_step_s.min(dt);
         stats.largest_step_s = stats.largest_step_s.max(dt);
@@ -318,20 +318,4 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         stats.smallest_step_s = 0.0;
     }
     Ok(stats)
-}
-
-fn check_finite<const N: usize>(s: &StepState<N>, what: &str) -> Result<(), SimulationError> {
-    let ok =
-        s.q.iter()
-            .chain(s.v.iter())
-            .chain(s.a.iter())
-            .all(|x| x.is_finite());
-    if ok {
-        Ok(())
-    } else {
-        Err(SimulationError::NonFinite {
-            time: s.t,
-            what: what.to_string(),
-        })
-    }
 }

@@ -29,6 +29,25 @@ pub struct StepState<const N: usize> {
 }
 
 impl<const N: usize> StepState<N> {
+    /// An error naming `what` and the time if any coordinate, velocity or acceleration is not
+    /// a finite number.
+    pub fn check_finite(&self, what: &str) -> Result<(), crate::error::SimulationError> {
+        let finite = self
+            .q
+            .iter()
+            .chain(self.v.iter())
+            .chain(self.a.iter())
+            .all(|x| x.is_finite());
+        if finite {
+            Ok(())
+        } else {
+            Err(crate::error::SimulationError::NonFinite {
+                time: self.t,
+                what: what.to_string(),
+            })
+        }
+    }
+
     /// Dense output inside the step from `self` to `next` at time t: the linear acceleration
     /// method's own cubic, a(t) linear between the step ends. Returns (q, v, a).
     pub fn interpolate(

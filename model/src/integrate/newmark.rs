@@ -78,7 +78,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         v: v0,
         a: eval.force.component_div(&mass),
     };
-    check_finite(&state, "the initial acceleration")?;
+    state.check_finite("the initial acceleration")?;
     let mut films = eval.films;
     let film_count = eval.film_count;
     let mut dt_next = settings.max_step;
@@ -171,7 +171,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             v: v_pred + a * cv,
             a,
         };
-        check_finite(&next, "the state")?;
+        next.check_finite("the state")?;
         stats.steps += 1;
         stats.smallest_step_s = stats.smallest_step_s.min(dt);
         stats.largest_step_s = stats.largest_step_s.max(dt);
@@ -254,20 +254,4 @@ fn worst_film_change(
             (i, change, a.h)
         })
         .max_by(|x, y| x.1.total_cmp(&y.1))
-}
-
-fn check_finite<const N: usize>(s: &StepState<N>, what: &str) -> Result<(), SimulationError> {
-    let ok =
-        s.q.iter()
-            .chain(s.v.iter())
-            .chain(s.a.iter())
-            .all(|x| x.is_finite());
-    if ok {
-        Ok(())
-    } else {
-        Err(SimulationError::NonFinite {
-            time: s.t,
-            what: what.to_string(),
-        })
-    }
 }
