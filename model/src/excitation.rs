@@ -41,6 +41,9 @@ pub enum Excitation {
         mean_speed: f64,
         /// The orders.
         orders: Vec<Order>,
+        /// sum A_k / (k omega_e) sin(psi_k), rad: the constant that makes phi_in(0) = 0
+        /// (kept so that an evaluation needs one sine and cosine per order).
+        angle_offset: f64,
     },
     /// A measured record, repeated.
     Measured(Measured),
@@ -55,9 +58,9 @@ impl Excitation {
                 orders,
             } => {
                 let mean_speed = mean_speed_rpm * RPM;
-                Excitation::Fourier {
+                Excitation::fourier(
                     mean_speed,
-                    orders: orders
+                    orders
                         .iter()
                         .map(|o| Order {
                             omega: o.order * mean_speed,
@@ -65,7 +68,7 @@ impl Excitation {
                             phase: o.phase_deg.to_radians(),
                         })
                         .collect(),
-                }
+                )
             }
             ExcitationConfig::Measured {
                 time_s,
@@ -82,26 +85,40 @@ impl Excitation {
         }
     }
 
+    /// A Fourier excitation of mean speed `mean_speed` (rad/s) and the given orders.
+    pub fn fourier(mean_speed: f64, orders: Vec<Order>) -> Excitation {
+        let angle_offset = orders
+            .iter()
+            .map(|o| o.amplitude / o.omega * o.phase.sin())
+            .sum();
+        Excitation::Fourier {
+            mean_speed,
+            orders,
+            angle_offset,
+        }
+    }
+
     /// Constant speed (no fluctuation), rad/s.
     pub fn constant(speed: f64) -> Excitation {
-        Excitation::Fourier {
-            mean_speed: speed,
-            orders: Vec::new(),
-        }
+        Excitation::fourier(speed, Vec::new())
     }
 
     /// State at time t (s).
     pub fn eval(&self, t: f64) -> InputState {
         match self {
-            Excitation::Fourier { mean_speed, orders } => {
+            Excitation::Fourier {
+                mean_speed,
+                orders,
+                angle_offset,
+            } => {
                 let mut s = InputState {
-                    angle: mean_speed * t,
+                    angle: mean_speed * t - angle_offset,
                     speed: *mean_speed,
                     accel: 0.0,
                 };
                 for o in orders {
                     let (sin, cos) = (o.omega * t + o.phase).sin_cos();
-                    s.angle += o.amplitude / o.omega * (sin - o.phase.sin());
+                    s.angle += o.amplitude / o.omega * sin;
                     s.speed += o.amplitude * cos;
                     s.accel -= o.amplitude * o.omega * sin;
                 }

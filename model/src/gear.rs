@@ -328,8 +328,18 @@ fn array_to_sums(a: &[f64; SUM_COUNT]) -> FlankSums {
 struct Cell {
     /// 1 / width, 1/m.
     inv_width: f64,
-    /// Monomial coefficients c0 + s (c1 + s (c2 + s c3)) of each sum.
-    coef: [[f64; 4]; SUM_COUNT],
+    /// Monomial coefficients c0 + s (c1 + s (c2 + s c3)) of the sums, by power: `coef[j][k]`
+    /// is c_j of sum k (this layout lets the compiler evaluate all sums at once in SIMD).
+    coef: [[f64; SUM_COUNT]; 4],
+}
+
+impl Cell {
+    /// Every sum at local coordinate `s`.
+    #[inline]
+    fn values(&self, s: f64) -> [f64; SUM_COUNT] {
+        let c = &self.coef;
+        std::array::from_fn(|k| c[0][k] + s * (c[1][k] + s * (c[2][k] + s * c[3][k])))
+    }
 }
 
 /// The flank sums of one flank tabulated over one mesh cycle, so that an evaluation of the
@@ -357,7 +367,7 @@ pub struct FlankTable {
     /// dp/dtheta: +r_bp on the drive flank, -r_bp on the coast flank, m/rad.
     phase_rate: f64,
     /// Phase at the start of each cell, m (kept apart from the coefficients so that the
-    /// search touches few cache lines).
+    /// search touches few cache lines), and +inf after the last.
     starts: Vec<f64>,
     cells: Vec<Cell>,
     /// For each of `bins` equal bins of the period, the first cell that overlaps it.
@@ -420,11 +430,14 @@ impl FlankTable {
                 let x0 = a + i as f64 * width;
                 let samples: [[f64; SUM_COUNT]; 4] =
                     std::array::from_fn(|j| sums_to_array(&exact(x0 + nodes[j] * width)));
-                let coef = std::array::from_fn(|k| {
+                let mut coef = [[0.0; SUM_COUNT]; 4];
+                for k in 0..SUM_COUNT {
                     let y = nalgebra::Vector4::from_fn(|j, _| samples[j][k]);
                     let c = inverse * y;
-                    [c[0], c[1], c[2], c[3]]
-                });
+                    for (power, row) in coef.iter_mut().enumerate() {
+                        row[k] = c[power];
+                    }
+                }
                 starts.push(x0);
                 table_cells.push(Cell {
                     inv_width: 1.0 / width,
@@ -432,7 +445,16 @@ impl FlankTable {
                 });
             }
         }
-        let bins = 2 * table_cells.len();
+        // Bins narrower than the narrowest cell hold at most one cell start each, so that the
+        // look-up is one compare (a few cells squeezed between close breakpoints may make
+        // that too many bins; they are capped and the look-up then walks on).
+        let narrowest = starts
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .chain([pbt - starts.last().copied().unwrap_or(0.0)])
+            .fold(pbt, f64::min);
+        let bins = ((pbt / narrowest).ceil() as usize + 1)
+            .clamp(2 * table_cells.len(), 16 * table_cells.len());
         let bin_width = pbt / bins as f64;
         let mut bin_cell = Vec::with_capacity(bins);
         let mut c = 0usize;
@@ -443,6 +465,8 @@ impl FlankTable {
             }
             bin_cell.push(c as u32);
         }
+        // A sentinel start past the end: the look-up compares with the next start unguarded.
+        starts.push(f64::INFINITY);
         FlankTable {
             period: pbt,
             inv_period: 1.0 / pbt,
@@ -469,7 +493,10 @@ impl FlankTable {
         }
         let bin = ((p * self.inv_bin_width) as usize).min(self.bin_cell.len() - 1);
         let mut c = self.bin_cell[bin] as usize;
-        while c + 1 < self.starts.len() && self.starts[c + 1] <= p {
+        // Branch-free for the one start a bin may hold (the outcome is a coin toss, which a
+        // branch would mispredict half the time); the loop is for capped bins only.
+        c += usize::from(self.starts[c + 1] <= p);
+        while self.starts[c + 1] <= p {
             c += 1;
         }
         let cell = &self.cells[c];
@@ -480,35 +507,7 @@ impl FlankTable {
     #[inline]
     pub fn sums(&self, theta: f64) -> FlankSums {
         let (cell, s) = self.locate(theta);
-        let v = std::array::from_fn(|k| {
-            let c = &cell.coef[k];
-            c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-        });
-        array_to_sums(&v)
-    }
-
-    /// The sums the forces need at pinion angle `theta`: all but the contact length, and the
-    /// pinion's friction sums (`f_pp`, `f_pw`) only if `pinion_friction` (they are left 0).
-    #[inline]
-    pub fn force_sums(&self, theta: f64, pinion_friction: bool) -> FlankSums {
-        let (cell, s) = self.locate(theta);
-        let at = |k: usize| {
-            let c = &cell.coef[k];
-            c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-        };
-        let mut sums = FlankSums {
-            s_up: at(0),
-            s_uw: at(1),
-            s_sq: at(2),
-            f_wp: at(3),
-            f_ww: at(4),
-            ..FlankSums::default()
-        };
-        if pinion_friction {
-            sums.f_pp = at(5);
-            sums.f_pw = at(6);
-        }
-        sums
+        array_to_sums(&cell.values(s))
     }
 
     /// The sums and their derivatives with respect to the pinion angle, per rad.
@@ -516,14 +515,10 @@ impl FlankTable {
     pub fn sums_and_derivative(&self, theta: f64) -> (FlankSums, FlankSums) {
         let (cell, s) = self.locate(theta);
         let scale = cell.inv_width * self.phase_rate;
-        let v = std::array::from_fn(|k| {
-            let c = &cell.coef[k];
-            c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-        });
-        let d = std::array::from_fn(|k| {
-            let c = &cell.coef[k];
-            scale * (c[1] + s * (2.0 * c[2] + s * 3.0 * c[3]))
-        });
+        let v = cell.values(s);
+        let c = &cell.coef;
+        let d =
+            std::array::from_fn(|k| scale * (c[1][k] + s * (2.0 * c[2][k] + s * 3.0 * c[3][k])));
         (array_to_sums(&v), array_to_sums(&d))
     }
 

@@ -894,12 +894,18 @@ impl<const N: usize> System<N> {
         let squeeze = self.physics.squeeze_film;
         let friction = self.physics.flank_friction;
         let squeeze_factor = 3.0 * std::f64::consts::PI * eta;
+        // The table look-ups first: fourteen independent chains the processor overlaps.
+        let mut sums = [crate::gear::FlankSums::default(); MAX_FLANKS];
+        for (m, pair) in self.meshes.iter().zip(sums.chunks_exact_mut(2)) {
+            let (theta_p, _) = Self::pinion_state(m, &input, q, v);
+            pair[0] = m.tables[0].sums(theta_p);
+            pair[1] = m.tables[1].sums(theta_p);
+        }
         let mut film_index = 0;
         for m in &self.meshes {
-            let (theta_p, omega_p) = Self::pinion_state(m, &input, q, v);
+            let (_, omega_p) = Self::pinion_state(m, &input, q, v);
             let omega_w = v[m.wheel];
             let friction_factor = m.friction_factor * std::f64::consts::PI * eta;
-            let pinion_is_dof = matches!(m.pinion, Pinion::Dof(_));
             for k in 0..2 {
                 let entries = &m.sparse[k][..m.sparse_len[k]];
                 let ig = m.input_gradient[k];
@@ -909,7 +915,7 @@ impl<const N: usize> System<N> {
                     h_dot += g * v[i];
                 }
                 let he = h.max(self.film_floor);
-                let s = m.tables[k].force_sums(theta_p, pinion_is_dof);
+                let s = &sums[film_index];
                 let inv_h = 1.0 / he;
                 // eq 12, rolling: W = 2 eta0 sum(L r_eq u) / h.
                 let rolling = 2.0 * eta * (omega_p * s.s_up + omega_w * s.s_uw) * inv_h;
