@@ -27,6 +27,9 @@ pub enum SimulationError {
         /// Which quantity.
         what: String,
     },
+    /// The records of a run could not be analysed (too short for a spectrum, for example).
+    #[error("the analysis of the run failed: {0}")]
+    Analysis(#[from] crate::spectrum::SpectrumError),
     /// The caller asked to stop.
     #[error("cancelled at t = {time:.6} s")]
     Cancelled {

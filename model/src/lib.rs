@@ -28,6 +28,7 @@ pub mod analysis;
 pub mod bearing;
 pub mod config;
 pub mod eigen;
+pub mod ensemble;
 pub mod error;
 pub mod excitation;
 pub mod film;

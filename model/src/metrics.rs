@@ -10,7 +10,8 @@
 //! crankshaft revolutions (four-stroke), at the mean input speed.
 
 use crate::config::MeshId;
-use crate::system::FilmState;
+use crate::integrate::StepState;
+use crate::system::{Evaluation, FilmState};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -116,6 +117,8 @@ pub struct MetricsAccumulator {
     rearm_level: f64,
     recorded: f64,
     floor_steps: u64,
+    /// Whether the record (after the transient) has begun.
+    started: bool,
 }
 
 impl MetricsAccumulator {
@@ -138,6 +141,7 @@ impl MetricsAccumulator {
             rearm_level,
             recorded: 0.0,
             floor_steps: 0,
+            started: false,
         }
     }
 
@@ -146,6 +150,34 @@ impl MetricsAccumulator {
         for (c, f) in self.flanks.iter_mut().zip(films) {
             c.armed = f.h > self.impact_level;
         }
+    }
+
+    /// Takes an accepted step of an integrator, from `prev` to `next` with `eval` at `next`,
+    /// recording only its part after the transient (`discard`, s): starts the record at the
+    /// first step that ends after it.
+    pub fn accepted_step<const N: usize>(
+        &mut self,
+        discard: f64,
+        prev: &StepState<N>,
+        next: &StepState<N>,
+        eval: &Evaluation<N>,
+        floor: f64,
+    ) {
+        if next.t <= discard {
+            return;
+        }
+        let films = &eval.films[..eval.film_count];
+        if !self.started {
+            self.started = true;
+            self.start(films);
+        }
+        self.step(
+            next.t - prev.t.max(discard),
+            films,
+            prev.a.as_slice(),
+            next.a.as_slice(),
+            floor,
+        );
     }
 
     /// Takes one accepted step of length `dt` ending with `films` and accelerations

@@ -6,7 +6,7 @@ use crate::config::{Gearbox, IntegratorKind, MeshId};
 use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::newmark::{self, NewmarkSettings};
-use crate::integrate::{SolverStats, Step, StepObserver, StepState};
+use crate::integrate::{SolverStats, Step, StepObserver};
 use crate::metrics::{GearData, Metrics, MetricsAccumulator};
 use crate::modal::{FilmSource, ModalResult, modal, modal_with};
 use crate::spectrum::{Peak, Spectra};
@@ -158,7 +158,6 @@ struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
     time: Vec<f64>,
     channels: Vec<Vec<f64>>,
     metrics: MetricsAccumulator,
-    metrics_started: bool,
     progress: F,
     next_progress: f64,
     scratch: Evaluation<GEARBOX_DOF>,
@@ -224,16 +223,6 @@ impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
 }
 
 impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_, F> {
-    fn accepted(
-        &mut self,
-        prev: &StepState<GEARBOX_DOF>,
-        next: &StepState<GEARBOX_DOF>,
-        eval: &Evaluation<GEARBOX_DOF>,
-    ) -> ControlFlow<()> {
-        let dense = crate::integrate::Dense::Cubic;
-        self.accepted_step(&Step { prev, next, dense }, eval)
-    }
-
     fn accepted_step(
         &mut self,
         step: &Step<'_, GEARBOX_DOF>,
@@ -248,20 +237,9 @@ impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_
             self.record_sample(step, t);
             self.next_sample += 1;
         }
-        if next.t > self.discard {
-            if !self.metrics_started {
-                self.metrics_started = true;
-                self.metrics.start(&eval.films[..eval.film_count]);
-            }
-            let dt = next.t - prev.t.max(self.discard);
-            self.metrics.step(
-                dt,
-                &eval.films[..eval.film_count],
-                prev.a.as_slice(),
-                next.a.as_slice(),
-                self.system.film_floor(),
-            );
-        }
+        let floor = self.system.film_floor();
+        self.metrics
+            .accepted_step(self.discard, prev, next, eval, floor);
         if next.t >= self.next_progress {
             self.next_progress = next.t + 1e-3;
             return (self.progress)(next.t / self.t_end);
@@ -300,7 +278,6 @@ pub fn simulate_with(
             cfg.physics.impact_level_um * 1e-6,
             cfg.physics.rearm_level_um * 1e-6,
         ),
-        metrics_started: false,
         progress,
         next_progress: 0.0,
         scratch: Evaluation::default(),

@@ -7,7 +7,7 @@
 use model::config::IntegratorKind;
 use model::integrate::adaptive::{self, AdaptiveSettings};
 use model::integrate::batch::simulate_batch;
-use model::integrate::{Step, StepObserver, StepState};
+use model::integrate::{Step, StepObserver};
 use model::system::{Dynamics, Evaluation};
 use model::{Gearbox, SimulationResult, reference_config, simulate};
 use nalgebra::SVector;
@@ -58,14 +58,6 @@ struct Checker<'a> {
 }
 
 impl StepObserver<1> for Checker<'_> {
-    fn accepted(
-        &mut self,
-        _: &StepState<1>,
-        _: &StepState<1>,
-        _: &Evaluation<1>,
-    ) -> ControlFlow<()> {
-        unreachable!("the adaptive method reports steps with their interpolant")
-    }
     fn accepted_step(&mut self, step: &Step<'_, 1>, _: &Evaluation<1>) -> ControlFlow<()> {
         let next = step.next;
         self.worst_end = self

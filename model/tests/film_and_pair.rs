@@ -6,7 +6,7 @@ use model::excitation::Excitation;
 use model::film;
 use model::gear::{ContactModel, Flank, MeshGeometry};
 use model::integrate::newmark::{NewmarkSettings, integrate};
-use model::integrate::{StepObserver, StepState};
+use model::integrate::{Step, StepObserver};
 use model::reference_config;
 use model::system::{Dynamics, Evaluation, System};
 use nalgebra::SVector;
@@ -193,12 +193,8 @@ struct FilmTrace {
 }
 
 impl StepObserver<1> for FilmTrace {
-    fn accepted(
-        &mut self,
-        _: &StepState<1>,
-        next: &StepState<1>,
-        e: &Evaluation<1>,
-    ) -> ControlFlow<()> {
+    fn accepted_step(&mut self, step: &Step<'_, 1>, e: &Evaluation<1>) -> ControlFlow<()> {
+        let next = step.next;
         self.t.push(next.t);
         self.h.push(e.films[0].h);
         ControlFlow::Continue(())

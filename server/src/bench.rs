@@ -10,10 +10,14 @@
 //! 3. A full run of the reference gearbox with the default integrator.
 //! 4. Batch throughput on 1 and 2 worker threads.
 //!
+//! `rattle bench --ensemble N` instead compares the full-run statistics of the default run
+//! with an ensemble of N reference runs from perturbed starts ([`ensemble`]).
+//!
 //! Wall times are measured side by side in one process; on a shared machine compare the
 //! ratios, and the CPU time (of all the process's threads) printed beside them.
 
 use model::config::IntegratorKind;
+use model::ensemble as stats;
 use model::integrate::batch::simulate_batch;
 use model::{Gearbox, SimulationResult, reference_config, simulate};
 use std::fmt::Write as _;
@@ -291,6 +295,61 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         format!(
             "## Batch: {runs} runs of {run_length} s (dopri5 tol=1e-6), `simulate_batch`\n\n{table}\n"
         ),
+    );
+    Ok(out)
+}
+
+/// The tolerance of the reference ensemble: 100 x tighter than the default.
+const ENSEMBLE_TOLERANCE: f64 = 1e-8;
+
+/// `rattle bench --ensemble N`: every full-run statistic of the reference gearbox's default
+/// run (nominal start) against the range of `members` reference runs (tol 1e-8), each from
+/// its own perturbed start, as a Markdown table.
+pub fn ensemble(members: usize) -> Result<String, String> {
+    let gearbox = model::reference_gearbox();
+    let tolerance = gearbox.config().simulation.tolerance;
+    let cases: Vec<(f64, Option<usize>)> = std::iter::once((tolerance, None))
+        .chain((0..members).map(|j| (ENSEMBLE_TOLERANCE, Some(j))))
+        .collect();
+    let start = Instant::now();
+    let runs =
+        stats::run_many(&gearbox, &cases).map_err(|e| format!("an ensemble run failed: {e}"))?;
+    let wall = start.elapsed().as_secs_f64();
+    let (nominal, reference) = runs.split_first().expect("the nominal run is first");
+    let rows = stats::compare(nominal, reference);
+    let inside = rows.iter().filter(|r| r.inside).count();
+    let mut out = format!(
+        "## Full-run statistics: the default run (dopri5 tol={tolerance:.0e}, nominal start) \
+         against {members} reference runs (tol={ENSEMBLE_TOLERANCE:.0e}, starts perturbed by \
+         {:.0} nm)\n\n\
+         | statistic | default run | reference min | reference max | reference mean | reference sd | inside |\n\
+         |---|---|---|---|---|---|---|\n",
+        stats::PERTURBATION_M * 1e9
+    );
+    for r in &rows {
+        let _ = writeln!(
+            out,
+            "| {} | {:.5e} | {:.5e} | {:.5e} | {:.5e} | {:.2e} | {} |",
+            r.name,
+            r.value,
+            r.range.0,
+            r.range.1,
+            r.mean,
+            r.sd,
+            if r.inside { "yes" } else { "**no**" }
+        );
+    }
+    let n = rows.len();
+    let chance = (1.0 - 2.0 * n as f64 / (members as f64 + 1.0)).max(0.0);
+    let _ = writeln!(
+        out,
+        "\n{inside} of {n} statistics inside the reference range. A run statistically \
+         identical to the members would have all {n} inside with probability at least {:.0} % \
+         (union bound; {} members give 95 %). {} runs took {wall:.0} s wall on {} threads.",
+        100.0 * chance,
+        stats::members_for(n, 0.95),
+        cases.len(),
+        std::thread::available_parallelism().map_or(1, usize::from)
     );
     Ok(out)
 }

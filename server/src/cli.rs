@@ -45,6 +45,12 @@ enum Command {
         /// Short runs: checks the command, the figures are not to be quoted.
         #[arg(long)]
         quick: bool,
+        /// Instead of the tables: the full-run statistics of the default run against an
+        /// ensemble of this many reference runs from perturbed starts (1879 members give an
+        /// exact integrator 95 % odds of every statistic inside; about 0.5 s per member and
+        /// core).
+        #[arg(long, value_name = "MEMBERS", value_parser = clap::value_parser!(u32).range(2..=100_000))]
+        ensemble: Option<u32>,
     },
     /// Run the reference gearbox and write the paper-versus-model validation report (Markdown).
     ValidationReport {
@@ -82,7 +88,15 @@ fn execute(command: Command) -> Result<(), String> {
             println!("{json}");
             Ok(())
         }
-        Command::Bench { quick } => {
+        Command::Bench {
+            ensemble: Some(members),
+            ..
+        } => {
+            let table = bench::ensemble(members as usize)?;
+            println!("{table}");
+            Ok(())
+        }
+        Command::Bench { quick, .. } => {
             let tables = bench::run(bench::BenchOptions { quick })?;
             println!("{tables}");
             Ok(())

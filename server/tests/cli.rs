@@ -164,3 +164,56 @@ fn modal_prints_modes_and_mesh_frequencies() {
     }
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn bench_ensemble_compares_every_statistic_and_refuses_a_one_member_ensemble() {
+    let out = rattle()
+        .args(["bench", "--ensemble", "1"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--ensemble") && stderr.contains("2..=100000"),
+        "{stderr}"
+    );
+
+    let out = rattle()
+        .args(["bench", "--ensemble", "2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = table
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| statistic"))
+        .collect();
+    assert_eq!(rows.len(), 47, "{table}");
+    // Every row: name, default run, min <= max, mean, sd, inside; and the count agrees.
+    let mut inside = 0;
+    for row in &rows {
+        let cells: Vec<&str> = row.trim_matches('|').split('|').map(str::trim).collect();
+        assert_eq!(cells.len(), 7, "{row}");
+        let num = |i: usize| cells[i].parse::<f64>().unwrap();
+        let (value, lo, hi) = (num(1), num(2), num(3));
+        assert!(lo <= hi, "{row}");
+        assert!(value.is_finite(), "{row}");
+        let expected = if (lo..=hi).contains(&value) {
+            "yes"
+        } else {
+            "**no**"
+        };
+        assert_eq!(cells[6], expected, "{row}");
+        inside += usize::from(cells[6] == "yes");
+    }
+    assert!(
+        table.contains(&format!(
+            "{inside} of 47 statistics inside the reference range"
+        )),
+        "{table}"
+    );
+}

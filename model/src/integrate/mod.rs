@@ -120,21 +120,10 @@ impl<const N: usize> Step<'_, N> {
 
 /// Receives every accepted step.
 pub trait StepObserver<const N: usize> {
-    /// Called after each accepted step from `prev` to `next`; `eval` holds the films and
-    /// forces at `next`. Returning `Break` stops the run (cancellation).
-    fn accepted(
-        &mut self,
-        prev: &StepState<N>,
-        next: &StepState<N>,
-        eval: &Evaluation<N>,
-    ) -> ControlFlow<()>;
-
-    /// Called by the integrators after each accepted step, with the step's interpolant.
-    /// Observers that sample inside steps override this; the default passes the step on to
-    /// [`StepObserver::accepted`].
-    fn accepted_step(&mut self, step: &Step<'_, N>, eval: &Evaluation<N>) -> ControlFlow<()> {
-        self.accepted(step.prev, step.next, eval)
-    }
+    /// Called by the integrators after each accepted step, from `step.prev` to `step.next`
+    /// with the step's interpolant; `eval` holds the films and forces at `step.next`.
+    /// Returning `Break` stops the run (cancellation).
+    fn accepted_step(&mut self, step: &Step<'_, N>, eval: &Evaluation<N>) -> ControlFlow<()>;
 }
 
 /// Counters of one integration, for benchmarks and snapshot tests.
