@@ -250,6 +250,12 @@ test('configure, run a short reference run, read the spectra, share the link', {
   const overlaid = await seriesData(other.page, '#spectrum-plot');
   assert.ok(overlaid.find((s) => s.label === 'x1 (B)').positive > 20, 'the overlay has data');
   await other.page.screenshot({ path: join(artifacts, 'share-overlay-1366.png'), fullPage: true });
+  // the shared result opens its configuration for editing: the edits made above
+  await other.page.click('#result-header button:has-text("Edit this configuration")');
+  await other.page.waitForURL(`${base}/`);
+  assert.equal(await field(other.page, 'gear_pairs.1st.backlash_um').inputValue(), '140');
+  assert.equal(await field(other.page, 'excitation.mean_speed_rpm').inputValue(), '800');
+  assert.equal(JSON.parse(await other.page.inputValue('#json-editor')).simulation.duration_s, 0.05);
   assert.deepEqual(other.problems, []);
   await other.context.close();
 

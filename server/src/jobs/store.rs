@@ -267,6 +267,15 @@ impl Store {
         row.map(Job::try_from).transpose()
     }
 
+    /// The configuration JSON a job was submitted with.
+    pub async fn config(&self, id: &str) -> Result<Option<String>, sqlx::Error> {
+        let row: Option<(String,)> = sqlx::query_as("SELECT config FROM simulations WHERE id = $1")
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await?;
+        Ok(row.map(|(config,)| config))
+    }
+
     /// The job submitted with this idempotency key.
     pub async fn find_by_key(&self, key: &str) -> Result<Option<Job>, sqlx::Error> {
         let sql = format!("SELECT {JOB_COLUMNS} FROM simulations WHERE idempotency_key = $1");
@@ -332,16 +341,9 @@ impl Store {
             .execute(&self.pool)
             .await?;
             if claimed.rows_affected() == 1 {
-                let config: (String,) =
-                    sqlx::query_as("SELECT config FROM simulations WHERE id = $1")
-                        .bind(&id)
-                        .fetch_one(&self.pool)
-                        .await?;
+                let config = self.config(&id).await?.ok_or(sqlx::Error::RowNotFound)?;
                 let job = self.get(&id).await?.ok_or(sqlx::Error::RowNotFound)?;
-                return Ok(Some(Claimed {
-                    job,
-                    config: config.0,
-                }));
+                return Ok(Some(Claimed { job, config }));
             }
         }
     }

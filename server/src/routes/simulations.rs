@@ -63,6 +63,11 @@ pub struct Simulation {
     /// True when a submission found this identical configuration already computed under the
     /// same model version: the stored result is returned instead of computing again.
     pub reused: bool,
+    /// The validated configuration the job runs (only in `GET /api/v1/simulations/{id}`, not
+    /// in lists and submissions): what a shared link's reader opens to edit and run again.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
+    pub config: Option<serde_json::Value>,
     /// Where to go next.
     pub links: Links,
 }
@@ -137,6 +142,7 @@ fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
         error: job.error,
         attempts: job.attempts,
         reused,
+        config: None,
     }
 }
 
@@ -324,7 +330,7 @@ async fn list(
     }))
 }
 
-/// The state of a job: status, progress, timestamps, error, links.
+/// The state of a job: status, progress, timestamps, error, links, and its configuration.
 #[utoipa::path(
     get,
     path = "/api/v1/simulations/{id}",
@@ -341,7 +347,12 @@ async fn get_simulation(
     Path(id): Path<String>,
 ) -> Result<Json<Simulation>, ApiError> {
     let job = find(&state, &id).await?;
-    Ok(Json(view(&state, job, false)))
+    let config = state.store.config(&id).await?;
+    let mut sim = view(&state, job, false);
+    // Stored as validated JSON by the submission; a row that somehow is not JSON is left out
+    // rather than failing the whole view.
+    sim.config = config.and_then(|c| serde_json::from_str(&c).ok());
+    Ok(Json(sim))
 }
 
 /// The stored result of a succeeded job, or why there is none.

@@ -26,10 +26,26 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     assert_eq!(body["reused"], false);
     assert_eq!(body["links"]["self"], location);
     assert_eq!(body["links"]["share"], format!("/r/{id}"));
+    assert!(
+        body.get("config").is_none(),
+        "the 202 does not echo the configuration"
+    );
 
     let status = app.wait_final(&id, JOB_WAIT).await;
     assert_eq!(status["status"], "succeeded", "{status}");
     assert_eq!(status["progress"], 1.0);
+    // The job view carries the configuration it ran, so that a shared link can be opened
+    // for editing: exactly what was submitted (the reference leaves no field to a default).
+    assert_eq!(status["config"], c, "the job's configuration");
+    let listed = app.get_json("/api/v1/simulations").await;
+    assert!(
+        listed["simulations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|s| s.get("config").is_none()),
+        "lists stay small"
+    );
     assert_eq!(status["error"], Value::Null);
     assert_eq!(status["model_version"], model::MODEL_VERSION);
     for t in ["created_at", "started_at", "finished_at"] {

@@ -2,7 +2,16 @@
 //! survive restarts.
 
 use crate::helpers::{JOB_WAIT, config, spawn_app_with};
-use serde_json::Value;
+use serde_json::{Value, json};
+
+/// A job long enough to be surely caught running by 20-ms polls: 2 s of simulated time take
+/// about 0.4 s even in a debug build (a 0.06 s run, about 12 ms, could finish between two
+/// polls), with a coarse output grid to keep the result small.
+fn long_run(name: &str) -> Value {
+    let mut c = config(name, 2.0);
+    c["simulation"]["sample_rate_hz"] = json!(2000.0);
+    c
+}
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn jobs_survive_a_crash_mid_run_and_results_stay() {
@@ -21,11 +30,12 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
     let mut pending = Vec::new();
     for i in 0..3 {
         // The first one long enough to be surely caught mid-run.
-        let duration = if i == 0 { 0.15 } else { 0.04 };
-        pending.push(
-            app.submit_ok(&config(&format!("in flight {i}"), duration))
-                .await,
-        );
+        let c = if i == 0 {
+            long_run("in flight 0")
+        } else {
+            config(&format!("in flight {i}"), 0.04)
+        };
+        pending.push(app.submit_ok(&c).await);
     }
     app.wait_until(&pending[0], JOB_WAIT, |s| {
         s["status"] == "running" && s["progress"].as_f64().unwrap() > 0.0
@@ -57,7 +67,7 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn graceful_shutdown_puts_running_jobs_back_in_the_queue() {
     let app = spawn_app_with(|s| s.workers = Some(1)).await;
-    let id = app.submit_ok(&config("interrupted", 0.06)).await;
+    let id = app.submit_ok(&long_run("interrupted")).await;
     let queued = app.submit_ok(&config("waiting", 0.03)).await;
     app.wait_until(&id, JOB_WAIT, |s| {
         s["status"] == "running" && s["progress"].as_f64().unwrap() > 0.0
