@@ -12,7 +12,7 @@
 //!
 //! A member `j` starts from the nominal state with wheel `i` displaced along its line of
 //! action by `1 nm * sin(1 + 7 j + 3 i)`: a different pattern per member, each far below the
-//! backlash (100 um) and the films (> 50 nm) but far above the integrators' errors per step.
+//! backlash (100 um) and the films (> 25 nm) but far above the integrators' errors per step.
 
 use crate::config::Gearbox;
 use crate::error::SimulationError;
