@@ -376,7 +376,7 @@ test('a long run can be cancelled from the status bar', { timeout: 120_000 }, as
   const { context, page, problems } = await openPage();
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');
-  await field(page, 'simulation.duration_s').fill('5');
+  await field(page, 'simulation.duration_s').fill('20'); // about 4 s of wall time: surely still running when the cancel lands
   const answered = page.waitForResponse((r) => r.url().endsWith('/api/v1/simulations') && r.request().method() === 'POST');
   await page.click('#run-button');
   const job = await (await answered).json();

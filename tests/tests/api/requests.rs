@@ -183,7 +183,9 @@ async fn share_page_without_web_dir_is_a_clear_404() {
 #[tokio::test]
 async fn tokens_guard_submit_and_cancel_but_not_reads() {
     let app = spawn_app_with(|s| s.api_tokens = vec!["s3cret".into(), "other".into()]).await;
-    let c = config("guarded", 0.03);
+    // Long enough to be still queued or running when it is cancelled below (a 0.03 s run
+    // finishes in a few milliseconds, and cancelling a finished job is a 409).
+    let c = config("guarded", 2.0);
     let url = format!("{}/api/v1/simulations", app.url);
     let r = app.client.post(&url).json(&c).send().await.unwrap();
     assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
