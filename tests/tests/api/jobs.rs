@@ -271,7 +271,11 @@ async fn time_limit_fails_the_job_and_the_server_carries_on() {
         s.job_timeout = Duration::from_millis(300);
     })
     .await;
-    let slow = app.submit_ok(&config("too slow", LONG)).await;
+    // 10 s of simulated time take about 2.5 s in a debug build, far beyond the 300 ms limit
+    // (LONG's 2 s took 0.5-0.7 s: too close to it for a model that keeps getting faster).
+    let mut c = config("too slow", 10.0);
+    c["simulation"]["sample_rate_hz"] = serde_json::json!(2000.0);
+    let slow = app.submit_ok(&c).await;
     let status = app.wait_final(&slow, JOB_WAIT).await;
     assert_eq!(status["status"], "failed");
     let error = status["error"].as_str().unwrap();
