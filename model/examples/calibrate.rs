@@ -11,37 +11,22 @@
 //! Prints the calibrated values to copy into `model/data/reference_gearbox.json`.
 
 use model::modal::{FilmSource, ModalResult, modal_with};
+use model::reference::PAPER_MODES;
 use model::{MeshId, reference_config, simulate};
-use std::collections::BTreeMap;
 
 fn frequency_of(r: &ModalResult, dof: &str) -> f64 {
-    r.modes
-        .iter()
-        .filter(|m| m.dominant_dof == dof && !m.rigid_body)
-        .map(|m| m.frequency_hz)
-        .next()
+    r.frequency_of(dof)
         .unwrap_or_else(|| panic!("no mode dominated by {dof}"))
 }
 
 fn main() {
     let mut config = reference_config();
     let gearbox = config.clone().validate().unwrap();
-    let run = simulate(&gearbox).unwrap();
-    let stiffness: BTreeMap<MeshId, [f64; 2]> = run
-        .metrics
-        .gears
-        .iter()
-        .map(|(id, g)| {
-            (
-                *id,
-                [
-                    g.mean_film_stiffness_drive_n_per_m,
-                    g.mean_film_stiffness_coast_n_per_m,
-                ],
-            )
-        })
-        .collect();
-    let mean = modal_with(&gearbox, &FilmSource::Stiffness(stiffness)).unwrap();
+    // The run's modes with each film's time-mean stiffness (`FilmSource::Stiffness`).
+    let mean = simulate(&gearbox)
+        .unwrap()
+        .modal_run_mean
+        .expect("the reference run has run-mean modes");
     println!("run-equivalent films (um):");
     for (id, f) in &mean.films {
         println!("  {id}: {:.4}", f.reference_film_um);
@@ -50,14 +35,7 @@ fn main() {
                 Some((f.reference_film_um * 1e4).round() / 1e4);
         }
     }
-    let targets = [
-        ("phi_3", 367.0),
-        ("phi_6", 436.0),
-        ("x1", 1775.0),
-        ("y1", 1800.0),
-        ("x2", 1989.0),
-        ("y2", 2146.0),
-    ];
+    let targets = PAPER_MODES.map(|(_, dof, hz)| (dof, hz));
     for _ in 0..30 {
         let r = modal_with(&config.clone().validate().unwrap(), &FilmSource::PerMesh).unwrap();
         for (dof, target) in targets {

@@ -97,6 +97,16 @@ pub struct ModalResult {
     pub films: BTreeMap<MeshId, MeshFilm>,
 }
 
+impl ModalResult {
+    /// Frequency of the (first) elastic mode whose dominant coordinate is `dof`, Hz.
+    pub fn frequency_of(&self, dof: &str) -> Option<f64> {
+        self.modes
+            .iter()
+            .find(|m| m.dominant_dof == dof && !m.rigid_body)
+            .map(|m| m.frequency_hz)
+    }
+}
+
 /// Why the modes could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModalError {

@@ -4,6 +4,7 @@
 use model::MeshId;
 use model::config::PhysicsOptions;
 use model::modal::{FilmSource, MODAL_DOF, ModalResult, linear_matrices, modal, modal_with};
+use model::reference::PAPER_MODES;
 use model::system::{Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
 use model::{reference_config, reference_gearbox};
 
@@ -18,14 +19,7 @@ fn calibrated_reference_reproduces_the_papers_natural_frequencies() {
     // Paper section 4: 3rd pair 367 Hz, 6th pair 436 Hz, shaft 1 x 1775 / y 1800 Hz, shaft 2
     // x 1989 / y 2146 Hz. Tolerance 3 % (issue 3).
     let r = modal(&reference_gearbox()).unwrap();
-    for (dof, paper) in [
-        ("phi_3", 367.0),
-        ("phi_6", 436.0),
-        ("x1", 1775.0),
-        ("y1", 1800.0),
-        ("x2", 1989.0),
-        ("y2", 2146.0),
-    ] {
+    for (_, dof, paper) in PAPER_MODES {
         let f = frequency_of(&r, dof);
         assert!(
             (f - paper).abs() < 0.03 * paper,

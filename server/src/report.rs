@@ -2,6 +2,7 @@
 //! model's own output (written to `docs/validation.md`).
 
 use model::modal::{FilmSource, ModalResult, modal_with};
+use model::reference::PAPER_MODES;
 use model::{Gearbox, MeshId, SimulationResult, simulate};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -17,16 +18,6 @@ const TABLE_1: [(MeshId, f64); 7] = [
     (MeshId::Reverse, 107.0),
 ];
 
-/// Linearised natural frequencies reported in the paper's section 4, by dominant DOF.
-const PAPER_MODES: [(&str, &str, f64); 6] = [
-    ("3rd gear pair", "phi_3", 367.0),
-    ("6th gear pair", "phi_6", 436.0),
-    ("shaft 1, x", "x1", 1775.0),
-    ("shaft 1, y", "y1", 1800.0),
-    ("shaft 2, x", "x2", 1989.0),
-    ("shaft 2, y", "y2", 2146.0),
-];
-
 /// FFT peaks of the nonlinear response, paper Fig. 5.
 const PAPER_PEAKS: [(&str, f64); 4] = [
     ("x1", 1771.0),
@@ -34,13 +25,6 @@ const PAPER_PEAKS: [(&str, f64); 4] = [
     ("x2", 1990.0),
     ("y2", 2137.0),
 ];
-
-fn frequency_of(r: &ModalResult, dof: &str) -> Option<f64> {
-    r.modes
-        .iter()
-        .find(|m| m.dominant_dof == dof && !m.rigid_body)
-        .map(|m| m.frequency_hz)
-}
 
 fn diff(model: f64, paper: f64) -> String {
     format!("{:+.1} %", 100.0 * (model - paper) / paper)
@@ -115,9 +99,9 @@ fn render(
     );
     for (name, dof, paper) in PAPER_MODES {
         let (c, m, d) = (
-            frequency_of(calibrated, dof),
-            frequency_of(run_mean, dof),
-            frequency_of(drag, dof),
+            calibrated.frequency_of(dof),
+            run_mean.frequency_of(dof),
+            drag.frequency_of(dof),
         );
         let _ = writeln!(
             w,
@@ -194,7 +178,7 @@ fn render(
                 .filter(|p| p.frequency_hz > 1000.0 && p.frequency_hz < 3000.0)
                 .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
         });
-        let lin = frequency_of(calibrated, ch);
+        let lin = calibrated.frequency_of(ch);
         if let (Some(p), Some(l)) = (main, lin) {
             let _ = writeln!(
                 w,
