@@ -33,11 +33,10 @@
 //! region on the negative real axis: it measures how often stability rather than accuracy
 //! limits the step.
 
-use super::{Dense, SolverStats, Step, StepObserver, StepState};
+use super::{Dense, SolverStats, Step, StepObserver, StepState, accept_step};
 use crate::error::SimulationError;
 use crate::system::{Dynamics, Evaluation};
 use nalgebra::SVector;
-use std::ops::ControlFlow;
 
 /// Settings of the adaptive method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -292,21 +291,12 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             v: y1.1,
             a: k7.1,
         };
-        next.check_finite("the state")?;
-        stats.steps += 1;
-        stats.smallest_step_s = stats.smallest_step_s.min(dt);
-        stats.largest_step_s = stats.largest_step_s.max(dt);
-        if end_eval.films[..film_count].iter().any(|f| f.h < floor) {
-            stats.film_floor_steps += 1;
-        }
         let step = Step {
             prev: &state,
             next: &next,
             dense: Dense::Quartic { q: &rq, v: &rv },
         };
-        if let ControlFlow::Break(()) = observer.accepted_step(&step, &end_eval) {
-            return Err(SimulationError::Cancelled { time: next.t });
-        }
+        accept_step(&step, dt, &end_eval, floor, &mut stats, observer)?;
         state = next;
         k1 = k7;
         let grow = if last_rejected { fac.max(1.0) } else { fac };

@@ -126,6 +126,37 @@ pub trait StepObserver<const N: usize> {
     fn accepted_step(&mut self, step: &Step<'_, N>, eval: &Evaluation<N>) -> ControlFlow<()>;
 }
 
+/// What both integrators do with an accepted step of length `dt`: check that its end state is
+/// finite, count it (with the films at its end below the film floor), and report it to the
+/// observer; an observer's `Break` becomes [`SimulationError::Cancelled`].
+///
+/// [`SimulationError::Cancelled`]: crate::error::SimulationError::Cancelled
+fn accept_step<const N: usize, O: StepObserver<N>>(
+    step: &Step<'_, N>,
+    dt: f64,
+    eval: &Evaluation<N>,
+    film_floor: f64,
+    stats: &mut SolverStats,
+    observer: &mut O,
+) -> Result<(), crate::error::SimulationError> {
+    step.next.check_finite("the state")?;
+    stats.steps += 1;
+    stats.smallest_step_s = stats.smallest_step_s.min(dt);
+    stats.largest_step_s = stats.largest_step_s.max(dt);
+    if eval.films[..eval.film_count]
+        .iter()
+        .any(|f| f.h < film_floor)
+    {
+        stats.film_floor_steps += 1;
+    }
+    match observer.accepted_step(step, eval) {
+        ControlFlow::Continue(()) => Ok(()),
+        ControlFlow::Break(()) => {
+            Err(crate::error::SimulationError::Cancelled { time: step.next.t })
+        }
+    }
+}
+
 /// Counters of one integration, for benchmarks and snapshot tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct SolverStats {

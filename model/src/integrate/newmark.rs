@@ -14,11 +14,10 @@
 //! than the fraction `max_film_change` of itself in one step; a step whose Newton iterations
 //! fail, or whose film change turns out too large, is rejected and retried with a smaller one.
 
-use super::{Dense, SolverStats, Step, StepObserver, StepState};
+use super::{Dense, SolverStats, Step, StepObserver, StepState, accept_step};
 use crate::error::SimulationError;
 use crate::system::{Dynamics, Evaluation};
 use nalgebra::SMatrix;
-use std::ops::ControlFlow;
 
 const BETA: f64 = 1.0 / 6.0;
 const GAMMA: f64 = 0.5;
@@ -171,21 +170,12 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             v: v_pred + a * cv,
             a,
         };
-        next.check_finite("the state")?;
-        stats.steps += 1;
-        stats.smallest_step_s = stats.smallest_step_s.min(dt);
-        stats.largest_step_s = stats.largest_step_s.max(dt);
-        if trial.films[..film_count].iter().any(|f| f.h < floor) {
-            stats.film_floor_steps += 1;
-        }
         let step = Step {
             prev: &state,
             next: &next,
             dense: Dense::Cubic,
         };
-        if let ControlFlow::Break(()) = observer.accepted_step(&step, &trial) {
-            return Err(SimulationError::Cancelled { time: next.t });
-        }
+        accept_step(&step, dt, &trial, floor, &mut stats, observer)?;
         films = trial.films;
         state = next;
         dt_next = if iterations <= 3 { dt * 1.5 } else { dt };
