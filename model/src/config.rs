@@ -207,6 +207,16 @@ pub struct GearPairConfig {
     /// `modal.reference_film` is `per_mesh`; typical 1-10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_film_um: Option<f64>,
+    /// Clocking of the pinion's teeth on the body that carries it, degrees of pinion angle in
+    /// its driving sense: at zero angle of that body (the input shaft, or for the reverse
+    /// pinion wheel 1) the pinion tooth nearest the pair's line of centres sits this far past
+    /// it (default 0: a tooth centred on the line of centres). Geometry does not fix it where
+    /// a pinion is a body of its own (the input pinions of the 1st, 2nd, 3rd, 4th and 5th
+    /// pairs, the reverse pinion on wheel 1); the 6th pair has none, since its wheel meshes
+    /// with the 4th pair's pinion, whose tooth phase at the 6th mesh follows from the angle
+    /// between the two output shafts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pinion_clocking_deg: Option<f64>,
 }
 
 fn default_addendum() -> f64 {
@@ -372,6 +382,10 @@ pub struct PhysicsOptions {
     pub needle_drag: bool,
     /// Contact length of each tooth pair.
     pub contact_length: ContactLength,
+    /// Moment arm of the flank friction force in eq 15.
+    pub friction_arm: FrictionArm,
+    /// Extent of the film that carries the squeeze load of eq 12.
+    pub squeeze_load: SqueezeLoad,
     /// Film floor, nm: the film is never evaluated below this (a few nm). Reaching it is
     /// counted and reported.
     pub film_floor_nm: f64,
@@ -388,6 +402,8 @@ impl Default for PhysicsOptions {
             flank_friction: true,
             needle_drag: true,
             contact_length: ContactLength::Helical,
+            friction_arm: FrictionArm::ContactRadius,
+            squeeze_load: SqueezeLoad::InletHalf,
             film_floor_nm: 2.0,
             impact_level_um: 5.0,
             rearm_level_um: 10.0,
@@ -406,6 +422,32 @@ pub enum ContactLength {
     /// b / cos(beta_b) for every pair in the transverse path of contact (jumps at entry
     /// and exit; limits every integrator to first order).
     Constant,
+}
+
+/// The moment arm of the flank friction force about a member's axis (eq 15; see
+/// `docs/model.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionArm {
+    /// The radial distance of the contact point from the axis, sqrt(r_b^2 + rho^2): the
+    /// paper's "contact radius" and MODEL.md's reading (the default).
+    #[default]
+    ContactRadius,
+    /// The involute's radius of curvature rho at the contact point (its distance along the
+    /// line of action from the base-circle tangency): the lever arm of a force that acts
+    /// normal to the line of action there.
+    CurvatureRadius,
+}
+
+/// Which part of the film carries the squeeze load of eq 12 (see `docs/model.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SqueezeLoad {
+    /// The inlet half, as eq 12 is printed (the default): (3 pi / sqrt 2) eta V L (R/h)^1.5.
+    #[default]
+    InletHalf,
+    /// The whole film of a pure approach, both halves: twice the inlet-half load.
+    WholeFilm,
 }
 
 /// Run settings.
@@ -738,6 +780,20 @@ fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
             );
         }
     }
+    match (id, p.pinion_clocking_deg) {
+        (MeshId::Sixth, Some(x)) => c.push(
+            f("pinion_clocking_deg"),
+            format!(
+                "is not a setting of the 6th pair, whose wheel meshes with the 4th pair's \
+                 pinion: its tooth phase follows from the angle between the output shafts (set \
+                 gear_pairs.4th.pinion_clocking_deg to clock that pinion), got {x}"
+            ),
+        ),
+        (_, Some(x)) => {
+            c.range(&f("pinion_clocking_deg"), x, -360.0, 360.0, " deg");
+        }
+        _ => {}
+    }
     if c.errors
         .iter()
         .any(|e| e.field.starts_with(&format!("gear_pairs.{id}.")))
@@ -774,6 +830,37 @@ fn check_layout(c: &mut Checker, pairs: &GearPairs) {
                  pair ({a2} mm) within {tol} mm, got {a6}"
             ),
         );
+    }
+    // The 4th and 6th wheels mesh with one input pinion.
+    let (p4, p6) = (&pairs.fourth, &pairs.sixth);
+    for (name, v4, v6) in [
+        (
+            "pinion_teeth",
+            f64::from(p4.pinion_teeth),
+            f64::from(p6.pinion_teeth),
+        ),
+        ("normal_module_mm", p4.normal_module_mm, p6.normal_module_mm),
+        ("helix_angle_deg", p4.helix_angle_deg, p6.helix_angle_deg),
+        (
+            "normal_pressure_angle_deg",
+            p4.normal_pressure_angle_deg,
+            p6.normal_pressure_angle_deg,
+        ),
+        (
+            "pinion_profile_shift",
+            p4.pinion_profile_shift,
+            p6.pinion_profile_shift,
+        ),
+    ] {
+        if v4.is_finite() && v6.is_finite() && v4 != v6 {
+            c.push(
+                format!("gear_pairs.6th.{name}"),
+                format!(
+                    "the 6th wheel meshes with the 4th pair's input pinion: must equal the 4th \
+                     pair's {name} ({v4}), got {v6}"
+                ),
+            );
+        }
     }
     let ar = pairs.reverse.centre_distance_mm;
     if a1.is_finite() && a2.is_finite() && ar.is_finite() && !(ar > (a1 - a2).abs() && ar < a1 + a2)
@@ -997,6 +1084,23 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                             format!("excitation.speed_rpm[{i}]"),
                             format!("must be above 0 and at most 10000 rpm, got {}", v[i]),
                         );
+                    } else if let (Some(first), Some(last)) = (v.first(), v.last()) {
+                        // The record repeats: its last sample is the next period's first.
+                        let (lo, hi) = v
+                            .iter()
+                            .fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+                        let allowed = 0.02 * (hi - lo) + 0.01;
+                        if (last - first).abs() > allowed {
+                            c.push(
+                                format!("excitation.speed_rpm[{}]", v.len() - 1),
+                                format!(
+                                    "the record is repeated, so its last sample starts the next \
+                                     period and must equal the first ({first} rpm) within \
+                                     {allowed:.3} rpm (2 % of the record's fluctuation + \
+                                     0.01 rpm), got {last}: give a whole number of periods"
+                                ),
+                            );
+                        }
                     }
                 } else if let Some(i) = v
                     .windows(2)

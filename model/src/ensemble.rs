@@ -2,8 +2,9 @@
 //! perturbed starts (issue 4; MODEL.md section 10: the response is chaotic, so over a full
 //! run only statistics can be compared, judged against the spread of such an ensemble).
 //!
-//! The statistics are those engineers read: per gear and flank, impacts per engine cycle and
-//! the smallest film; per gear, the RMS angular acceleration; per lateral coordinate (x1, y1,
+//! The statistics are those engineers read: per gear and flank, impacts per engine cycle, the
+//! smallest film and the time-mean film stiffness (the input of the run-mean linearisation);
+//! per gear, the RMS angular acceleration; per lateral coordinate (x1, y1,
 //! x2, y2), the RMS and the frequency and amplitude of the largest spectral peak between 1
 //! and 3 kHz (the shaft modes). They are computed from the adaptive method's steps and
 //! continuous extension with the same metrics accumulator and spectrum code as
@@ -132,6 +133,14 @@ pub fn run_statistics(
         out.push((
             format!("{id} rms acceleration, rad/s^2"),
             g.rms_acceleration_rad_s2,
+        ));
+        out.push((
+            format!("{id} mean film stiffness drive, N/m"),
+            g.mean_film_stiffness_drive_n_per_m,
+        ));
+        out.push((
+            format!("{id} mean film stiffness coast, N/m"),
+            g.mean_film_stiffness_coast_n_per_m,
         ));
     }
     let names = ["x1", "y1", "x2", "y2"];

@@ -1,9 +1,15 @@
 //! The prescribed input-shaft motion (MODEL.md section 5).
 //!
 //! Either a Fourier series of speed, integrated and differentiated analytically, or measured
-//! samples of speed or angle interpolated by a natural cubic spline. A measured record is
-//! taken as one period and repeated to the run length (truncated if longer); for a clean
-//! repetition its last sample should continue its first.
+//! samples of speed or angle interpolated by a periodic cubic spline. A measured record is
+//! one period, repeated to the run length (truncated if longer): its last sample is the first
+//! sample of the next period. A speed record must therefore end at the speed it starts with
+//! (validation allows a mismatch of 2 % of its fluctuation and interpolates through the mean of
+//! the two ends); an angle record gains `angle[last] - angle[0]` per period, and its spline is
+//! that of the angle less the mean rotation, which is periodic by construction. The periodic
+//! spline keeps angle, speed and acceleration continuous across every repetition (a natural
+//! spline would force the acceleration of an angle record to zero there, and make a speed
+//! record's acceleration jump).
 
 use crate::config::ExcitationConfig;
 use std::f64::consts::PI;
@@ -163,10 +169,15 @@ pub struct Measured {
 }
 
 impl Measured {
-    /// Cubic-spline segments [y0, b, c, d] of the natural spline through (knots, y).
+    /// Cubic-spline segments [y0, b, c, d] of the periodic spline through (knots, y), whose
+    /// last value closes the period (it is taken as the mean of the two ends).
     fn cubic_segments(knots: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
-        let m = natural_spline_second_derivatives(knots, y);
-        (0..knots.len() - 1)
+        let n = y.len();
+        let mut y = y.to_vec();
+        let ends = 0.5 * (y[0] + y[n - 1]);
+        (y[0], y[n - 1]) = (ends, ends);
+        let m = periodic_spline_second_derivatives(knots, &y);
+        (0..n - 1)
             .map(|i| {
                 let h = knots[i + 1] - knots[i];
                 let b = (y[i + 1] - y[i]) / h - h * (2.0 * m[i] + m[i + 1]) / 6.0;
@@ -177,13 +188,23 @@ impl Measured {
 
     fn from_angle(t: &[f64], angle: &[f64]) -> Measured {
         let knots: Vec<f64> = t.iter().map(|x| x - t[0]).collect();
-        let coeffs = Self::cubic_segments(&knots, angle)
+        let period = knots[knots.len() - 1];
+        let advance = angle[angle.len() - 1] - angle[0];
+        let rate = advance / period;
+        // The angle less the mean rotation repeats exactly; add the rotation back.
+        let periodic: Vec<f64> = angle
+            .iter()
+            .zip(&knots)
+            .map(|(a, k)| a - angle[0] - rate * k)
+            .collect();
+        let coeffs = Self::cubic_segments(&knots, &periodic)
             .into_iter()
-            .map(|[a, b, c, d]| [a, b, c, d, 0.0])
+            .zip(&knots)
+            .map(|([a, b, c, d], k)| [angle[0] + rate * k + a, b + rate, c, d, 0.0])
             .collect();
         Measured {
-            period: knots[knots.len() - 1],
-            advance: angle[angle.len() - 1] - angle[0],
+            period,
+            advance,
             knots,
             coeffs,
         }
@@ -226,31 +247,53 @@ impl Measured {
     }
 }
 
-/// Second derivatives of the natural cubic spline through (x, y) (Thomas algorithm).
-fn natural_spline_second_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
+/// Second derivatives at the knots of the periodic cubic spline through (x, y), y[n-1] =
+/// y[0]: the cyclic tridiagonal system of the spline's continuity conditions, solved with the
+/// Thomas algorithm and the Sherman-Morrison correction for its two corner entries. Needs at
+/// least four knots (three intervals).
+fn periodic_spline_second_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
     let n = x.len();
-    let mut m = vec![0.0; n];
-    if n < 3 {
-        return m;
+    let m = n - 1; // unknowns m_0 .. m_{m-1}; m_m = m_0
+    let h = |i: usize| x[i + 1] - x[i];
+    let slope = |i: usize| (y[i + 1] - y[i]) / h(i);
+    // Row i: h_{i-1} m_{i-1} + 2 (h_{i-1} + h_i) m_i + h_i m_{i+1} = 6 (s_i - s_{i-1}),
+    // indices modulo m.
+    let (mut diag, mut upper, mut lower, mut rhs) =
+        (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    for i in 0..m {
+        let prev = (i + m - 1) % m;
+        lower[i] = h(prev);
+        upper[i] = h(i);
+        diag[i] = 2.0 * (h(prev) + h(i));
+        rhs[i] = 6.0 * (slope(i) - slope(prev));
     }
-    let mut diag = vec![0.0; n];
-    let mut rhs = vec![0.0; n];
-    let mut upper = vec![0.0; n];
-    for i in 1..n - 1 {
-        let h0 = x[i] - x[i - 1];
-        let h1 = x[i + 1] - x[i];
-        diag[i] = 2.0 * (h0 + h1);
-        upper[i] = h1;
-        rhs[i] = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0);
-        if i > 1 {
-            let w = h0 / diag[i - 1];
-            diag[i] -= w * upper[i - 1];
-            rhs[i] -= w * rhs[i - 1];
+    // Corners: row 0 has lower[0] in column m-1, row m-1 has upper[m-1] in column 0.
+    let (top_right, bottom_left) = (lower[0], upper[m - 1]);
+    let gamma = -diag[0];
+    diag[0] -= gamma;
+    diag[m - 1] -= bottom_left * top_right / gamma;
+    let solve = |rhs: &[f64]| -> Vec<f64> {
+        let (mut c, mut d) = (vec![0.0; m], vec![0.0; m]);
+        c[0] = upper[0] / diag[0];
+        d[0] = rhs[0] / diag[0];
+        for i in 1..m {
+            let denom = diag[i] - lower[i] * c[i - 1];
+            c[i] = upper[i] / denom;
+            d[i] = (rhs[i] - lower[i] * d[i - 1]) / denom;
         }
-    }
-    for i in (1..n - 1).rev() {
-        let next = if i + 1 < n - 1 { m[i + 1] } else { 0.0 };
-        m[i] = (rhs[i] - upper[i] * next) / diag[i];
-    }
-    m
+        for i in (0..m - 1).rev() {
+            d[i] -= c[i] * d[i + 1];
+        }
+        d
+    };
+    let sol = solve(&rhs);
+    let mut u = vec![0.0; m];
+    u[0] = gamma;
+    u[m - 1] = bottom_left;
+    let z = solve(&u);
+    let factor =
+        (sol[0] + top_right * sol[m - 1] / gamma) / (1.0 + z[0] + top_right * z[m - 1] / gamma);
+    let mut out: Vec<f64> = sol.iter().zip(&z).map(|(s, z)| s - factor * z).collect();
+    out.push(out[0]);
+    out
 }

@@ -15,7 +15,7 @@
 //! the helix moves a contact line by `tan(beta_b)` per unit width, forwards on the drive
 //! flank and backwards on the coast flank.
 
-use crate::config::{ContactLength, GearPairConfig};
+use crate::config::{ContactLength, FrictionArm, GearPairConfig, SqueezeLoad};
 use std::f64::consts::PI;
 
 /// Involute function inv(alpha) = tan(alpha) - alpha.
@@ -208,6 +208,10 @@ pub struct ContactModel {
     length_per_rho: f64,
     /// b / cos(beta_b): the constant length of one pair (option), m.
     pair_length: f64,
+    /// Moment arm of the friction force (eq 15).
+    friction_arm: FrictionArm,
+    /// Factor on the squeeze sum: 1 for the inlet half of eq 12, 2 for the whole film.
+    squeeze_extent: f64,
 }
 
 /// Two-point Gauss-Legendre abscissae on [-1, 1].
@@ -229,7 +233,21 @@ impl ContactModel {
             spread,
             mode,
             geometry,
+            friction_arm: FrictionArm::ContactRadius,
+            squeeze_extent: 1.0,
         }
+    }
+
+    /// The same contacts with the friction arm of eq 15 and the squeeze extent of eq 12
+    /// chosen by `physics.friction_arm` and `physics.squeeze_load` (the defaults are the
+    /// paper's reading: contact radius, inlet half).
+    pub fn with_film_options(mut self, arm: FrictionArm, squeeze: SqueezeLoad) -> ContactModel {
+        self.friction_arm = arm;
+        self.squeeze_extent = match squeeze {
+            SqueezeLoad::InletHalf => 1.0,
+            SqueezeLoad::WholeFilm => 2.0,
+        };
+        self
     }
 
     /// The mesh geometry.
@@ -260,15 +278,22 @@ impl ContactModel {
         let mut sums = FlankSums::default();
         let cos_bb = g.beta_b.cos();
         let line = g.line_of_action;
+        let arm = self.friction_arm;
+        let squeeze_extent = self.squeeze_extent;
         let mut add_point = |rho_p: f64, weight: f64| {
             let rho_w = line - rho_p;
             let r_eq = rho_p * rho_w / (line * cos_bb);
             let sq = r_eq.sqrt();
-            let r_cw = (rbw * rbw + rho_w * rho_w).sqrt();
-            let r_cp = (rbp * rbp + rho_p * rho_p).sqrt();
+            let (r_cw, r_cp) = match arm {
+                FrictionArm::ContactRadius => (
+                    (rbw * rbw + rho_w * rho_w).sqrt(),
+                    (rbp * rbp + rho_p * rho_p).sqrt(),
+                ),
+                FrictionArm::CurvatureRadius => (rho_w, rho_p),
+            };
             sums.s_up += weight * r_eq * rho_p * 0.5;
             sums.s_uw += weight * r_eq * rho_w * 0.5;
-            sums.s_sq += weight * r_eq * sq;
+            sums.s_sq += squeeze_extent * weight * r_eq * sq;
             sums.f_wp += weight * sq * r_cw * rho_p;
             sums.f_ww += weight * sq * r_cw * rho_w;
             sums.f_pp += weight * sq * r_cp * rho_p;

@@ -47,7 +47,9 @@ pub struct GearMetrics {
     pub mean_film_stiffness_drive_n_per_m: f64,
     /// Time-mean film stiffness of the rolling term on the coast flank, N/m.
     pub mean_film_stiffness_coast_n_per_m: f64,
-    /// Needle-bearing drag torque at the wheel's nominal speed, N m.
+    /// Needle-bearing drag torque the wheel carries at its nominal speed, N m: its own, plus
+    /// (for the 1st wheel, which carries the reverse pinion) the reverse wheel's reflected
+    /// through the reverse mesh.
     pub drag_torque_n_m: f64,
     /// Rattle ratio R = I_w (r_bp / r_bw) max|pinion acceleration| / T_drag; rattle is
     /// expected when R > 1. Absent when there is no drag.
@@ -122,13 +124,13 @@ pub struct MetricsAccumulator {
 }
 
 impl MetricsAccumulator {
-    /// Starts with every flank armed if its film is above the re-arm level.
+    /// Counters for `gears`; each flank is armed when the record starts ([`Self::start`]).
     pub fn new(gears: Vec<GearData>, impact_level: f64, rearm_level: f64) -> MetricsAccumulator {
         let n = gears.len();
         MetricsAccumulator {
             flanks: vec![
                 FlankCounter {
-                    armed: true,
+                    armed: false,
                     min_film: f64::INFINITY,
                     ..FlankCounter::default()
                 };
@@ -145,10 +147,13 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Re-arms or disarms the counters from the films at the start of the record.
+    /// Arms the counters from the films at the start of the record (MODEL.md 7 and 10): a
+    /// flank is armed only when its film is above the re-arm level, as after a rise above it;
+    /// one that starts between the impact and re-arm levels must rise above the re-arm level
+    /// before its next fall below the impact level counts.
     pub fn start(&mut self, films: &[FilmState]) {
         for (c, f) in self.flanks.iter_mut().zip(films) {
-            c.armed = f.h > self.impact_level;
+            c.armed = f.h > self.rearm_level;
         }
     }
 
@@ -279,5 +284,55 @@ impl MetricsAccumulator {
             total_rattle_power_w: total_power,
             film_floor_steps: self.floor_steps,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Drive-flank impacts counted over a sequence of drive films (um), coast film held at
+    /// 50 um, closing where the film falls and opening where it rises.
+    fn drive_impacts(films_um: &[f64]) -> u64 {
+        let gear = GearData {
+            id: MeshId::Third,
+            wheel: 0,
+            inertia: 1e-3,
+            base_radius_wheel: 0.05,
+            cos_beta_b: 1.0,
+            drag_torque: 0.0,
+            rattle_ratio: None,
+        };
+        let mut acc = MetricsAccumulator::new(vec![gear], 5e-6, 10e-6);
+        let film = |i: usize| {
+            let h = films_um[i] * 1e-6;
+            let next = films_um.get(i + 1).copied().unwrap_or(films_um[i]) * 1e-6;
+            FilmState {
+                h,
+                h_dot: (next - h) / 1e-4,
+                load: 0.0,
+                rolling_stiffness: 0.0,
+            }
+        };
+        let coast = FilmState {
+            h: 50e-6,
+            ..FilmState::default()
+        };
+        acc.start(&[film(0), coast]);
+        for i in 1..films_um.len() {
+            acc.step(1e-4, &[film(i), coast], &[0.0], &[0.0], 1e-9);
+        }
+        acc.finish(1.0).gears[&MeshId::Third].impacts_drive
+    }
+
+    #[test]
+    fn a_flank_starting_between_the_levels_is_not_armed() {
+        // Starts at 7 um (between the 5 um impact and 10 um re-arm levels) and falls to 3 um:
+        // no rise above the re-arm level, so no impact (the old rule armed it and counted one).
+        assert_eq!(drive_impacts(&[7.0, 6.0, 4.0, 3.0, 4.0]), 0);
+        // It counts once it has risen above the re-arm level.
+        assert_eq!(drive_impacts(&[7.0, 4.0, 3.0, 8.0, 12.0, 6.0, 3.0, 4.0]), 1);
+        // A flank that starts above the re-arm level is armed at once.
+        assert_eq!(drive_impacts(&[12.0, 6.0, 3.0, 4.0]), 1);
     }
 }

@@ -23,7 +23,7 @@
 use crate::config::{Gearbox, MeshId, ReferenceFilm};
 use crate::eigen::{self, EigenError};
 use crate::gear::Flank;
-use crate::system::{GEARBOX_DOF, MeshModel, Pinion, System};
+use crate::system::{GEARBOX_DOF, MeshModel, System};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -123,34 +123,6 @@ pub enum ModalError {
     },
 }
 
-/// Nominal speeds (pinion, wheel) of every mesh at the mean input speed, rad/s.
-pub fn nominal_speeds(system: &System<GEARBOX_DOF>) -> Vec<(f64, f64)> {
-    let omega_in = system.excitation().mean_speed();
-    let mut wheel = [0.0; GEARBOX_DOF];
-    let mut speeds = Vec::new();
-    for pass in [Pinion::Input, Pinion::Dof(0)] {
-        for m in system.meshes() {
-            if (m.pinion() == Pinion::Input) != (pass == Pinion::Input) {
-                continue;
-            }
-            let (rbp, rbw) = m.contact().geometry().base_radius;
-            let wp = match m.pinion() {
-                Pinion::Input => omega_in,
-                Pinion::Dof(p) => wheel[p],
-            };
-            wheel[m.wheel()] = wp * rbp / rbw;
-        }
-    }
-    for m in system.meshes() {
-        let wp = match m.pinion() {
-            Pinion::Input => omega_in,
-            Pinion::Dof(p) => wheel[p],
-        };
-        speeds.push((wp, wheel[m.wheel()]));
-    }
-    speeds
-}
-
 /// Cycle means of the rolling sums sum(L r_eq u) of both flanks of a mesh at the given
 /// speeds, m^3/s (over one tooth period of the pinion, 256 points).
 pub fn cycle_mean_rolling_sums<const N: usize>(
@@ -170,41 +142,14 @@ pub fn cycle_mean_rolling_sums<const N: usize>(
     sums
 }
 
-/// The drive films (m) at which the rolling reactions balance the drag of every wheel at its
-/// nominal speed (cycle-mean sums): cos(beta_b) r_bw (W_d - W_c) = T, a quadratic in h.
+/// The drive films (m) at which the rolling reactions balance the drag each wheel carries
+/// at its nominal speed ([`System::carried_drag_torques`], cycle-mean sums):
+/// cos(beta_b) r_bw (W_d - W_c) = T, a quadratic in h.
 pub fn drag_balance_films(system: &System<GEARBOX_DOF>) -> Vec<f64> {
-    let speeds = nominal_speeds(system);
+    let speeds = system.nominal_speeds();
     let eta = system.viscosity();
-    let drag_of = |dof: usize| {
-        if system.physics().needle_drag {
-            system
-                .drags()
-                .iter()
-                .find(|(d, _)| *d == dof)
-                .map_or(0.0, |(_, c)| *c)
-        } else {
-            0.0
-        }
-    };
     let meshes = system.meshes();
-    // Torque each wheel must transmit: its own drag, plus what it passes on as a pinion.
-    let mut torque: Vec<f64> = meshes
-        .iter()
-        .zip(&speeds)
-        .map(|(m, s)| drag_of(m.wheel()) * s.1)
-        .collect();
-    for (i, m) in meshes.iter().enumerate() {
-        if let Pinion::Dof(p) = m.pinion() {
-            let (rbp, rbw) = m.contact().geometry().base_radius;
-            let carried = torque[i] * rbp / rbw;
-            if let Some(j) = meshes
-                .iter()
-                .position(|o| o.wheel() == p && o.pinion() == Pinion::Input)
-            {
-                torque[j] += carried;
-            }
-        }
-    }
+    let torque = system.carried_drag_torques();
     meshes
         .iter()
         .zip(&speeds)
@@ -275,7 +220,7 @@ pub fn modal(gearbox: &Gearbox) -> Result<ModalResult, ModalError> {
 /// The modes with the given film source.
 pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult, ModalError> {
     let system = System::gearbox(gearbox);
-    let speeds = nominal_speeds(&system);
+    let speeds = system.nominal_speeds();
     let eta = system.viscosity();
     let drag_films = match source {
         FilmSource::DragBalance => drag_balance_films(&system),
@@ -369,7 +314,7 @@ pub fn mesh_frequencies(system: &System<GEARBOX_DOF>) -> BTreeMap<MeshId, f64> {
     system
         .meshes()
         .iter()
-        .zip(nominal_speeds(system))
+        .zip(system.nominal_speeds())
         .map(|(m, (wp, _))| (m.id, m.contact().geometry().mesh_frequency_hz(wp)))
         .collect()
 }

@@ -10,7 +10,7 @@ use crate::integrate::{SolverStats, Step, StepObserver};
 use crate::metrics::{GearData, Metrics, MetricsAccumulator};
 use crate::modal::{FilmSource, ModalResult, modal, modal_with};
 use crate::spectrum::{Peak, Spectra};
-use crate::system::{DOF_NAMES, Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
+use crate::system::{DOF_NAMES, Dynamics, Evaluation, GEARBOX_DOF, System};
 use crate::timefreq::TimeFrequencyMap;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -102,38 +102,23 @@ impl SimulationResult {
     }
 }
 
-/// The fixed data the metrics need of each gear.
+/// The fixed data the metrics need of each gear. The rattle ratio (MODEL.md 7) compares the
+/// inertia torque of the wheel at the largest input acceleration over [t0, t1], carried
+/// through the kinematic chain to the wheel's pinion, with the drag the wheel carries
+/// ([`System::carried_drag_torques`]: the 1st wheel also drives the reverse wheel).
 pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData> {
     let mass = system.mass();
     let omega_in = system.excitation().mean_speed();
     let alpha_in = system.excitation().max_abs_accel(t0, t1);
-    let ratio_of = |m: &crate::system::MeshModel<GEARBOX_DOF>| {
-        let (rbp, rbw) = m.contact().geometry().base_radius;
-        rbp / rbw
-    };
-    let meshes = system.meshes();
-    meshes
+    let drags = system.carried_drag_torques();
+    system
+        .meshes()
         .iter()
-        .map(|m| {
-            // The pinion's nominal speed and acceleration follow the kinematic chain.
-            let chain = match m.pinion() {
-                Pinion::Input => 1.0,
-                Pinion::Dof(p) => meshes
-                    .iter()
-                    .find(|o| o.wheel() == p && o.pinion() == Pinion::Input)
-                    .map_or(1.0, ratio_of),
-            };
-            let ratio = ratio_of(m);
-            let drag_coefficient = if system.physics().needle_drag {
-                system
-                    .drags()
-                    .iter()
-                    .find(|(d, _)| *d == m.wheel())
-                    .map_or(0.0, |(_, c)| *c)
-            } else {
-                0.0
-            };
-            let drag = drag_coefficient * omega_in * chain * ratio;
+        .zip(system.nominal_speeds())
+        .zip(drags)
+        .map(|((m, (_, omega_w)), drag)| {
+            // The pinion's acceleration per input acceleration times the mesh ratio.
+            let wheel_per_input = omega_w / omega_in;
             let inertia = mass[m.wheel()];
             GearData {
                 id: m.id,
@@ -142,7 +127,7 @@ pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData
                 base_radius_wheel: m.contact().geometry().base_radius.1,
                 cos_beta_b: m.contact().geometry().beta_b.cos(),
                 drag_torque: drag,
-                rattle_ratio: (drag > 0.0).then(|| inertia * ratio * chain * alpha_in / drag),
+                rattle_ratio: (drag > 0.0).then(|| inertia * wheel_per_input * alpha_in / drag),
             }
         })
         .collect()
@@ -316,20 +301,12 @@ pub fn simulate_with(
         units.insert(name.clone(), unit.to_string());
         channels.insert(name, values);
     }
-    let omega_in = system.excitation().mean_speed();
     let geometry = system
         .meshes()
         .iter()
-        .map(|m| {
+        .zip(system.nominal_speeds())
+        .map(|(m, (pinion_speed, _))| {
             let g = m.contact().geometry();
-            let pinion_speed = match m.pinion() {
-                Pinion::Input => omega_in,
-                Pinion::Dof(p) => {
-                    let first = &system.meshes()[p];
-                    let (rbp, rbw) = first.contact().geometry().base_radius;
-                    omega_in * rbp / rbw
-                }
-            };
             (
                 m.id,
                 MeshSummary {

@@ -140,6 +140,8 @@ pub struct MeshModel<const N: usize> {
     /// dh/d(phi_in) of the drive and coast films (input pinions only).
     input_gradient: [f64; 2],
     friction_factor: f64,
+    /// Pinion angle of the contact model minus the angle of the pinion's coordinate, rad.
+    pinion_phase: f64,
 }
 
 impl<const N: usize> MeshModel<N> {
@@ -171,6 +173,11 @@ impl<const N: usize> MeshModel<N> {
     /// Half the normal backlash, m.
     pub fn half_backlash(&self) -> f64 {
         self.half_backlash
+    }
+    /// Mesh phase of the pinion, rad: the contact model's pinion angle (a tooth centred on
+    /// the line of centres at 0) is the angle of the pinion's coordinate plus this.
+    pub fn pinion_phase(&self) -> f64 {
+        self.pinion_phase
     }
 }
 
@@ -298,6 +305,19 @@ pub fn shaft_2_angle(gearbox: &Gearbox) -> f64 {
         .acos()
 }
 
+/// Mesh phase of the pinion of pair `id`, rad (see [`MeshModel::pinion_phase`]), from the
+/// configured clocking of each pinion (`clocking`, rad) and the angle `gamma` of shaft 2 from
+/// shaft 1. The 6th wheel meshes with the 4th pair's pinion: a tooth of that pinion centred
+/// on the 4th line of centres (towards shaft 1) sits `gamma` before the 6th line of centres
+/// (towards shaft 2) in the pinion's sense of rotation, so the 6th mesh sees the pinion at
+/// its angle minus `gamma` (MODEL.md 11: frac(z_p gamma / 2 pi) base pitches apart).
+pub fn pinion_phase(id: MeshId, clocking: impl Fn(MeshId) -> f64, gamma: f64) -> f64 {
+    match id {
+        MeshId::Sixth => clocking(MeshId::Fourth) - gamma,
+        _ => clocking(id),
+    }
+}
+
 /// Needle-bearing Petrov coefficient of a pair's wheel, N m s.
 pub fn needle_coefficient(pair: &GearPairConfig, eta0: f64) -> f64 {
     let n = &pair.needle_bearing;
@@ -337,6 +357,9 @@ pub struct MeshSpec<'a> {
     pub centre_line: Vector2<f64>,
     /// Whether the pinion turns positively (counter-clockwise) about z.
     pub pinion_ccw: bool,
+    /// Mesh phase of the pinion, rad: its angle in the contact model (a tooth centred on the
+    /// line of centres at 0) minus the angle of the coordinate that carries it.
+    pub pinion_phase: f64,
 }
 
 impl<const N: usize> MeshModel<N> {
@@ -381,7 +404,8 @@ impl<const N: usize> MeshModel<N> {
                 }
             }
         }
-        let contact = ContactModel::new(geometry, physics.contact_length);
+        let contact = ContactModel::new(geometry, physics.contact_length)
+            .with_film_options(physics.friction_arm, physics.squeeze_load);
         let tables =
             [Flank::Drive, Flank::Coast].map(|f| FlankTable::new(&contact, f, DEFAULT_TABLE_CELLS));
         MeshModel {
@@ -396,6 +420,7 @@ impl<const N: usize> MeshModel<N> {
             sparse,
             sparse_len,
             input_gradient,
+            pinion_phase: spec.pinion_phase,
         }
     }
 }
@@ -424,6 +449,14 @@ impl System<GEARBOX_DOF> {
         let mut drags = Vec::new();
         for (wheel, id) in MeshId::ALL.into_iter().enumerate() {
             let pair = cfg.gear_pairs.get(id);
+            let clocking = |id: MeshId| {
+                cfg.gear_pairs
+                    .get(id)
+                    .pinion_clocking_deg
+                    .unwrap_or(0.0)
+                    .to_radians()
+            };
+            let pinion_phase = pinion_phase(id, clocking, gamma);
             let spec = if id == MeshId::Reverse {
                 MeshSpec {
                     id,
@@ -434,6 +467,7 @@ impl System<GEARBOX_DOF> {
                     wheel_lateral: Some(shaft[1]),
                     centre_line: (p2 - p1).normalize(),
                     pinion_ccw: false,
+                    pinion_phase,
                 }
             } else {
                 let s = shaft[id.wheel_shaft() - 1];
@@ -446,6 +480,7 @@ impl System<GEARBOX_DOF> {
                     wheel_lateral: Some(s),
                     centre_line: s.frame.0,
                     pinion_ccw: true,
+                    pinion_phase,
                 }
             };
             let mesh = MeshModel::new(spec, &cfg.physics);
@@ -505,22 +540,81 @@ impl System<GEARBOX_DOF> {
     /// The initial state: every film centred (h = j/2), every wheel at the speed the gear
     /// ratios give it, shafts at rest in their centres.
     pub fn initial_state(&self) -> (SVector<f64, GEARBOX_DOF>, SVector<f64, GEARBOX_DOF>) {
-        let input = self.excitation.eval(0.0);
-        let q = SVector::zeros();
         let mut v = SVector::zeros();
-        for m in &self.meshes {
+        for (m, (_, wheel)) in self
+            .meshes
+            .iter()
+            .zip(self.kinematic_speeds(self.excitation.eval(0.0).speed))
+        {
+            v[m.wheel] = wheel;
+        }
+        (SVector::zeros(), v)
+    }
+
+    /// (pinion, wheel) speeds of every mesh, rad/s, when the input turns at `omega_in` and
+    /// every film keeps its gap: the kinematic chain (the reverse pinion turns with wheel 1).
+    pub fn kinematic_speeds(&self, omega_in: f64) -> Vec<(f64, f64)> {
+        let mut wheel = [0.0; GEARBOX_DOF];
+        let ratio = |m: &MeshModel<GEARBOX_DOF>| {
             let (rbp, rbw) = m.contact.geometry().base_radius;
-            if m.pinion == Pinion::Input {
-                v[m.wheel] = input.speed * rbp / rbw;
-            }
+            rbp / rbw
+        };
+        // Input pinions first, then the pinions that ride on a wheel.
+        for m in self.meshes.iter().filter(|m| m.pinion == Pinion::Input) {
+            wheel[m.wheel] = omega_in * ratio(m);
         }
         for m in &self.meshes {
             if let Pinion::Dof(p) = m.pinion {
-                let (rbp, rbw) = m.contact.geometry().base_radius;
-                v[m.wheel] = v[p] * rbp / rbw;
+                wheel[m.wheel] = wheel[p] * ratio(m);
             }
         }
-        (q, v)
+        self.meshes
+            .iter()
+            .map(|m| {
+                let pinion = match m.pinion {
+                    Pinion::Input => omega_in,
+                    Pinion::Dof(p) => wheel[p],
+                };
+                (pinion, wheel[m.wheel])
+            })
+            .collect()
+    }
+
+    /// [`System::kinematic_speeds`] at the mean input speed.
+    pub fn nominal_speeds(&self) -> Vec<(f64, f64)> {
+        self.kinematic_speeds(self.excitation.mean_speed())
+    }
+
+    /// The drag torque (N m) that the wheel of every mesh must overcome at the nominal
+    /// speeds: its own needle-bearing drag (eqs 16-17) plus the drag of every wheel it drives
+    /// as a pinion, reflected through that mesh (T r_bp / r_bw). The 1st wheel carries the
+    /// reverse pinion, so it carries the reverse wheel's drag too. Zero without
+    /// `physics.needle_drag`.
+    pub fn carried_drag_torques(&self) -> Vec<f64> {
+        let speeds = self.nominal_speeds();
+        let own = |dof: usize| {
+            self.drags
+                .iter()
+                .filter(|(d, _)| *d == dof && self.physics.needle_drag)
+                .map(|(_, c)| *c)
+                .sum::<f64>()
+        };
+        let mut torque: Vec<f64> = self
+            .meshes
+            .iter()
+            .zip(&speeds)
+            .map(|(m, s)| own(m.wheel) * s.1)
+            .collect();
+        for i in 0..self.meshes.len() {
+            if let Pinion::Dof(p) = self.meshes[i].pinion {
+                let (rbp, rbw) = self.meshes[i].contact.geometry().base_radius;
+                let carried = torque[i] * rbp / rbw;
+                if let Some(j) = self.meshes.iter().position(|o| o.wheel == p) {
+                    torque[j] += carried;
+                }
+            }
+        }
+        torque
     }
 }
 
@@ -542,6 +636,7 @@ impl System<1> {
             wheel_lateral: None,
             centre_line: Vector2::new(1.0, 0.0),
             pinion_ccw: true,
+            pinion_phase: pair.pinion_clocking_deg.unwrap_or(0.0).to_radians(),
         };
         let mesh = MeshModel::new(spec, physics);
         let scale = SVector::<f64, 1>::repeat(mesh.contact.geometry().base_radius.1);
@@ -642,8 +737,8 @@ impl<const N: usize> System<N> {
         v: &SVector<f64, N>,
     ) -> (f64, f64) {
         match m.pinion {
-            Pinion::Input => (input.angle, input.speed),
-            Pinion::Dof(i) => (q[i], v[i]),
+            Pinion::Input => (input.angle + m.pinion_phase, input.speed),
+            Pinion::Dof(i) => (q[i] + m.pinion_phase, v[i]),
         }
     }
 

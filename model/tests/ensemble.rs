@@ -45,7 +45,7 @@ fn full_run_statistics_of_the_default_integrator_match_the_reference_ensemble() 
     let runs = ensemble::run_many(&gearbox, &cases).expect("every run completes");
     let (reference, defaults) = runs.split_at(REFERENCE_MEMBERS);
     let statistics = defaults[0].len();
-    assert_eq!(statistics, 47, "7 gears x 5 + 4 coordinates x 3");
+    assert_eq!(statistics, 61, "7 gears x 7 + 4 coordinates x 3");
 
     // 1. Each default run against the range of the reference ensemble.
     let mut outside_total = 0;
