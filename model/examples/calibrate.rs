@@ -1,88 +1,170 @@
-//! Calibration of the reference gearbox (docs/reference-gearbox.md):
-//! `cargo run --release -p rattle-model --example calibrate`.
+//! Calibration of the reference gearbox on its own run (docs/reference-gearbox.md):
+//! `cargo run --release -p rattle-model --example calibrate [-- --write]`.
 //!
-//! 1. Simulates the reference gearbox and takes each film's time-mean rolling stiffness; the
-//!    film whose cycle-mean stiffness equals it is that pair's run-equivalent film.
-//! 2. Sets the reference film of the pairs without a published frequency (1st, 2nd, 4th,
-//!    5th, reverse) to their run-equivalent film; iterates the reference films of the 3rd and
-//!    6th pairs (f ~ 1/h) and the bearing stiffness per shaft and axis (f ~ sqrt(K)) until the
-//!    linearised modes hit the paper's 367, 436, 1775, 1800, 1989 and 2146 Hz.
+//! The paper's gear-pair and shaft frequencies are those of the film stiffness averaged over
+//! a rattling run (docs/validation.md), so the reference gearbox is calibrated on its run,
+//! not on a chosen film. The run-mean stiffness of a pair depends on how hard and how often
+//! it rattles, which moves with every number of the gearbox (a 1 % change of a bearing
+//! stiffness can move a pair mode by 5 %, and decide which firing harmonic near a shaft mode
+//! carries the largest spectral peak), so the calibration is a search over few numbers:
 //!
-//! Prints the calibrated values to copy into `model/data/reference_gearbox.json`.
+//! 1. The rolling-bearing stiffness per shaft and axis stays as fitted before (to the shaft
+//!    modes of the single-flank linearisation): the run's shaft modes then lie 0.2-0.8 %
+//!    above the paper's and every shaft's largest spectral peak lies on the firing harmonic
+//!    next to the paper's peak. Recentring them on the paper's modes moves the x1 resonance
+//!    down between two harmonics and the largest y1 peak (which the x1 resonance carries) to
+//!    the lower one, 2.8 % below Fig. 5 (measured with an earlier version of this program).
+//! 2. The 6th wheel inertia (the paper does not publish it; MODEL.md 9: 2e-4 to 4e-3 kg m^2)
+//!    is chosen from `CANDIDATES`: each is run from its nominal start and from 8 perturbed
+//!    starts (`model::ensemble`) and scored on the issue-14 bars: run-mean gear-pair modes
+//!    within 3 % of 367 and 436 Hz, run-mean shaft modes within 1 % of 1775, 1800, 1989 and
+//!    2146 Hz, the largest 1-3 kHz peak of each shaft spectrum within 1.5 % of Fig. 5's
+//!    1771, 1798, 1990 and 2137 Hz. The score is the largest fraction of its bar that any
+//!    error uses, on the nominal run and on the ensemble mean; the smallest wins.
+//! 3. Every pair's `reference_film_um` and `reference_coast_film_um` become the films at
+//!    which each flank's cycle-mean stiffness is the nominal run's time-mean stiffness of that
+//!    flank (`modal::equivalent_reference_films`), so that the shipped linearisation is the
+//!    run's: both flanks, as the wheel hits both.
+//!
+//! Prints the candidates; with `--write` rewrites `model/data/reference_gearbox.json`.
 
-use model::modal::{FilmSource, ModalResult, modal_with};
-use model::reference::PAPER_MODES;
-use model::{MeshId, reference_config, simulate};
+use model::config::GearboxConfig;
+use model::ensemble::{RunStatistics, mean_sd, run_many};
+use model::modal::{FilmSource, equivalent_reference_films, modal_with};
+use model::reference::{PAPER_MODES, PAPER_PEAKS};
+use model::{Gearbox, MeshId, reference_config};
+use std::collections::BTreeMap;
 
-fn frequency_of(r: &ModalResult, dof: &str) -> f64 {
-    r.frequency_of(dof)
-        .unwrap_or_else(|| panic!("no mode dominated by {dof}"))
+/// The 6th wheel inertias tried, kg m^2 (2.5e-4 before issue 14).
+const CANDIDATES: [f64; 7] = [2.2e-4, 2.25e-4, 2.3e-4, 2.35e-4, 2.4e-4, 2.45e-4, 2.5e-4];
+const MEMBERS: usize = 8;
+const TOLERANCE: f64 = 1e-6;
+
+/// The run's time-mean film stiffness per mesh, [drive, coast], from its statistics.
+fn stiffness(stats: &RunStatistics) -> BTreeMap<MeshId, [f64; 2]> {
+    let get = |name: String| stats.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
+    MeshId::ALL
+        .into_iter()
+        .map(|id| {
+            let k = |flank| get(format!("{id} mean film stiffness {flank}, N/m")).unwrap();
+            (id, [k("drive"), k("coast")])
+        })
+        .collect()
+}
+
+/// Relative errors against every bar, as (name, error, bar).
+fn errors(gearbox: &Gearbox, stats: &RunStatistics) -> Vec<(String, f64, f64)> {
+    let modes = modal_with(gearbox, &FilmSource::Stiffness(stiffness(stats))).unwrap();
+    let mut out = Vec::new();
+    for (_, dof, paper) in PAPER_MODES {
+        let bar = if dof.starts_with("phi") { 0.03 } else { 0.01 };
+        let f = modes.frequency_of(dof).unwrap_or(f64::NAN);
+        out.push((format!("mode {dof}"), f / paper - 1.0, bar));
+    }
+    for (ch, paper) in PAPER_PEAKS {
+        let name = format!("{ch} peak frequency, Hz");
+        let f = stats.iter().find(|(n, _)| *n == name).unwrap().1;
+        out.push((format!("peak {ch}"), f / paper - 1.0, 0.015));
+    }
+    out
+}
+
+/// The largest fraction of its bar that any error uses (NaN counts as failing).
+fn score(errors: &[(String, f64, f64)]) -> f64 {
+    fractions(errors).fold(0.0, f64::max)
+}
+
+/// The fraction of its bar that each error uses.
+fn fractions(errors: &[(String, f64, f64)]) -> impl Iterator<Item = f64> + '_ {
+    errors.iter().map(|(_, e, bar)| {
+        if e.is_nan() {
+            f64::INFINITY
+        } else {
+            e.abs() / bar
+        }
+    })
+}
+
+fn with_inertia(inertia: f64) -> GearboxConfig {
+    let mut c = reference_config();
+    c.gear_pairs.sixth.wheel_inertia_kg_m2 = inertia;
+    c
 }
 
 fn main() {
-    let mut config = reference_config();
-    let gearbox = config.clone().validate().unwrap();
-    // The run's modes with each film's time-mean stiffness (`FilmSource::Stiffness`).
-    let mean = simulate(&gearbox)
-        .unwrap()
-        .modal_run_mean
-        .expect("the reference run has run-mean modes");
-    println!("run-equivalent films (um):");
-    for (id, f) in &mean.films {
-        println!("  {id}: {:.4}", f.reference_film_um);
-        if !matches!(id, MeshId::Third | MeshId::Sixth) {
-            config.gear_pairs.get_mut(*id).reference_film_um =
-                Some((f.reference_film_um * 1e4).round() / 1e4);
+    let write = std::env::args().any(|a| a == "--write");
+    let mut best: Option<(f64, GearboxConfig, RunStatistics)> = None;
+    println!(
+        "| 6th wheel inertia, kg m^2 | score, nominal | score, mean of {MEMBERS} | mean fraction | worst |"
+    );
+    println!("|---|---|---|---|---|");
+    for inertia in CANDIDATES {
+        let config = with_inertia(inertia);
+        let gearbox = config.clone().validate().unwrap();
+        let cases: Vec<(f64, Option<usize>)> = std::iter::once((TOLERANCE, None))
+            .chain((0..MEMBERS).map(|j| (TOLERANCE, Some(j))))
+            .collect();
+        let runs = run_many(&gearbox, &cases).expect("every run completes");
+        let (nominal, members) = runs.split_first().unwrap();
+        let per_member: Vec<Vec<(String, f64, f64)>> =
+            members.iter().map(|m| errors(&gearbox, m)).collect();
+        let mean_errors: Vec<(String, f64, f64)> = (0..per_member[0].len())
+            .map(|k| {
+                let (name, _, bar) = per_member[0][k].clone();
+                let column: Vec<f64> = per_member.iter().map(|e| e[k].1).collect();
+                (name, mean_sd(&column).0, bar)
+            })
+            .collect();
+        let nominal_errors = errors(&gearbox, nominal);
+        let (s_nominal, s_mean) = (score(&nominal_errors), score(&mean_errors));
+        let worst = nominal_errors
+            .iter()
+            .chain(&mean_errors)
+            .max_by(|a, b| (a.1.abs() / a.2).total_cmp(&(b.1.abs() / b.2)))
+            .map(|(n, e, _)| format!("{n} {:+.2} %", 100.0 * e))
+            .unwrap();
+        // Near-ties of the largest fraction (within 0.05) go to the smaller mean fraction.
+        let mean_fraction = fractions(&nominal_errors)
+            .chain(fractions(&mean_errors))
+            .sum::<f64>()
+            / (2 * mean_errors.len()) as f64;
+        println!("| {inertia:.3e} | {s_nominal:.2} | {s_mean:.2} | {mean_fraction:.2} | {worst} |");
+        let s = (20.0 * s_nominal.max(s_mean)).round() + mean_fraction;
+        if best.as_ref().is_none_or(|(b, _, _)| s < *b) {
+            best = Some((s, config, nominal.clone()));
         }
     }
-    let targets = PAPER_MODES.map(|(_, dof, hz)| (dof, hz));
-    for _ in 0..30 {
-        let r = modal_with(&config.clone().validate().unwrap(), &FilmSource::PerMesh).unwrap();
-        for (dof, target) in targets {
-            let ratio = target / frequency_of(&r, dof);
-            match dof {
-                "phi_3" => {
-                    let h = config.gear_pairs.third.reference_film_um.as_mut().unwrap();
-                    *h /= ratio;
-                }
-                "phi_6" => {
-                    let h = config.gear_pairs.sixth.reference_film_um.as_mut().unwrap();
-                    *h /= ratio;
-                }
-                _ => {
-                    let shaft = if dof.ends_with('1') {
-                        &mut config.output_shafts.shaft_1
-                    } else {
-                        &mut config.output_shafts.shaft_2
-                    };
-                    for b in &mut shaft.bearings {
-                        let axis = if dof.starts_with('x') {
-                            &mut b.x
-                        } else {
-                            &mut b.y
-                        };
-                        axis.stiffness *= ratio * ratio;
-                    }
-                }
-            }
-        }
-    }
-    let r = modal_with(&config.clone().validate().unwrap(), &FilmSource::PerMesh).unwrap();
-    for (dof, target) in targets {
-        println!("{dof}: {:.2} Hz (paper {target})", frequency_of(&r, dof));
+    let (s, mut config, nominal) = best.expect("a candidate");
+    assert!(
+        s < 20.0,
+        "no candidate meets every bar (best score {:.2})",
+        s / 20.0
+    );
+    let films =
+        equivalent_reference_films(&config.clone().validate().unwrap(), &stiffness(&nominal))
+            .expect("run-mean films");
+    for (id, [drive, coast]) in films {
+        let pair = config.gear_pairs.get_mut(id);
+        pair.reference_film_um = Some((drive * 1e4).round() / 1e4);
+        pair.reference_coast_film_um = Some((coast * 1e4).round() / 1e4);
     }
     println!(
-        "3rd reference film {:.4} um, 6th {:.4} um",
-        config.gear_pairs.third.reference_film_um.unwrap(),
-        config.gear_pairs.sixth.reference_film_um.unwrap()
+        "\nchosen (largest fraction of a bar, to 0.05: {:.2}): 6th wheel inertia {:e} kg m^2; reference films (um):",
+        s.floor() / 20.0,
+        config.gear_pairs.sixth.wheel_inertia_kg_m2
     );
-    for (name, s) in [
-        ("shaft_1", &config.output_shafts.shaft_1),
-        ("shaft_2", &config.output_shafts.shaft_2),
-    ] {
+    for id in MeshId::ALL {
+        let pair = config.gear_pairs.get(id);
         println!(
-            "{name}: K_x {:.4e}, K_y {:.4e}",
-            s.bearings[0].x.stiffness, s.bearings[0].y.stiffness
+            "  {id}: drive {}, coast {}",
+            pair.reference_film_um.unwrap(),
+            pair.reference_coast_film_um.unwrap()
         );
+    }
+    if write {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/reference_gearbox.json");
+        let json = serde_json::to_string_pretty(&config).expect("serialises") + "\n";
+        std::fs::write(path, json).expect("writes the reference gearbox");
+        println!("wrote {path}");
     }
 }

@@ -4,12 +4,55 @@
 //! Runs MEMBERS perturbed starts of the reference gearbox at each tolerance and prints, per
 //! statistic, the mean and standard deviation at each tolerance and the shift of each mean
 //! from the tightest tolerance's in units of the standard error of the difference.
+//!
+//! `-- range MEMBERS TOL REFERENCE_TOL`: the nominal run and 6 perturbed runs at TOL against
+//! the range of MEMBERS runs at REFERENCE_TOL, statistic by statistic.
 
 use model::ensemble::{self, RunStatistics};
 use model::reference_gearbox;
 
+fn range(args: &[String]) {
+    let members: usize = args[0].parse().expect("MEMBERS");
+    let (tol, reference): (f64, f64) = (args[1].parse().unwrap(), args[2].parse().unwrap());
+    let gearbox = reference_gearbox();
+    let cases: Vec<(f64, Option<usize>)> = (0..members)
+        .map(|j| (reference, Some(j)))
+        .chain([(tol, None)])
+        .chain((0..6).map(|j| (tol, Some(100_000 + j))))
+        .collect();
+    let start = std::time::Instant::now();
+    let runs = ensemble::run_many(&gearbox, &cases).expect("every run completes");
+    println!(
+        "{} runs in {:.1} s",
+        runs.len(),
+        start.elapsed().as_secs_f64()
+    );
+    let (refs, defaults) = runs.split_at(members);
+    for (k, run) in defaults.iter().enumerate() {
+        let rows = ensemble::compare(run, refs);
+        let outside: Vec<String> = rows
+            .iter()
+            .filter(|r| !r.inside)
+            .map(|r| {
+                format!(
+                    "{} ({:.4e} vs [{:.4e}, {:.4e}])",
+                    r.name, r.value, r.range.0, r.range.1
+                )
+            })
+            .collect();
+        println!(
+            "run {k}: {} of {} inside; outside: {outside:#?}",
+            rows.len() - outside.len(),
+            rows.len()
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("range") {
+        return range(&args[1..]);
+    }
     let members: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(16);
     let tolerances: Vec<f64> = args.iter().skip(1).filter_map(|a| a.parse().ok()).collect();
     let tolerances = if tolerances.is_empty() {

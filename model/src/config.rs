@@ -207,6 +207,13 @@ pub struct GearPairConfig {
     /// `modal.reference_film` is `per_mesh`; typical 1-10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_film_um: Option<f64>,
+    /// Coast-flank reference film of this mesh for the linearised model, um (used with
+    /// `reference_film_um`; absent: the rest of the backlash, backlash - reference_film_um,
+    /// the static position of a wheel resting on its drive flank). With both films taken from
+    /// a rattling run's time-mean stiffness of each flank, the per-mesh linearisation is the
+    /// run's (the reference gearbox's are: `docs/reference-gearbox.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_coast_film_um: Option<f64>,
     /// Clocking of the pinion's teeth on the body that carries it, degrees of pinion angle in
     /// its driving sense: at zero angle of that body (the input shaft, or for the reverse
     /// pinion wheel 1) the pinion tooth nearest the pair's line of centres sits this far past
@@ -768,17 +775,28 @@ fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
         1000.0,
         " um",
     );
-    if let Some(h) = p.reference_film_um {
-        c.range(&f("reference_film_um"), h, 0.01, 1000.0, " um");
+    for (name, film) in [
+        ("reference_film_um", p.reference_film_um),
+        ("reference_coast_film_um", p.reference_coast_film_um),
+    ] {
+        let Some(h) = film else { continue };
+        c.range(&f(name), h, 0.01, 1000.0, " um");
         if h.is_finite() && p.backlash_um.is_finite() && h >= p.backlash_um {
             c.push(
-                f("reference_film_um"),
+                f(name),
                 format!(
                     "must be less than the backlash ({} um), got {h}",
                     p.backlash_um
                 ),
             );
         }
+    }
+    if p.reference_coast_film_um.is_some() && p.reference_film_um.is_none() {
+        c.push(
+            f("reference_coast_film_um"),
+            "goes with reference_film_um (the drive-flank film, 0.01 to 1000 um), which is \
+             missing",
+        );
     }
     match (id, p.pinion_clocking_deg) {
         (MeshId::Sixth, Some(x)) => c.push(

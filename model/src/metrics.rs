@@ -106,6 +106,8 @@ struct FlankCounter {
     energy_sum: f64,
     min_film: f64,
     stiffness_integral: f64,
+    /// Rolling stiffness at the end of the last step (NaN before the first).
+    last_stiffness: f64,
 }
 
 /// Accumulates the metrics step by step.
@@ -132,6 +134,7 @@ impl MetricsAccumulator {
                 FlankCounter {
                     armed: false,
                     min_film: f64::INFINITY,
+                    last_stiffness: f64::NAN,
                     ..FlankCounter::default()
                 };
                 2 * n
@@ -210,7 +213,16 @@ impl MetricsAccumulator {
                 let c = &mut self.flanks[2 * g + k];
                 let f = films[2 * g + k];
                 c.min_film = c.min_film.min(f.h);
-                c.stiffness_integral += f.rolling_stiffness * dt;
+                // Trapezoidal rule over the step: the right-end rectangle rule biased the
+                // time mean low by up to 1.6 % at tol 1e-6 (shorter steps end nearer the
+                // stiffness peaks of the impacts; docs/model.md, issue 14 item 5).
+                let start = if c.last_stiffness.is_nan() {
+                    f.rolling_stiffness
+                } else {
+                    c.last_stiffness
+                };
+                c.stiffness_integral += 0.5 * (start + f.rolling_stiffness) * dt;
+                c.last_stiffness = f.rolling_stiffness;
                 let closing = (-f.h_dot).max(0.0) / gear.cos_beta_b;
                 if c.armed && f.h < self.impact_level {
                     c.armed = false;

@@ -10,7 +10,8 @@
 //! the paper. Bearings are linearised at the centred shaft (finite with a preload).
 //!
 //! The reference film thickness at which K0 is taken is explicit (`modal.reference_film`):
-//! - `per_mesh`: each pair's `reference_film_um` on the drive flank (the coast film is the
+//! - `per_mesh`: each pair's `reference_film_um` on the drive flank and
+//!   `reference_coast_film_um` on the coast flank (when absent, the coast film is the
 //!   rest of the backlash);
 //! - `drag_balance`: the static drive film at which the rolling reaction balances the drag of
 //!   the wheel (and, for the 1st wheel, of the reverse wheel it drives);
@@ -78,8 +79,13 @@ pub struct ModeResult {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MeshFilm {
     /// Drive-flank reference film, um (for `run_mean`: the film whose cycle-mean stiffness
-    /// equals the time-mean stiffness).
+    /// equals the drive flank's time-mean stiffness).
     pub reference_film_um: f64,
+    /// Coast-flank reference film, um (`per_mesh`: `reference_coast_film_um`, or the rest of
+    /// the backlash; `run_mean`: the film whose cycle-mean stiffness equals the coast flank's
+    /// time-mean stiffness).
+    #[serde(default)]
+    pub coast_film_um: f64,
     /// Mean film stiffness K0 of the drive and coast flanks, N/m.
     pub stiffness_n_per_m: [f64; 2],
 }
@@ -169,6 +175,21 @@ pub fn drag_balance_films(system: &System<GEARBOX_DOF>) -> Vec<f64> {
         .collect()
 }
 
+/// The per-mesh reference films (um, [drive, coast]) that stand for a run's time-mean film
+/// stiffness: each flank's film at which its cycle-mean stiffness equals the run's. What the
+/// calibration of the reference gearbox sets `reference_film_um` and
+/// `reference_coast_film_um` to, so that its shipped linearisation is the run's.
+pub fn equivalent_reference_films(
+    gearbox: &Gearbox,
+    stiffness: &BTreeMap<MeshId, [f64; 2]>,
+) -> Result<BTreeMap<MeshId, [f64; 2]>, ModalError> {
+    let r = modal_with(gearbox, &FilmSource::Stiffness(stiffness.clone()))?;
+    Ok(r.films
+        .into_iter()
+        .map(|(id, f)| (id, [f.reference_film_um, f.coast_film_um]))
+        .collect())
+}
+
 /// The 12-coordinate gradient dh/dq of film `k` of a mesh, `phi_in` first.
 pub fn modal_gradient(mesh: &MeshModel<GEARBOX_DOF>, k: usize) -> SVector<f64, MODAL_DOF> {
     let mut g = SVector::<f64, MODAL_DOF>::zeros();
@@ -231,25 +252,18 @@ pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult,
     for (i, (m, s)) in system.meshes().iter().zip(&speeds).enumerate() {
         let sums = cycle_mean_rolling_sums(m, *s);
         let j = 2.0 * m.half_backlash();
-        let k_at = |h: f64| {
-            [
-                2.0 * eta * sums[0] / (h * h),
-                2.0 * eta * sums[1] / ((j - h) * (j - h)),
-            ]
-        };
+        // Each flank's cycle-mean rolling stiffness at its film, and the inverse.
+        let k_of = |flank: usize, h: f64| 2.0 * eta * sums[flank] / (h * h);
+        let film_of = |flank: usize, k: f64| (2.0 * eta * sums[flank] / k).sqrt();
+        let pair = gearbox.config().gear_pairs.get(m.id);
         let (h, k) = match source {
             FilmSource::PerMesh | FilmSource::DragBalance => {
-                let h = match source {
+                let (h, coast) = match source {
                     FilmSource::PerMesh => {
-                        gearbox
-                            .config()
-                            .gear_pairs
-                            .get(m.id)
-                            .reference_film_um
-                            .unwrap_or(f64::NAN)
-                            * 1e-6
+                        let h = pair.reference_film_um.unwrap_or(f64::NAN) * 1e-6;
+                        (h, pair.reference_coast_film_um.map_or(j - h, |c| c * 1e-6))
                     }
-                    _ => drag_films[i],
+                    _ => (drag_films[i], j - drag_films[i]),
                 };
                 if !(h > 0.0 && h < j) {
                     return Err(ModalError::FilmOutsideBacklash {
@@ -257,17 +271,27 @@ pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult,
                         film_um: h * 1e6,
                     });
                 }
-                (h, k_at(h))
+                if !(coast > 0.0 && coast < j) {
+                    return Err(ModalError::FilmOutsideBacklash {
+                        mesh: m.id,
+                        film_um: coast * 1e6,
+                    });
+                }
+                ([h, coast], [k_of(0, h), k_of(1, coast)])
             }
             FilmSource::Stiffness(given) => {
-                let k = given.get(&m.id).copied().unwrap_or_else(|| k_at(0.5 * j));
-                ((2.0 * eta * sums[0] / k[0]).sqrt(), k)
+                let k = given
+                    .get(&m.id)
+                    .copied()
+                    .unwrap_or_else(|| [k_of(0, 0.5 * j), k_of(1, 0.5 * j)]);
+                ([film_of(0, k[0]), film_of(1, k[1])], k)
             }
         };
         films.insert(
             m.id,
             MeshFilm {
-                reference_film_um: h * 1e6,
+                reference_film_um: h[0] * 1e6,
+                coast_film_um: h[1] * 1e6,
                 stiffness_n_per_m: k,
             },
         );

@@ -1,7 +1,7 @@
 //! The reference gearbox: a 6-speed front-wheel-drive manual transmission consistent with the
 //! paper (MODEL.md section 9). Where each number comes from is in `docs/reference-gearbox.md`.
 
-use crate::config::{Gearbox, GearboxConfig};
+use crate::config::{Gearbox, GearboxConfig, MeshId};
 
 /// The reference gearbox as JSON, shipped with the crate.
 pub const REFERENCE_JSON: &str = include_str!("../data/reference_gearbox.json");
@@ -17,6 +17,29 @@ pub const PAPER_MODES: [(&str, &str, f64); 6] = [
     ("shaft 2, x", "x2", 1989.0),
     ("shaft 2, y", "y2", 2146.0),
 ];
+
+/// Mesh frequencies of the paper's Table 1, Hz.
+pub const PAPER_TABLE_1: [(MeshId, f64); 7] = [
+    (MeshId::First, 172.0),
+    (MeshId::Second, 291.0),
+    (MeshId::Third, 384.0),
+    (MeshId::Fourth, 504.0),
+    (MeshId::Fifth, 464.0),
+    (MeshId::Sixth, 504.0),
+    (MeshId::Reverse, 107.0),
+];
+
+/// The largest FFT peaks of the shaft displacements between 1 and 3 kHz in the paper's
+/// Fig. 5 (nonlinear response), as (channel, Hz).
+pub const PAPER_PEAKS: [(&str, f64); 4] = [
+    ("x1", 1771.0),
+    ("y1", 1798.0),
+    ("x2", 1990.0),
+    ("y2", 2137.0),
+];
+
+/// The band in which the shaft modes' spectral peaks are sought, Hz.
+pub const SHAFT_PEAK_BAND_HZ: (f64, f64) = (1000.0, 3000.0);
 
 /// The reference configuration.
 pub fn reference_config() -> GearboxConfig {

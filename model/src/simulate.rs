@@ -78,6 +78,15 @@ pub struct SimulationResult {
 }
 
 impl SimulationResult {
+    /// The largest of the reported peaks of spectrum `channel` strictly inside `band` (Hz).
+    pub fn largest_peak(&self, channel: &str, band: (f64, f64)) -> Option<&Peak> {
+        self.peaks
+            .get(channel)?
+            .iter()
+            .filter(|p| p.frequency_hz > band.0 && p.frequency_hz < band.1)
+            .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+    }
+
     /// Largest absolute differences from `other` over the time-history samples both have, m:
     /// (along the lines of action: every film; laterally: x1, y1, x2, y2). For comparing
     /// trajectories of two integrations of the same configuration.

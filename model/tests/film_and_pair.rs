@@ -322,3 +322,45 @@ fn small_oscillations_about_the_drag_balance_film_have_the_film_stiffness_period
         "it did oscillate: swing {first:.3e}"
     );
 }
+
+#[test]
+fn film_options_change_only_their_own_sums() {
+    use model::config::{FrictionArm, SqueezeLoad};
+    let c = reference_config();
+    let g = MeshGeometry::new(&c.gear_pairs.third).unwrap();
+    let (rbp, rbw) = g.base_radius;
+    let base = ContactModel::new(g.clone(), Default::default());
+    let options = base
+        .clone()
+        .with_film_options(FrictionArm::CurvatureRadius, SqueezeLoad::WholeFilm);
+    // The arm rho / sqrt(r_b^2 + rho^2) of each contact point lies between its values at the
+    // ends of the path of contact, so each friction sum's ratio does too.
+    let arm_ratio = |rb: f64, rho: f64| rho / (rb * rb + rho * rho).sqrt();
+    let (rho_w_a, rho_w_e) = (g.line_of_action - g.rho_a, g.line_of_action - g.rho_e);
+    let pinion = (arm_ratio(rbp, g.rho_a), arm_ratio(rbp, g.rho_e));
+    let wheel = (arm_ratio(rbw, rho_w_e), arm_ratio(rbw, rho_w_a));
+    let period = 2.0 * PI / f64::from(g.teeth.0);
+    for i in 0..200 {
+        let theta = period * i as f64 / 200.0;
+        for flank in [Flank::Drive, Flank::Coast] {
+            let (a, b) = (
+                base.flank_sums(flank, theta),
+                options.flank_sums(flank, theta),
+            );
+            assert_eq!((a.s_up, a.s_uw, a.length), (b.s_up, b.s_uw, b.length));
+            // The whole film carries twice the inlet half's squeeze load.
+            assert!((b.s_sq - 2.0 * a.s_sq).abs() <= 1e-15 * a.s_sq);
+            for (ratio, (lo, hi)) in [
+                (b.f_pp / a.f_pp, pinion),
+                (b.f_pw / a.f_pw, pinion),
+                (b.f_wp / a.f_wp, wheel),
+                (b.f_ww / a.f_ww, wheel),
+            ] {
+                assert!(
+                    ratio >= lo * (1.0 - 1e-12) && ratio <= hi * (1.0 + 1e-12),
+                    "theta {theta}: arm ratio {ratio} outside [{lo}, {hi}]"
+                );
+            }
+        }
+    }
+}

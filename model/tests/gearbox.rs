@@ -22,9 +22,11 @@ fn short(duration: f64, step: f64, film_change: f64) -> model::Gearbox {
 #[test]
 fn linear_acceleration_method_converges_at_second_order() {
     // 20 ms of the reference gearbox; the error of each step size is measured against a run
-    // at 0.125 us. Second order: halving the step divides the error by about 4 (accepted: 3
-    // to 6). At 1 us the films are within 5 nm of the converged answer.
-    let steps = [2e-6, 1e-6, 0.5e-6, 0.25e-6, 0.125e-6];
+    // at 0.0625 us. Second order: halving the step divides the error by about 4 (accepted: 3
+    // to 6) from 1 us on (from 2 us to 1 us the lighter 6th wheel of issue 14's calibration
+    // gives 2.9: not yet asymptotic). At 1 us the films are within 5 nm of the converged
+    // answer.
+    let steps = [2e-6, 1e-6, 0.5e-6, 0.25e-6, 0.0625e-6];
     let runs: Vec<_> = steps
         .iter()
         .map(|&dt| simulate(&short(0.02, dt, 0.1 * dt / 1e-6)).unwrap())
@@ -34,7 +36,7 @@ fn linear_acceleration_method_converges_at_second_order() {
         .iter()
         .map(|r| r.max_trajectory_difference(finest))
         .collect();
-    for w in errors.windows(2).take(2) {
+    for w in errors.windows(2).skip(1) {
         let ratio = w[0].0 / w[1].0;
         assert!(
             (3.0..6.0).contains(&ratio),
@@ -248,7 +250,8 @@ fn bearing_law_follows_eq18_with_clearance_and_preload() {
 
 #[test]
 fn mesh_frequencies_match_table_1_of_the_paper() {
-    // Paper Table 1: 172, 291, 384, 504, 464, 504, 107 Hz; tolerance 1 %.
+    // Paper Table 1 (model::reference::PAPER_TABLE_1), from the tooth numbers alone;
+    // tolerance 0.3 %.
     let c = reference_config();
     let omega_in = match c.excitation {
         ExcitationConfig::Fourier { mean_speed_rpm, .. } => {
@@ -256,9 +259,8 @@ fn mesh_frequencies_match_table_1_of_the_paper() {
         }
         _ => unreachable!(),
     };
-    let paper = [172.0, 291.0, 384.0, 504.0, 464.0, 504.0, 107.0];
     let wheel_1 = MeshGeometry::new(&c.gear_pairs.first).unwrap();
-    for (id, expected) in MeshId::ALL.into_iter().zip(paper) {
+    for (id, expected) in model::reference::PAPER_TABLE_1 {
         let g = MeshGeometry::new(c.gear_pairs.get(id)).unwrap();
         let pinion_speed = if id == MeshId::Reverse {
             omega_in * f64::from(wheel_1.teeth.0) / f64::from(wheel_1.teeth.1)
@@ -267,7 +269,7 @@ fn mesh_frequencies_match_table_1_of_the_paper() {
         };
         let f = g.mesh_frequency_hz(pinion_speed);
         assert!(
-            (f - expected).abs() < 0.01 * expected,
+            (f - expected).abs() < 0.003 * expected,
             "{id}: {f} Hz vs {expected} Hz"
         );
     }

@@ -41,11 +41,11 @@ fn calibrated_reference_reproduces_the_papers_natural_frequencies() {
 #[test]
 fn mesh_frequencies_of_the_modal_result_match_table_1() {
     let r = modal(&reference_gearbox()).unwrap();
-    let paper = [172.0, 291.0, 384.0, 504.0, 464.0, 504.0, 107.0];
-    for (id, expected) in MeshId::ALL.into_iter().zip(paper) {
+    for (id, expected) in model::reference::PAPER_TABLE_1 {
         let f = r.mesh_frequencies_hz[&id];
+        // Issue 14's bar: within 0.3 %.
         assert!(
-            (f - expected).abs() < 0.01 * expected,
+            (f - expected).abs() < 0.003 * expected,
             "{id}: {f} vs {expected}"
         );
     }

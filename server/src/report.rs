@@ -2,29 +2,10 @@
 //! model's own output (written to `docs/validation.md`).
 
 use model::modal::{FilmSource, ModalResult, modal_with};
-use model::reference::PAPER_MODES;
+use model::reference::{PAPER_MODES, PAPER_PEAKS, PAPER_TABLE_1, SHAFT_PEAK_BAND_HZ};
 use model::{Gearbox, MeshId, SimulationResult, simulate};
 use std::collections::BTreeMap;
 use std::fmt::Write;
-
-/// Paper Table 1, Hz.
-const TABLE_1: [(MeshId, f64); 7] = [
-    (MeshId::First, 172.0),
-    (MeshId::Second, 291.0),
-    (MeshId::Third, 384.0),
-    (MeshId::Fourth, 504.0),
-    (MeshId::Fifth, 464.0),
-    (MeshId::Sixth, 504.0),
-    (MeshId::Reverse, 107.0),
-];
-
-/// FFT peaks of the nonlinear response, paper Fig. 5.
-const PAPER_PEAKS: [(&str, f64); 4] = [
-    ("x1", 1771.0),
-    ("y1", 1798.0),
-    ("x2", 1990.0),
-    ("y2", 2137.0),
-];
 
 fn diff(model: f64, paper: f64) -> String {
     format!("{:+.1} %", 100.0 * (model - paper) / paper)
@@ -37,16 +18,16 @@ fn opt(x: Option<f64>) -> String {
 /// Runs the reference gearbox and writes the report as Markdown.
 pub fn validation_report(gearbox: &Gearbox) -> Result<String, String> {
     let run = simulate(gearbox).map_err(|e| format!("simulation failed: {e}"))?;
-    let calibrated = run.modal.clone().ok_or("no linearised modes")?;
+    let shipped = run.modal.clone().ok_or("no linearised modes")?;
     let run_mean = run.modal_run_mean.clone().ok_or("no run-mean modes")?;
     let drag = modal_with(gearbox, &FilmSource::DragBalance).map_err(|e| e.to_string())?;
-    Ok(render(gearbox, &run, &calibrated, &run_mean, &drag))
+    Ok(render(gearbox, &run, &shipped, &run_mean, &drag))
 }
 
 fn render(
     gearbox: &Gearbox,
     run: &SimulationResult,
-    calibrated: &ModalResult,
+    shipped: &ModalResult,
     run_mean: &ModalResult,
     drag: &ModalResult,
 ) -> String {
@@ -75,8 +56,8 @@ fn render(
         w,
         "| pair | paper, Hz | model, Hz | difference |\n|---|---|---|---|"
     );
-    for (id, paper) in TABLE_1 {
-        let f = calibrated.mesh_frequencies_hz[&id];
+    for (id, paper) in PAPER_TABLE_1 {
+        let f = shipped.mesh_frequencies_hz[&id];
         let _ = writeln!(w, "| {id} | {paper:.0} | {f:.1} | {} |", diff(f, paper));
     }
 
@@ -87,19 +68,21 @@ fn render(
     let _ = writeln!(
         w,
         "Three choices of the reference film at which the film stiffness K0 is taken \
-         (`docs/model.md`, MODEL.md 8): *calibrated*, the shipped `reference_film_um` of each \
-         pair (the 3rd and 6th fitted to the paper's 367 and 436 Hz, the others set to their \
-         run-equivalent film; bearing stiffness fitted to the shaft frequencies); *run mean*, \
-         each film's rolling stiffness averaged over the simulated run (nothing fitted); \
-         *drag balance*, the static film at which the rolling reaction balances the drag.\n"
+         (`docs/model.md`, MODEL.md 8): *shipped*, each pair's `reference_film_um` (drive) and \
+         `reference_coast_film_um` (coast) as shipped, which the calibration \
+         (`docs/reference-gearbox.md`) took from this run's time-mean stiffness of each flank, \
+         so they are the run's linearisation with nothing fitted to the paper's frequencies; \
+         *run mean*, each film's rolling stiffness averaged over the simulated run, computed \
+         afresh; *drag balance*, the static film at which the rolling reaction balances the \
+         drag the wheel carries.\n"
     );
     let _ = writeln!(
         w,
-        "| mode | paper, Hz | calibrated, Hz | difference | run mean, Hz | difference | drag balance, Hz |\n|---|---|---|---|---|---|---|"
+        "| mode | paper, Hz | shipped, Hz | difference | run mean, Hz | difference | drag balance, Hz |\n|---|---|---|---|---|---|---|"
     );
     for (name, dof, paper) in PAPER_MODES {
         let (c, m, d) = (
-            calibrated.frequency_of(dof),
+            shipped.frequency_of(dof),
             run_mean.frequency_of(dof),
             drag.frequency_of(dof),
         );
@@ -114,7 +97,7 @@ fn render(
         );
     }
     let _ = writeln!(w, "\nAll modes (dominant coordinate by kinetic energy):\n");
-    let _ = writeln!(w, "| calibrated | run mean | drag balance |\n|---|---|---|");
+    let _ = writeln!(w, "| shipped | run mean | drag balance |\n|---|---|---|");
     let list = |r: &ModalResult| -> Vec<String> {
         r.modes
             .iter()
@@ -127,33 +110,39 @@ fn render(
             })
             .collect()
     };
-    let (a, b, c) = (list(calibrated), list(run_mean), list(drag));
+    let (a, b, c) = (list(shipped), list(run_mean), list(drag));
     for i in 0..a.len() {
         let _ = writeln!(w, "| {} | {} | {} |", a[i], b[i], c[i]);
     }
     let _ = writeln!(
         w,
-        "\nReference films of the three choices (drive flank, um; for the run mean, the film whose cycle-mean stiffness equals the drive flank's time-mean stiffness):\n"
+        "\nReference films of the three choices (um, drive / coast; for the run mean, the films \
+         whose cycle-mean stiffness equals each flank's time-mean stiffness; for the drag \
+         balance, the static drive film and the rest of the backlash):\n"
     );
     let _ = writeln!(
         w,
-        "| pair | calibrated | run mean | drag balance |\n|---|---|---|---|"
+        "| pair | shipped | run mean | drag balance |\n|---|---|---|---|"
     );
+    let films = |r: &ModalResult, id: &MeshId| {
+        let f = &r.films[id];
+        format!("{:.2} / {:.2}", f.reference_film_um, f.coast_film_um)
+    };
     for id in MeshId::ALL {
         let _ = writeln!(
             w,
-            "| {id} | {:.2} | {:.2} | {:.2} |",
-            calibrated.films[&id].reference_film_um,
-            run_mean.films[&id].reference_film_um,
-            drag.films[&id].reference_film_um
+            "| {id} | {} | {} | {} |",
+            films(shipped, &id),
+            films(run_mean, &id),
+            films(drag, &id)
         );
     }
     let _ = writeln!(
         w,
         "\nThe paper's gear-pair frequencies correspond to a film stiffness averaged over rattle, \
-         not to the static drag-balance film, which puts the pair modes several times lower. In \
-         the run mean both flanks stiffen the pair (the wheel hits both), so its frequencies lie \
-         above those of the calibrated single-flank film.\n"
+         not to the static drag-balance film, which puts the pair modes several times lower. \
+         Both flanks stiffen a rattling pair (the wheel hits both), so the linearisation takes \
+         both flanks' films from the run.\n"
     );
 
     let _ = writeln!(
@@ -173,12 +162,8 @@ fn render(
         "| channel | paper Fig. 5, Hz | model peak, Hz | amplitude, m | linearised, Hz | peak vs linearised | peak vs paper |\n|---|---|---|---|---|---|---|"
     );
     for (ch, paper) in PAPER_PEAKS {
-        let main = run.peaks.get(ch).and_then(|p| {
-            p.iter()
-                .filter(|p| p.frequency_hz > 1000.0 && p.frequency_hz < 3000.0)
-                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-        });
-        let lin = calibrated.frequency_of(ch);
+        let main = run.largest_peak(ch, SHAFT_PEAK_BAND_HZ);
+        let lin = shipped.frequency_of(ch);
         if let (Some(p), Some(l)) = (main, lin) {
             let _ = writeln!(
                 w,
