@@ -668,9 +668,12 @@ impl GearboxConfig {
         check_simulation(&mut c, &self.simulation);
         if self.modal.reference_film == ReferenceFilm::PerMesh {
             for id in MeshId::ALL {
-                if self.gear_pairs.get(id).reference_film_um.is_none() {
+                let field = format!("gear_pairs.{id}.reference_film_um");
+                if self.gear_pairs.get(id).reference_film_um.is_none()
+                    && !c.errors.iter().any(|e| e.field == field)
+                {
                     c.push(
-                        format!("gear_pairs.{id}.reference_film_um"),
+                        field,
                         "is required when modal.reference_film is \"per_mesh\" (a film \
                          thickness from 0.01 to 1000 um)",
                     );
@@ -793,9 +796,9 @@ fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
     }
     if p.reference_coast_film_um.is_some() && p.reference_film_um.is_none() {
         c.push(
-            f("reference_coast_film_um"),
-            "goes with reference_film_um (the drive-flank film, 0.01 to 1000 um), which is \
-             missing",
+            f("reference_film_um"),
+            "is required with reference_coast_film_um (the drive-flank film, a film thickness \
+             from 0.01 to 1000 um)",
         );
     }
     match (id, p.pinion_clocking_deg) {

@@ -10,13 +10,13 @@
 //! statistic of a default run inside the range of the reference ensemble. A run that is
 //! statistically identical to the members falls outside the range of n members with
 //! probability 2 / (n + 1) per statistic, so the bar is a matter of ensemble size: with 200
-//! members an exact integrator has 47 x 2 / 201 = 0.47 of the 47 statistics outside on
-//! average, and it takes `ensemble::members_for(47, 0.95)` = 1879 members for all 47 to be
-//! inside with 95 % probability. That ensemble is measured by `rattle bench --ensemble 1879`
-//! (about 8 minutes on two cores; `docs/performance.md` has the table), too long for every
-//! CI run. Here, with 200 members:
+//! members an exact integrator has 61 x 2 / 201 = 0.61 of the 61 statistics outside on
+//! average, and it takes `ensemble::members_for(61, 0.95)` = 2439 members for all 61 to be
+//! inside with 95 % probability. Such an ensemble is measured by `rattle bench --ensemble N`
+//! (`docs/performance.md`; the tolerance decision of issue 14 in `docs/model.md`), too long
+//! for every CI run. Here, with 200 members:
 //! - over the nominal default run and 6 default runs from their own perturbed starts, at
-//!   most 5 % of the 7 x 47 statistics fall outside the reference range (an exact integrator:
+//!   most 5 % of the 7 x 61 statistics fall outside the reference range (an exact integrator:
 //!   1 % on average; the statistics of a run move together, x2's RMS with its peak, so the
 //!   count scatters more than a binomial one);
 //! - statistic by statistic, the mean of the default runs agrees with the reference

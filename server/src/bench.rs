@@ -299,11 +299,12 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     Ok(out)
 }
 
-/// The tolerance of the reference ensemble: 100 x tighter than the default.
-const ENSEMBLE_TOLERANCE: f64 = 1e-8;
+/// The tolerance of the reference ensemble: converged (issue 14, item 5: tol 1e-9 or
+/// tighter), 1000 x tighter than the default.
+const ENSEMBLE_TOLERANCE: f64 = 1e-9;
 
 /// `rattle bench --ensemble N`: every full-run statistic of the reference gearbox's default
-/// run (nominal start) against the range of `members` reference runs (tol 1e-8), each from
+/// run (nominal start) against the range of `members` reference runs (tol 1e-9), each from
 /// its own perturbed start, as a Markdown table.
 pub fn ensemble(members: usize) -> Result<String, String> {
     let gearbox = model::reference_gearbox();

@@ -192,7 +192,7 @@ fn bench_ensemble_compares_every_statistic_and_refuses_a_one_member_ensemble() {
         .lines()
         .filter(|l| l.starts_with("| ") && !l.starts_with("| statistic"))
         .collect();
-    assert_eq!(rows.len(), 47, "{table}");
+    assert_eq!(rows.len(), 61, "{table}");
     // Every row: name, default run, min <= max, mean, sd, inside; and the count agrees.
     let mut inside = 0;
     for row in &rows {
@@ -212,7 +212,7 @@ fn bench_ensemble_compares_every_statistic_and_refuses_a_one_member_ensemble() {
     }
     assert!(
         table.contains(&format!(
-            "{inside} of 47 statistics inside the reference range"
+            "{inside} of 61 statistics inside the reference range"
         )),
         "{table}"
     );
