@@ -347,4 +347,41 @@ mod tests {
         // A flank that starts above the re-arm level is armed at once.
         assert_eq!(drive_impacts(&[12.0, 6.0, 3.0, 4.0]), 1);
     }
+
+    #[test]
+    fn the_time_mean_stiffness_is_exact_for_a_linear_history_on_uneven_steps() {
+        // K(t) = 1e6 (1 + t / 1 ms) over 1 ms in steps of 0.1, 0.01 and 0.001 ms, as an
+        // adaptive integrator takes them towards an impact: the mean is 1.5e6 N/m. The
+        // right-end rectangle rule used before gives 1.527e6 here, 1.8 % high (each step
+        // counts its end value for its whole length; the long steps weigh that most).
+        let gear = GearData {
+            id: MeshId::Third,
+            wheel: 0,
+            inertia: 1e-3,
+            base_radius_wheel: 0.05,
+            cos_beta_b: 1.0,
+            drag_torque: 0.0,
+            rattle_ratio: None,
+        };
+        let mut acc = MetricsAccumulator::new(vec![gear], 5e-6, 10e-6);
+        let film = |t: f64| FilmState {
+            h: 50e-6,
+            rolling_stiffness: 1e6 * (1.0 + t / 1e-3),
+            ..FilmState::default()
+        };
+        acc.start(&[film(0.0), film(0.0)]);
+        let mut steps = vec![1e-4; 5];
+        steps.extend([1e-5; 40]);
+        steps.extend([1e-6; 100]);
+        let mut t = 0.0;
+        // The first step starts from the state the record starts with.
+        acc.step(0.0, &[film(0.0), film(0.0)], &[0.0], &[0.0], 1e-9);
+        for dt in steps {
+            t += dt;
+            acc.step(dt, &[film(t), film(t)], &[0.0], &[0.0], 1e-9);
+        }
+        assert!((t - 1e-3).abs() < 1e-15);
+        let m = acc.finish(1.0).gears[&MeshId::Third].mean_film_stiffness_drive_n_per_m;
+        assert!((m - 1.5e6).abs() < 1e-6 * 1.5e6, "mean stiffness {m}");
+    }
 }
