@@ -15,8 +15,10 @@
 //!   that are not SI carry their unit in the name (`backlash_um`, `speed_rpm`) and are
 //!   converted once, when the system is assembled.
 //! - Angles are measured in each gear's own driving sense: every idle wheel turns with
-//!   positive speed at idle. `phi_in(0) = 0` has one tooth of every input pinion centred on
-//!   its line of centres.
+//!   positive speed at idle. At `phi_in = 0` a tooth of every input pinion sits its
+//!   `pinion_clocking_deg` past its line of centres (default 0: centred); the 6th mesh sees
+//!   the shared 4th/6th pinion at its angle minus the angle between the output shafts
+//!   (`system::pinion_phase`).
 //! - Lateral displacements are in each output shaft's local frame: x from the input-shaft
 //!   axis to that shaft's axis, y = z x x with z the input's positive rotation axis.
 //! - Film gaps are positive; dh/dt < 0 while a film closes. Drive flank: the pinion pushes
@@ -39,6 +41,7 @@ pub mod modal;
 pub mod reference;
 pub mod simulate;
 pub mod spectrum;
+pub mod study;
 pub mod system;
 pub mod timefreq;
 
