@@ -1,9 +1,11 @@
 //! Command-line interface: `rattle reference-config`, `rattle simulate`, `rattle bench`,
-//! `rattle modal`, `rattle validation-report`, `rattle serve`.
+//! `rattle modal`, `rattle validation-report`, `rattle study`, `rattle serve`.
 
-// `rattle bench` lives in its own file beside this one.
+// `rattle bench` and `rattle study` live in their own files beside this one.
 #[path = "bench.rs"]
 mod bench;
+#[path = "study_cli.rs"]
+mod study;
 
 use clap::{Parser, Subcommand};
 use model::{Gearbox, reference_config};
@@ -64,6 +66,9 @@ enum Command {
         #[arg(long)]
         config: PathBuf,
     },
+    /// Run a study (a grid or a Monte Carlo sample of one gearbox) on all cores and write
+    /// `study.json`; with `--fail-if`, exit 1 when any member fails the gate.
+    Study(study::StudyArgs),
     /// Run the HTTP service (API, share links, web page) until SIGINT or SIGTERM.
     Serve(rattle_server::Settings),
 }
@@ -71,6 +76,9 @@ enum Command {
 /// Runs the command line; failures print a message on standard error and exit non-zero.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
+    if let Command::Study(args) = cli.command {
+        return study::run(args);
+    }
     match execute(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
@@ -126,6 +134,7 @@ fn execute(command: Command) -> Result<(), String> {
             write_output(None, &json)
         }
         Command::Serve(settings) => rattle_server::serve(settings),
+        Command::Study(_) => unreachable!("run() handles studies"),
     }
 }
 
