@@ -29,6 +29,7 @@ pub mod bearing;
 pub mod config;
 pub mod eigen;
 pub mod ensemble;
+pub mod envelope;
 pub mod error;
 pub mod excitation;
 pub mod film;

@@ -1,6 +1,7 @@
 //! The application: shared state, start-up (database, recovery, workers, listener) and
 //! graceful shutdown.
 
+use crate::artifacts::Artifacts;
 use crate::jobs::{Runner, Store, worker};
 use crate::routes;
 use crate::settings::Settings;
@@ -20,6 +21,12 @@ pub struct App {
     pub settings: Settings,
     /// Jobs and results.
     pub store: Store,
+    /// The runs' Parquet files.
+    pub artifacts: Artifacts,
+    /// Serialises the restoring of a run's files (from a result document of an earlier
+    /// version, or by computing the run again): one at a time, and a second request for
+    /// the same run finds it done.
+    pub restoring: Mutex<()>,
     /// Running jobs and the workers' wake-up.
     pub runner: Arc<Runner>,
     /// Serialises "is the queue full?" with the insert that follows, so that the queue
@@ -98,15 +105,27 @@ pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
     })?;
     let runner = Arc::new(Runner::new(settings.job_timeout));
     let worker_count = settings.worker_count();
+    let artifacts = Artifacts::new(
+        settings.artifacts_dir(),
+        settings.artifacts_max_mb.saturating_mul(1 << 20),
+    );
     let app = Arc::new(App {
         tokens: settings.tokens(),
+        artifacts: artifacts.clone(),
+        restoring: Mutex::new(()),
         settings,
         store: store.clone(),
         runner: runner.clone(),
         admission: Mutex::new(()),
     });
     let workers = (0..worker_count)
-        .map(|_| tokio::spawn(worker::work(store.clone(), runner.clone())))
+        .map(|_| {
+            tokio::spawn(worker::work(
+                store.clone(),
+                runner.clone(),
+                artifacts.clone(),
+            ))
+        })
         .collect();
     let router = routes::router(AppState(app.clone()));
     let http_shutdown = CancellationToken::new();

@@ -23,9 +23,15 @@ pub enum ApiError {
     /// A query parameter or header is wrong (status 400).
     #[error("{0}")]
     BadRequest(String),
+    /// Query parameters are wrong (status 400), each named with its value and allowed range.
+    #[error("the request has {} bad parameter{}", .0.len(), if .0.len() == 1 { "" } else { "s" })]
+    BadParameters(Vec<FieldError>),
     /// The resource does not exist (status 404).
     #[error("{0}")]
     NotFound(String),
+    /// The resource existed and is gone for good (status 410).
+    #[error("{0}")]
+    Gone(String),
     /// The request conflicts with the state of the resource (status 409).
     #[error("{0}")]
     Conflict(String),
@@ -104,7 +110,10 @@ impl ApiError {
     /// The status code of this error.
     pub fn status(&self) -> StatusCode {
         match self {
-            ApiError::MalformedJson(_) | ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
+            ApiError::MalformedJson(_) | ApiError::BadRequest(_) | ApiError::BadParameters(_) => {
+                StatusCode::BAD_REQUEST
+            }
+            ApiError::Gone(_) => StatusCode::GONE,
             ApiError::Validation(_) | ApiError::IdempotencyKeyReused(_) => {
                 StatusCode::UNPROCESSABLE_ENTITY
             }
@@ -125,6 +134,8 @@ impl ApiError {
             ApiError::MalformedJson(_) => "malformed-json",
             ApiError::Validation(_) => "validation",
             ApiError::BadRequest(_) => "bad-request",
+            ApiError::BadParameters(_) => "bad-parameter",
+            ApiError::Gone(_) => "gone",
             ApiError::NotFound(_) => "not-found",
             ApiError::Conflict(_) => "conflict",
             ApiError::IdempotencyKeyReused(_) => "idempotency-key-reused",
@@ -158,7 +169,7 @@ impl ApiError {
             other => other.to_string(),
         };
         let errors = match self {
-            ApiError::Validation(errors) => {
+            ApiError::Validation(errors) | ApiError::BadParameters(errors) => {
                 Some(errors.iter().cloned().map(FieldErrorDoc::from).collect())
             }
             ApiError::MalformedJson(e) => Some(vec![e.clone().into()]),

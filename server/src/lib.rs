@@ -10,12 +10,12 @@
 //! - [`jobs`]: the store, the queue and the workers.
 //! - [`error`]: the one error type, answered as `application/problem+json`.
 //! - [`openapi`]: the OpenAPI document.
-//! - [`export`]: CSV export of result tables.
+//! - [`artifacts`]: the stored form of a run (summary, Parquet files) and reading it.
 
 pub mod app;
+pub mod artifacts;
 pub mod auth;
 pub mod error;
-pub mod export;
 pub mod gearbox_body;
 pub mod jobs;
 pub mod openapi;

@@ -15,12 +15,13 @@ use utoipa::{Modify, OpenApi as _, PartialSchema, ToSchema};
     info(
         title = "Rattle",
         description = "Idle gear rattle of manual transmissions: submit a gearbox \
-                       configuration, follow the simulation job, fetch the result (JSON or \
-                       CSV). Errors are `application/problem+json` (RFC 9457).",
+                       configuration, follow the simulation job, fetch the result's \
+                       summary, its channels on demand, and the bulk data (Parquet, CSV). Errors are `application/problem+json` (RFC 9457).",
     ),
     modifiers(&BearerAuth),
     tags(
-        (name = "simulations", description = "Simulation jobs and their results"),
+        (name = "simulations", description = "Simulation jobs"),
+        (name = "results", description = "Results: summary, channels, Parquet and CSV"),
         (name = "modal", description = "Linearised model: natural frequencies and modes"),
         (name = "configuration", description = "Gearbox configurations"),
         (name = "service", description = "Health of the service"),
@@ -77,25 +78,29 @@ impl ToSchema for GearboxConfigSchema {
     }
 }
 
-/// Schema stand-in for `model::SimulationResult`.
-pub struct SimulationResultSchema;
+/// Schema of the result summary (`GET /api/v1/simulations/{id}/result`).
+pub struct SummarySchema;
 
-impl PartialSchema for SimulationResultSchema {
+impl PartialSchema for SummarySchema {
     fn schema() -> RefOr<Schema> {
         ObjectBuilder::new()
             .description(Some(
-                "The result of a simulation, exactly as `rattle simulate` writes it: \
-                 `model_version`, `metrics`, `time_histories` (`sample_rate_hz`, `time_s`, \
-                 `channels`, `units`), `solver`, `geometry`, `spectra` (`frequency_hz`, \
-                 `channels`), `peaks`, `time_frequency`, `modal`, `modal_run_mean`, \
-                 `warnings`. See docs/model.md for their meaning.",
+                "The summary of a result (`summary_format` 1): `model_version`, `metrics`, \
+                 `solver`, `geometry`, `peaks`, `modal`, `modal_run_mean`, `warnings` as in \
+                 the full result of `rattle simulate`; `time_histories` (`sample_rate_hz`, \
+                 `sample_count`, `start_s`, `end_s`); `channels` (the index of \
+                 `/channels/{name}`: `name`, `unit`, `kind`, `group`, `axis`, \
+                 `sample_rate_hz` or `resolution_hz`, `sample_count`, `first`, `last`); \
+                 `spectra` (`frequency_hz`, `channels`: max-pooled to at most 1024 points, 5 \
+                 significant digits) and `time_frequency` (maps max-pooled to at most 64 x \
+                 64). See docs/service.md.",
             ))
             .into()
     }
 }
 
-impl ToSchema for SimulationResultSchema {
+impl ToSchema for SummarySchema {
     fn name() -> Cow<'static, str> {
-        Cow::Borrowed("SimulationResult")
+        Cow::Borrowed("ResultSummary")
     }
 }

@@ -23,6 +23,16 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_DATA_DIR", default_value = "data")]
     pub data_dir: PathBuf,
 
+    /// Directory of the stored result artifacts (the Parquet files of every run).
+    /// Default: `artifacts` in the data directory.
+    #[arg(long, env = "RATTLE_ARTIFACTS_DIR")]
+    pub artifacts_dir: Option<PathBuf>,
+
+    /// Most megabytes of run files kept in the artifacts directory (a cache: the least
+    /// recently used runs are evicted beyond, and computed again when asked for).
+    #[arg(long, env = "RATTLE_ARTIFACTS_MAX_MB", default_value_t = 4096)]
+    pub artifacts_max_mb: u64,
+
     /// Number of simulations run at the same time (default: the number of cores).
     #[arg(long, env = "RATTLE_WORKERS")]
     pub workers: Option<usize>,
@@ -66,6 +76,8 @@ impl Settings {
         Settings {
             addr,
             database_url: None,
+            artifacts_dir: None,
+            artifacts_max_mb: 4096,
             data_dir: data_dir.into(),
             workers: None,
             queue_capacity: 64,
@@ -83,6 +95,13 @@ impl Settings {
             Some(url) => url.clone(),
             None => format!("sqlite://{}", self.data_dir.join("rattle.db").display()),
         }
+    }
+
+    /// The artifacts directory in effect.
+    pub fn artifacts_dir(&self) -> PathBuf {
+        self.artifacts_dir
+            .clone()
+            .unwrap_or_else(|| self.data_dir.join("artifacts"))
     }
 
     /// The number of workers in effect (at least one).

@@ -4,6 +4,7 @@
 //! SQLite and PostgreSQL; status changes are guarded in the `WHERE` clause so that two
 //! actors (a worker and a cancel request) can never both move a job.
 
+use crate::artifacts::Written;
 use serde::Serialize;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
 use sqlx::{FromRow, SqlitePool};
@@ -348,9 +349,10 @@ impl Store {
         }
     }
 
-    /// Stores the result of a running job and marks it succeeded. Returns false (and stores
-    /// nothing) if the job is no longer running, e.g. cancelled meanwhile.
-    pub async fn succeed(&self, id: &str, result_json: &str) -> Result<bool, sqlx::Error> {
+    /// Stores the summary of a running job's result and marks it succeeded (its Parquet
+    /// files are written before). Returns false (and stores nothing) if the job is no longer
+    /// running, e.g. cancelled meanwhile.
+    pub async fn succeed(&self, id: &str, summary: &Written) -> Result<bool, sqlx::Error> {
         let mut tx = self.pool.begin().await?;
         let updated = sqlx::query(
             "UPDATE simulations SET status = 'succeeded', progress = 1, error = NULL, \
@@ -364,13 +366,17 @@ impl Store {
             tx.rollback().await?;
             return Ok(false);
         }
-        sqlx::query("INSERT INTO results (simulation_id, body) VALUES ($1, $2)")
-            .bind(id)
-            .bind(result_json)
-            .execute(&mut *tx)
-            .await?;
+        insert_summary(&mut tx, id, summary).await?;
         tx.commit().await?;
         Ok(true)
+    }
+
+    /// Stores the summary of a result document of an earlier version (which stays: it is
+    /// the source of the run's files when they are evicted).
+    pub async fn add_legacy_summary(&self, id: &str, summary: &Written) -> Result<(), sqlx::Error> {
+        let mut tx = self.pool.begin().await?;
+        insert_summary(&mut tx, id, summary).await?;
+        tx.commit().await
     }
 
     /// Marks a running (or, when giving up on it, queued) job failed.
@@ -423,8 +429,19 @@ impl Store {
         Ok(updated.rows_affected())
     }
 
-    /// The stored result JSON of a succeeded job.
-    pub async fn result(&self, id: &str) -> Result<Option<String>, sqlx::Error> {
+    /// The gzip-compressed summary JSON of a succeeded job.
+    pub async fn summary(&self, id: &str) -> Result<Option<Vec<u8>>, sqlx::Error> {
+        let row: Option<(Vec<u8>,)> =
+            sqlx::query_as("SELECT body FROM summaries WHERE simulation_id = $1")
+                .bind(id)
+                .fetch_optional(&self.pool)
+                .await?;
+        Ok(row.map(|r| r.0))
+    }
+
+    /// The result JSON of a job that succeeded under an earlier version of the service
+    /// (before summaries).
+    pub async fn legacy_result(&self, id: &str) -> Result<Option<String>, sqlx::Error> {
         let row: Option<(String,)> =
             sqlx::query_as("SELECT body FROM results WHERE simulation_id = $1")
                 .bind(id)
@@ -432,6 +449,24 @@ impl Store {
                 .await?;
         Ok(row.map(|r| r.0))
     }
+}
+
+async fn insert_summary(
+    tx: &mut sqlx::Transaction<'_, sqlx::Sqlite>,
+    id: &str,
+    summary: &Written,
+) -> Result<(), sqlx::Error> {
+    sqlx::query(
+        "INSERT INTO summaries (simulation_id, body, summary_bytes, artifact_bytes) \
+         VALUES ($1, $2, $3, $4)",
+    )
+    .bind(id)
+    .bind(&summary.summary_gz)
+    .bind(summary.summary_bytes as i64)
+    .bind(summary.artifact_bytes as i64)
+    .execute(&mut **tx)
+    .await?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -445,6 +480,14 @@ mod tests {
             config_hash: format!("hash-{id}"),
             model_version: "test".to_string(),
             idempotency_key: key.map(str::to_string),
+        }
+    }
+
+    fn written(body: &[u8]) -> Written {
+        Written {
+            summary_gz: body.to_vec(),
+            summary_bytes: 1,
+            artifact_bytes: 2,
         }
     }
 
@@ -478,18 +521,18 @@ mod tests {
 
         // Cancelled while running: the late result is not stored.
         assert!(store.cancel("second").await.unwrap());
-        assert!(!store.succeed("second", "{\"late\":true}").await.unwrap());
+        assert!(!store.succeed("second", &written(b"late")).await.unwrap());
         assert_eq!(
             store.get("second").await.unwrap().unwrap().status,
             Status::Cancelled
         );
-        assert!(store.result("second").await.unwrap().is_none());
+        assert!(store.summary("second").await.unwrap().is_none());
         assert!(!store.cancel("second").await.unwrap());
 
-        assert!(store.succeed("first", "{\"ok\":1}").await.unwrap());
+        assert!(store.succeed("first", &written(b"ok")).await.unwrap());
         assert_eq!(
-            store.result("first").await.unwrap().as_deref(),
-            Some("{\"ok\":1}")
+            store.summary("first").await.unwrap().as_deref(),
+            Some(&b"ok"[..])
         );
         assert_eq!(
             store

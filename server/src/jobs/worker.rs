@@ -6,6 +6,7 @@
 //! process). A panic inside the model is caught and fails only that job.
 
 use super::store::{Claimed, Store};
+use crate::artifacts::{Artifacts, RunData, Written};
 use model::{Gearbox, SimulationError};
 use std::collections::HashMap;
 use std::ops::ControlFlow;
@@ -156,14 +157,14 @@ impl Runner {
     }
 }
 
-/// One worker: runs jobs until shutdown.
-pub async fn work(store: Store, runner: Arc<Runner>) {
+/// One worker: runs jobs until shutdown, writing their artifacts to `artifacts`.
+pub async fn work(store: Store, runner: Arc<Runner>, artifacts: Artifacts) {
     loop {
         if runner.stopping.load(Ordering::SeqCst) {
             return;
         }
         match store.claim_next().await {
-            Ok(Some(claimed)) => run_job(&store, &runner, claimed).await,
+            Ok(Some(claimed)) => run_job(&store, &runner, &artifacts, claimed).await,
             Ok(None) => {
                 tokio::select! {
                     () = runner.wake.notified() => {}
@@ -185,13 +186,33 @@ pub async fn work(store: Store, runner: Arc<Runner>) {
 
 /// How a run ended.
 enum Outcome {
-    Succeeded(String),
+    Succeeded(Box<model::SimulationResult>),
     Failed(String),
     Cancelled,
     Requeue,
 }
 
-async fn run_job(store: &Store, runner: &Runner, claimed: Claimed) {
+/// Writes the artifacts of a finished run off the async threads; a failure (or a panic)
+/// fails the job.
+async fn store_artifacts(
+    artifacts: &Artifacts,
+    id: &str,
+    result: Box<model::SimulationResult>,
+) -> Result<Written, String> {
+    let (artifacts, id) = (artifacts.clone(), id.to_string());
+    tokio::task::spawn_blocking(move || {
+        std::panic::catch_unwind(AssertUnwindSafe(|| {
+            let data = RunData::from_result(*result).map_err(|e| e.to_string())?;
+            artifacts.write(&id, &data).map_err(|e| e.to_string())
+        }))
+        .map_err(|p| format!("panicked: {}", panic_message(p.as_ref())))?
+    })
+    .await
+    .map_err(|e| e.to_string())?
+    .map_err(|e| format!("the result could not be stored: {e}"))
+}
+
+async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed: Claimed) {
     let id = claimed.job.id.clone();
     let outcome = if claimed.job.attempts > MAX_ATTEMPTS {
         Outcome::Failed(format!(
@@ -221,28 +242,41 @@ async fn run_job(store: &Store, runner: &Runner, claimed: Claimed) {
             }
         }
     };
-    let stored = match &outcome {
-        Outcome::Succeeded(json) => store.succeed(&id, json).await,
-        Outcome::Failed(error) => store.fail(&id, error).await,
-        Outcome::Requeue => store.requeue(&id).await,
+    let (stored, done) = match outcome {
+        Outcome::Succeeded(result) => match store_artifacts(artifacts, &id, result).await {
+            Ok(written) => {
+                let stored = store.succeed(&id, &written).await;
+                if !matches!(stored, Ok(true)) {
+                    // Cancelled meanwhile (or the database failed): the files go too.
+                    let _ = artifacts.remove(&id);
+                }
+                (stored, "simulation succeeded".to_string())
+            }
+            Err(error) => (
+                store.fail(&id, &error).await,
+                format!("simulation failed: {error}"),
+            ),
+        },
+        Outcome::Failed(error) => (
+            store.fail(&id, &error).await,
+            format!("simulation failed: {error}"),
+        ),
+        Outcome::Requeue => (
+            store.requeue(&id).await,
+            "simulation put back in queue".into(),
+        ),
         // The cancel request has marked the job already.
-        Outcome::Cancelled => Ok(true),
+        Outcome::Cancelled => (Ok(true), "simulation cancelled".into()),
     };
-    match (stored, &outcome) {
-        (Err(e), _) => tracing::error!(job = %id, error = %e, "cannot store the outcome"),
-        (Ok(false), _) => tracing::info!(job = %id, "job changed meanwhile (cancelled?)"),
-        (Ok(true), Outcome::Succeeded(_)) => tracing::info!(job = %id, "simulation succeeded"),
-        (Ok(true), Outcome::Failed(error)) => {
-            tracing::warn!(job = %id, %error, "simulation failed");
-        }
-        (Ok(true), Outcome::Cancelled) => tracing::info!(job = %id, "simulation cancelled"),
-        (Ok(true), Outcome::Requeue) => tracing::info!(job = %id, "simulation put back in queue"),
-    }
+    log_outcome(&id, stored, &done);
 }
 
-enum RunError {
-    Model(SimulationError),
-    Serialize(serde_json::Error),
+fn log_outcome(id: &str, stored: Result<bool, sqlx::Error>, done: &str) {
+    match stored {
+        Err(e) => tracing::error!(job = %id, error = %e, "cannot store the outcome"),
+        Ok(false) => tracing::info!(job = %id, "job changed meanwhile (cancelled?)"),
+        Ok(true) => tracing::info!(job = %id, "{done}"),
+    }
 }
 
 /// The signature of `model::simulate_with` with the progress closure made a trait object.
@@ -264,7 +298,7 @@ where
     let task = tokio::task::spawn_blocking(move || {
         let deadline = Instant::now() + timeout;
         std::panic::catch_unwind(AssertUnwindSafe(|| {
-            let result = run(&gearbox, &mut |fraction| {
+            run(&gearbox, &mut |fraction| {
                 let c = &thread_control;
                 c.progress
                     .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
@@ -277,27 +311,19 @@ where
                     ControlFlow::Break(())
                 }
             })
-            .map_err(RunError::Model)?;
-            // Serialise here too: the result can be megabytes.
-            serde_json::to_string(&result).map_err(RunError::Serialize)
         }))
     });
     match task.await {
-        Ok(Ok(Ok(json))) => Outcome::Succeeded(json),
-        Ok(Ok(Err(RunError::Serialize(e)))) => {
-            Outcome::Failed(format!("the result could not be serialised: {e}"))
-        }
-        Ok(Ok(Err(RunError::Model(SimulationError::Cancelled { time })))) => {
-            match control.stop_reason() {
-                Stop::Shutdown => Outcome::Requeue,
-                Stop::Timeout => Outcome::Failed(format!(
-                    "the simulation exceeded the time limit of {} (stopped at t = {time:.4} s)",
-                    humantime::format_duration(timeout)
-                )),
-                Stop::Cancel | Stop::None => Outcome::Cancelled,
-            }
-        }
-        Ok(Ok(Err(RunError::Model(e)))) => Outcome::Failed(e.to_string()),
+        Ok(Ok(Ok(result))) => Outcome::Succeeded(Box::new(result)),
+        Ok(Ok(Err(SimulationError::Cancelled { time }))) => match control.stop_reason() {
+            Stop::Shutdown => Outcome::Requeue,
+            Stop::Timeout => Outcome::Failed(format!(
+                "the simulation exceeded the time limit of {} (stopped at t = {time:.4} s)",
+                humantime::format_duration(timeout)
+            )),
+            Stop::Cancel | Stop::None => Outcome::Cancelled,
+        },
+        Ok(Ok(Err(e))) => Outcome::Failed(e.to_string()),
         Ok(Err(panic)) => Outcome::Failed(format!(
             "the simulation panicked: {}",
             panic_message(panic.as_ref())

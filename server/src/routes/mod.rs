@@ -5,6 +5,7 @@
 pub mod health;
 pub mod modal;
 pub mod reference;
+pub mod results;
 pub mod share;
 pub mod simulations;
 
@@ -17,6 +18,7 @@ use axum::response::{IntoResponse, Response};
 use axum::{Extension, Router};
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
+use tower_http::compression::predicate::{DefaultPredicate, NotForContentType, Predicate};
 use tower_http::services::ServeDir;
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
@@ -28,6 +30,7 @@ pub fn api() -> OpenApiRouter<AppState> {
         .merge(reference::router())
         .merge(modal::router())
         .merge(simulations::router())
+        .merge(results::router())
         .merge(health::router())
         .merge(share::router())
         .routes(utoipa_axum::routes!(openapi_json))
@@ -71,7 +74,18 @@ pub fn router(state: AppState) -> Router {
             header::X_CONTENT_TYPE_OPTIONS,
             HeaderValue::from_static("nosniff"),
         ))
-        .layer(CompressionLayer::new())
+        // Small dynamic answers only: stored results come compressed already (summary,
+        // Parquet) or are compressed where they are written (CSV), off the async threads.
+        .layer(
+            CompressionLayer::new().compress_when(
+                DefaultPredicate::new()
+                    .and(NotForContentType::const_new("text/csv"))
+                    .and(NotForContentType::const_new(
+                        crate::artifacts::PARQUET_MEDIA_TYPE,
+                    ))
+                    .and(NotForContentType::const_new("application/octet-stream")),
+            ),
+        )
         .layer(TraceLayer::new_for_http())
         .with_state(state)
 }

@@ -1,13 +1,12 @@
-//! Simulation jobs: submit, follow, cancel, list; the result as JSON and CSV.
+//! Simulation jobs: submit, follow, cancel, list (their results: `results.rs`).
 
 use crate::app::AppState;
 use crate::auth::Authorized;
 use crate::error::{ApiError, Problem};
-use crate::export::{self, ExportError, Table};
 use crate::gearbox_body::GearboxBody;
 use crate::jobs::store::{Inserted, NewJob};
 use crate::jobs::{self, Job, Status};
-use crate::openapi::{GearboxConfigSchema, SimulationResultSchema};
+use crate::openapi::GearboxConfigSchema;
 use axum::Json;
 use axum::extract::rejection::QueryRejection;
 use axum::extract::{Path, Query, State};
@@ -24,17 +23,11 @@ pub const IDEMPOTENCY_KEY: HeaderName = HeaderName::from_static("idempotency-key
 /// Header set on the answer to a retried submission.
 pub const IDEMPOTENT_REPLAYED: HeaderName = HeaderName::from_static("idempotent-replayed");
 
-/// A result never changes once stored: caches may keep it.
-const IMMUTABLE: &str = "public, max-age=31536000, immutable";
-
 /// Routes of this resource.
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(submit, list))
         .routes(routes!(get_simulation))
-        .routes(routes!(result))
-        .routes(routes!(time_histories_csv))
-        .routes(routes!(spectra_csv))
         .routes(routes!(cancel))
 }
 
@@ -78,11 +71,17 @@ pub struct Links {
     /// This job.
     #[serde(rename = "self")]
     pub self_: String,
-    /// The result JSON (once succeeded).
+    /// The result summary (once succeeded).
     pub result: String,
+    /// One channel of the result: replace `{name}` by a name of the summary's `channels`.
+    pub channel: String,
+    /// The time histories as Parquet (once succeeded).
+    pub time_histories_parquet: String,
+    /// The full-resolution spectra as Parquet.
+    pub spectra_parquet: String,
     /// The time histories as CSV (once succeeded).
     pub time_histories_csv: String,
-    /// The spectra as CSV (once succeeded, for models that compute them).
+    /// The full-resolution spectra as CSV.
     pub spectra_csv: String,
     /// The share page.
     pub share: String,
@@ -104,13 +103,6 @@ pub struct ListQuery {
     pub limit: Option<u32>,
 }
 
-/// Query of a CSV export.
-#[derive(Debug, Deserialize, IntoParams)]
-pub struct CsvQuery {
-    /// Comma-separated channel names (default: all).
-    pub channels: Option<String>,
-}
-
 fn rfc3339(ms: i64) -> String {
     let t = UNIX_EPOCH + Duration::from_millis(ms.max(0) as u64);
     humantime::format_rfc3339_millis(t).to_string()
@@ -126,6 +118,9 @@ fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
     Simulation {
         links: Links {
             result: format!("{base}/result"),
+            channel: format!("{base}/channels/{{name}}"),
+            time_histories_parquet: format!("{base}/result/time-histories.parquet"),
+            spectra_parquet: format!("{base}/result/spectra.parquet"),
             time_histories_csv: format!("{base}/result/time-histories.csv"),
             spectra_csv: format!("{base}/result/spectra.csv"),
             share: format!("/r/{}", job.id),
@@ -155,7 +150,8 @@ fn with_location(status: StatusCode, sim: Simulation) -> Response {
     response
 }
 
-async fn find(state: &AppState, id: &str) -> Result<Job, ApiError> {
+/// The job with this id, or a 404 naming it.
+pub(crate) async fn find(state: &AppState, id: &str) -> Result<Job, ApiError> {
     let not_found = || ApiError::NotFound(format!("no simulation with id {id:?}"));
     if !jobs::is_valid_id(id) {
         return Err(not_found());
@@ -353,145 +349,6 @@ async fn get_simulation(
     // rather than failing the whole view.
     sim.config = config.and_then(|c| serde_json::from_str(&c).ok());
     Ok(Json(sim))
-}
-
-/// The stored result of a succeeded job, or why there is none.
-async fn stored_result(state: &AppState, id: &str) -> Result<String, ApiError> {
-    let job = find(state, id).await?;
-    if job.status != Status::Succeeded {
-        let why = match (&job.status, &job.error) {
-            (Status::Failed, Some(e)) => format!("the simulation failed: {e}"),
-            (status, _) => format!(
-                "the simulation is {}; the result is there once it has succeeded",
-                status.as_str()
-            ),
-        };
-        return Err(ApiError::Conflict(why));
-    }
-    state
-        .store
-        .result(id)
-        .await?
-        .ok_or_else(|| ApiError::internal(format!("result of succeeded job {id} missing")))
-}
-
-/// The result: the same JSON as `rattle simulate`.
-#[utoipa::path(
-    get,
-    path = "/api/v1/simulations/{id}/result",
-    tag = "simulations",
-    params(("id" = String, Path, description = "Job id")),
-    responses(
-        (status = OK, description = "The result", body = SimulationResultSchema),
-        (status = NOT_FOUND, description = "No such job", body = Problem,
-            content_type = "application/problem+json"),
-        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
-            content_type = "application/problem+json"),
-    )
-)]
-async fn result(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<Response, ApiError> {
-    let body = stored_result(&state, &id).await?;
-    Ok((
-        [
-            (header::CONTENT_TYPE, "application/json"),
-            (header::CACHE_CONTROL, IMMUTABLE),
-        ],
-        body,
-    )
-        .into_response())
-}
-
-async fn csv(
-    state: AppState,
-    id: String,
-    table: Table,
-    query: Result<Query<CsvQuery>, QueryRejection>,
-) -> Result<Response, ApiError> {
-    let Query(query) = query?;
-    let body = stored_result(&state, &id).await?;
-    let only: Option<Vec<String>> = query.channels.map(|c| {
-        c.split(',')
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty())
-            .collect()
-    });
-    // Parsing and writing megabytes: off the async threads.
-    let csv = tokio::task::spawn_blocking(move || {
-        let value: serde_json::Value = serde_json::from_str(&body).map_err(ApiError::internal)?;
-        export::to_csv(&value, table, only.as_deref()).map_err(|e| match e {
-            ExportError::Missing(_) => ApiError::NotFound(e.to_string()),
-            ExportError::UnknownChannel { .. } => ApiError::Validation(vec![model::FieldError {
-                field: "channels".to_string(),
-                message: e.to_string(),
-            }]),
-        })
-    })
-    .await
-    .map_err(ApiError::internal)??;
-    let disposition = format!(
-        "attachment; filename=\"rattle-{id}-{}.csv\"",
-        table.file_stem()
-    );
-    Ok((
-        [
-            (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
-            (header::CONTENT_DISPOSITION, disposition),
-            (header::CACHE_CONTROL, IMMUTABLE.to_string()),
-        ],
-        csv,
-    )
-        .into_response())
-}
-
-/// The time histories as CSV: `time_s`, then one column per channel.
-#[utoipa::path(
-    get,
-    path = "/api/v1/simulations/{id}/result/time-histories.csv",
-    tag = "simulations",
-    params(("id" = String, Path, description = "Job id"), CsvQuery),
-    responses(
-        (status = OK, description = "CSV", body = String, content_type = "text/csv"),
-        (status = NOT_FOUND, description = "No such job", body = Problem,
-            content_type = "application/problem+json"),
-        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
-            content_type = "application/problem+json"),
-        (status = UNPROCESSABLE_ENTITY, description = "Unknown channel", body = Problem,
-            content_type = "application/problem+json"),
-    )
-)]
-async fn time_histories_csv(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    query: Result<Query<CsvQuery>, QueryRejection>,
-) -> Result<Response, ApiError> {
-    csv(state, id, Table::TimeHistories, query).await
-}
-
-/// The spectra as CSV: `frequency_hz`, then one column per channel.
-#[utoipa::path(
-    get,
-    path = "/api/v1/simulations/{id}/result/spectra.csv",
-    tag = "simulations",
-    params(("id" = String, Path, description = "Job id"), CsvQuery),
-    responses(
-        (status = OK, description = "CSV", body = String, content_type = "text/csv"),
-        (status = NOT_FOUND, description = "No such job, or a result without spectra",
-            body = Problem, content_type = "application/problem+json"),
-        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
-            content_type = "application/problem+json"),
-        (status = UNPROCESSABLE_ENTITY, description = "Unknown channel", body = Problem,
-            content_type = "application/problem+json"),
-    )
-)]
-async fn spectra_csv(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    query: Result<Query<CsvQuery>, QueryRejection>,
-) -> Result<Response, ApiError> {
-    csv(state, id, Table::Spectra, query).await
 }
 
 /// Cancels a queued or running job (a cancelled job stays cancelled; asking again is fine).

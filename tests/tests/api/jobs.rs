@@ -55,7 +55,8 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         assert!(stamp.ends_with('Z') && stamp.contains('T'), "{t} = {stamp}");
     }
 
-    // The result is exactly the model's result type.
+    // The result is its summary: the small sections, the channel index, plot-resolution
+    // spectra; no sampled data.
     let r = app.get(&format!("/api/v1/simulations/{id}/result")).await;
     assert_eq!(r.status(), StatusCode::OK);
     assert_eq!(r.headers()["content-type"], "application/json");
@@ -67,16 +68,40 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     );
     let text = r.text().await.unwrap();
     assert!(!text.contains("NaN"));
-    let result: model::SimulationResult = serde_json::from_str(&text).unwrap();
-    assert_eq!(result.model_version, model::MODEL_VERSION);
-    let th = &result.time_histories;
-    let samples = ((SHORT - 0.01) * th.sample_rate_hz).round() as usize + 1;
-    assert_eq!(th.time_s.len(), samples);
-    assert!(th.channels.len() > 10, "channels: {:?}", th.channels.keys());
-    assert!(th.channels.values().all(|v| v.len() == samples));
-    let raw: Value = serde_json::from_str(&text).unwrap();
+    let summary: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(summary["model_version"], model::MODEL_VERSION);
+    assert_eq!(summary["summary_format"], 1);
+    let rate = summary["time_histories"]["sample_rate_hz"]
+        .as_f64()
+        .unwrap();
+    let samples = ((SHORT - 0.01) * rate).round() as usize + 1;
+    assert_eq!(summary["time_histories"]["sample_count"], samples);
+    let index = summary["channels"].as_array().unwrap();
+    let times: Vec<&str> = index
+        .iter()
+        .filter(|c| c["kind"] == "time_history")
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert!(times.len() > 10, "channels: {times:?}");
+    assert!(
+        index
+            .iter()
+            .all(|c| c["unit"].is_string() && c["group"].is_string())
+    );
+    for key in [
+        "metrics",
+        "solver",
+        "geometry",
+        "peaks",
+        "modal",
+        "modal_run_mean",
+        "warnings",
+    ] {
+        assert!(summary.get(key).is_some(), "{key} in the summary");
+    }
+    assert!(summary.get("time_s").is_none() && summary["time_histories"].get("channels").is_none());
 
-    // CSV of the time histories: a header and one row per sample.
+    // CSV of the time histories: a header and one row per sample, streamed from the files.
     let r = app
         .get(&format!(
             "/api/v1/simulations/{id}/result/time-histories.csv"
@@ -93,7 +118,7 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "time_s");
-    assert_eq!(header.len(), th.channels.len() + 1);
+    assert_eq!(header.len(), times.len() + 1);
     assert_eq!(lines.clone().count(), samples);
     let first: Vec<f64> = lines
         .next()
@@ -101,10 +126,11 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         .split(',')
         .map(|x| x.parse().unwrap())
         .collect();
-    // (serde_json's default float parsing may be an ulp off; Rust's is exact.)
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs());
-    assert!(close(first[0], th.time_s[0]));
-    assert!(close(first[1], th.channels[header[1]][0]));
+    let channel = app
+        .get_json(&format!("/api/v1/simulations/{id}/channels/{}", header[1]))
+        .await;
+    assert_eq!(first[0], channel["time_s"][0].as_f64().unwrap());
+    assert_eq!(first[1], channel["values"][0].as_f64().unwrap());
     // A selection of channels, and an unknown one.
     let name = header[2];
     let r = app
@@ -123,9 +149,9 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         .await;
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
 
-    // Spectra and modes.
-    let spectra = &raw["spectra"];
-    let bins = spectra["frequency_hz"].as_array().unwrap().len();
+    // Spectra (full resolution in the files, plot resolution in the summary) and modes.
+    let spectra = &summary["spectra"];
+    let bins = spectra["bins"].as_u64().unwrap() as usize;
     assert!(bins > 1, "{spectra}");
     assert!(!spectra["channels"].as_object().unwrap().is_empty());
     let r = app
@@ -135,12 +161,7 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     let csv = r.text().await.unwrap();
     assert!(csv.starts_with("frequency_hz,"));
     assert_eq!(csv.lines().count(), bins + 1);
-    let modes = result.modal.as_ref().expect("modes in the result");
-    assert!(!modes.modes.is_empty());
-    assert_eq!(
-        raw["modal"]["modes"].as_array().unwrap().len(),
-        modes.modes.len()
-    );
+    assert!(!summary["modal"]["modes"].as_array().unwrap().is_empty());
 
     // The same configuration again: the stored result, not a new run.
     let r = app.submit(&c).await;

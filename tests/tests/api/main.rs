@@ -6,3 +6,4 @@ mod jobs;
 mod openapi;
 mod persistence;
 mod requests;
+mod results;

@@ -18,8 +18,8 @@ async fn openapi_document_is_valid_and_complete() {
         ("get", "/api/v1/simulations"),
         ("get", "/api/v1/simulations/{id}"),
         ("get", "/api/v1/simulations/{id}/result"),
-        ("get", "/api/v1/simulations/{id}/result/time-histories.csv"),
-        ("get", "/api/v1/simulations/{id}/result/spectra.csv"),
+        ("get", "/api/v1/simulations/{id}/result/{file}"),
+        ("get", "/api/v1/simulations/{id}/channels/{name}"),
         ("post", "/api/v1/simulations/{id}/cancel"),
         ("get", "/healthz"),
         ("get", "/api/openapi.json"),
@@ -42,7 +42,7 @@ async fn openapi_document_is_valid_and_complete() {
     }
     // Every operation's schema references resolve.
     let components = spec.components.as_ref().expect("components");
-    for name in ["GearboxConfig", "Simulation", "Problem", "SimulationResult"] {
+    for name in ["GearboxConfig", "Simulation", "Problem", "ResultSummary"] {
         assert!(
             components.schemas.contains_key(name),
             "schema {name} missing"

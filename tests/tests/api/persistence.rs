@@ -53,7 +53,7 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
         let r: Value = app
             .get_json(&format!("/api/v1/simulations/{id}/result"))
             .await;
-        assert!(r["time_histories"]["time_s"].as_array().unwrap().len() > 1);
+        assert!(r["time_histories"]["sample_count"].as_u64().unwrap() > 1);
     }
     let result_after = app
         .get(&format!("/api/v1/simulations/{done}/result"))

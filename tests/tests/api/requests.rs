@@ -115,6 +115,8 @@ async fn unknown_ids_are_404() {
             format!("/api/v1/simulations/{id}/result"),
             format!("/api/v1/simulations/{id}/result/time-histories.csv"),
             format!("/api/v1/simulations/{id}/result/spectra.csv"),
+            format!("/api/v1/simulations/{id}/result/time-histories.parquet"),
+            format!("/api/v1/simulations/{id}/channels/x1"),
         ] {
             let r = app.get(&path).await;
             assert_eq!(r.status(), StatusCode::NOT_FOUND, "{path}");

@@ -1,0 +1,86 @@
+//! Min/max envelopes of a sampled channel: the plot-resolution form of a long series.
+//!
+//! A window of `n` samples is split into `buckets` consecutive groups of nearly equal size
+//! (bucket `b` holds the samples `floor(b n / buckets) .. floor((b + 1) n / buckets)`), and
+//! each group is reduced to its smallest and its largest sample, exactly. Drawn as a line
+//! through every bucket's minimum and maximum, the envelope covers the same vertical extent
+//! as the full series in every bucket, so no impact spike disappears from a plot, with
+//! `2 x buckets` values however long the series is.
+
+/// The envelope of one window of a channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelope {
+    /// Index (into the window) of the first sample of every bucket, increasing; bucket `b`
+    /// ends where bucket `b + 1` starts (the last one at the end of the window).
+    pub starts: Vec<usize>,
+    /// Smallest sample of every bucket.
+    pub min: Vec<f64>,
+    /// Largest sample of every bucket.
+    pub max: Vec<f64>,
+}
+
+/// First index of bucket `b` when `n` samples are split into `buckets` buckets.
+pub fn bucket_start(b: usize, n: usize, buckets: usize) -> usize {
+    ((b as u128 * n as u128) / buckets.max(1) as u128) as usize
+}
+
+/// The min/max envelope of `values` in at most `buckets` buckets (fewer when there are fewer
+/// samples than buckets: then every bucket holds one sample). NaN samples are skipped; a
+/// bucket of NaN only gives NaN. `buckets` of 0 is taken as 1; empty `values` give an empty
+/// envelope.
+pub fn envelope(values: &[f64], buckets: usize) -> Envelope {
+    let n = values.len();
+    let count = buckets.max(1).min(n);
+    let mut out = Envelope {
+        starts: Vec::with_capacity(count),
+        min: Vec::with_capacity(count),
+        max: Vec::with_capacity(count),
+    };
+    for b in 0..count {
+        let (s, e) = (bucket_start(b, n, count), bucket_start(b + 1, n, count));
+        let (lo, hi) = values[s..e]
+            .iter()
+            .fold((f64::NAN, f64::NAN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        out.starts.push(s);
+        out.min.push(lo);
+        out.max.push(hi);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn buckets_cover_the_window_and_hold_its_extremes() {
+        let values: Vec<f64> = (0..1003).map(|i| ((i * 37) % 101) as f64 - 50.0).collect();
+        let e = envelope(&values, 10);
+        assert_eq!(e.starts.len(), 10);
+        assert_eq!(e.starts[0], 0);
+        for b in 0..10 {
+            let end = e.starts.get(b + 1).copied().unwrap_or(values.len());
+            let bucket = &values[e.starts[b]..end];
+            assert!((100..=101).contains(&bucket.len()));
+            assert_eq!(
+                e.min[b],
+                bucket.iter().copied().fold(f64::INFINITY, f64::min)
+            );
+            assert_eq!(
+                e.max[b],
+                bucket.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            );
+        }
+    }
+
+    #[test]
+    fn short_windows_keep_every_sample_and_empty_gives_nothing() {
+        let e = envelope(&[3.0, f64::NAN, -1.0], 8);
+        assert_eq!(e.starts, vec![0, 1, 2]);
+        assert_eq!(e.min[0], 3.0);
+        assert!(e.min[1].is_nan());
+        assert_eq!(e.max[2], -1.0);
+        assert!(envelope(&[], 4).starts.is_empty());
+        assert_eq!(envelope(&[1.0, 2.0], 0).max, vec![2.0]);
+    }
+}

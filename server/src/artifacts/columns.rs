@@ -1,0 +1,352 @@
+//! Tables of float columns as Apache Parquet files: written once per run, read back by
+//! column and row range (a channel window decodes only that column's row groups), and
+//! streamed row group by row group (CSV export) in bounded memory.
+//!
+//! Layout of a file: the axis column first (`time_s` or `frequency_hz`), then one `DOUBLE`
+//! column per channel in name order, every column required (no nulls); each field carries
+//! its unit in the Arrow field metadata (`unit`), the file its `rattle.*` key-value metadata.
+//! Row groups of [`ROWS_PER_GROUP`] rows; zstd per column chunk; plain encoding (readable by
+//! every Parquet reader, MATLAB's included).
+
+use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use parquet::arrow::ArrowWriter;
+use parquet::arrow::ProjectionMask;
+use parquet::arrow::arrow_reader::{ParquetRecordBatchReaderBuilder, RowSelection, RowSelector};
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use std::collections::{BTreeMap, HashMap};
+use std::fs::File;
+use std::io::Write;
+use std::ops::Range;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Rows per row group: the unit a window read decodes (4096 doubles = 32 kB per column).
+pub const ROWS_PER_GROUP: usize = 4096;
+
+/// Errors reading or writing a table.
+#[derive(Debug, thiserror::Error)]
+pub enum ColumnsError {
+    /// The file could not be opened, read or written.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// The Parquet layer failed.
+    #[error("{0}")]
+    Parquet(#[from] parquet::errors::ParquetError),
+    /// Arrow refused the columns.
+    #[error("{0}")]
+    Arrow(#[from] arrow_schema::ArrowError),
+    /// The file does not hold the column asked for.
+    #[error("no column {0:?} in the table")]
+    NoColumn(String),
+}
+
+/// One table to write: an axis and named channels of the same length.
+#[derive(Debug, Clone, Copy)]
+pub struct Table<'a> {
+    /// Name of the axis column (`time_s`, `frequency_hz`).
+    pub axis_name: &'a str,
+    /// The axis.
+    pub axis: &'a [f64],
+    /// Channels by name.
+    pub channels: &'a BTreeMap<String, Vec<f64>>,
+    /// Unit per channel (missing: none).
+    pub units: &'a BTreeMap<String, String>,
+    /// Unit of the axis.
+    pub axis_unit: &'a str,
+}
+
+/// Writes `table` as Parquet to `out` with the file metadata `metadata`; returns the
+/// writer's sink (flushed).
+pub fn write<W: Write + Send>(
+    table: Table<'_>,
+    metadata: Vec<(String, String)>,
+    out: W,
+) -> Result<W, ColumnsError> {
+    let field = |name: &str, unit: &str| {
+        Field::new(name, DataType::Float64, false)
+            .with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
+    };
+    let mut fields = vec![field(table.axis_name, table.axis_unit)];
+    fields.extend(
+        table
+            .channels
+            .keys()
+            .map(|name| field(name, table.units.get(name).map_or("", String::as_str))),
+    );
+    let schema = Arc::new(Schema::new(fields));
+    let props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?))
+        .set_dictionary_enabled(false)
+        .set_max_row_group_row_count(Some(ROWS_PER_GROUP))
+        .set_key_value_metadata(Some(
+            metadata
+                .into_iter()
+                .map(|(k, v)| KeyValue::new(k, v))
+                .collect(),
+        ))
+        .build();
+    let mut writer = ArrowWriter::try_new(out, schema.clone(), Some(props))?;
+    // One row group at a time: only its encoded pages are buffered.
+    let rows = table.axis.len();
+    let mut start = 0;
+    while start < rows {
+        let end = (start + ROWS_PER_GROUP).min(rows);
+        let mut columns: Vec<ArrayRef> = vec![Arc::new(Float64Array::from(
+            table.axis[start..end].to_vec(),
+        ))];
+        columns.extend(
+            table
+                .channels
+                .values()
+                .map(|v| Arc::new(Float64Array::from(v[start..end].to_vec())) as ArrayRef),
+        );
+        writer.write(&RecordBatch::try_new(schema.clone(), columns)?)?;
+        writer.flush()?;
+        start = end;
+    }
+    Ok(writer.into_inner()?)
+}
+
+/// Writes `table` to the file `path`; returns its size in bytes.
+pub fn write_file(
+    path: &Path,
+    table: Table<'_>,
+    metadata: Vec<(String, String)>,
+) -> Result<u64, ColumnsError> {
+    let file = std::io::BufWriter::new(File::create(path)?);
+    let file = write(table, metadata, file)?
+        .into_inner()
+        .map_err(|e| e.into_error())?;
+    file.sync_all()?;
+    Ok(file.metadata()?.len())
+}
+
+/// Rows of two columns, the axis and one channel, in `rows` (clamped to the table).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnWindow {
+    /// First row of the window.
+    pub first: usize,
+    /// Axis values.
+    pub axis: Vec<f64>,
+    /// Channel values.
+    pub values: Vec<f64>,
+}
+
+/// Number of rows of the table in `path`.
+pub fn row_count(path: &Path) -> Result<usize, ColumnsError> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
+    Ok(builder.metadata().file_metadata().num_rows().max(0) as usize)
+}
+
+/// Reads the rows `rows` of `axis` and `column`, decoding only the row groups they touch.
+pub fn read_window(
+    path: &Path,
+    axis: &str,
+    column: &str,
+    rows: Range<usize>,
+) -> Result<ColumnWindow, ColumnsError> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
+    let total = builder.metadata().file_metadata().num_rows().max(0) as usize;
+    let (lo, hi) = (rows.start.min(total), rows.end.min(total));
+    let index_of = |name: &str| {
+        builder
+            .schema()
+            .index_of(name)
+            .map_err(|_| ColumnsError::NoColumn(name.to_string()))
+    };
+    let (ia, ic) = (index_of(axis)?, index_of(column)?);
+    let mut out = ColumnWindow {
+        first: lo,
+        axis: Vec::with_capacity(hi - lo),
+        values: Vec::with_capacity(hi - lo),
+    };
+    if lo >= hi {
+        return Ok(out);
+    }
+    // The row groups holding [lo, hi), and the rows wanted inside them.
+    let mut groups = Vec::new();
+    let mut group_start = 0;
+    let mut first_start = None;
+    for (g, rg) in builder.metadata().row_groups().iter().enumerate() {
+        let n = rg.num_rows().max(0) as usize;
+        if group_start < hi && group_start + n > lo {
+            groups.push(g);
+            first_start.get_or_insert(group_start);
+        }
+        group_start += n;
+    }
+    let skip = lo - first_start.unwrap_or(lo);
+    let selection = RowSelection::from(vec![RowSelector::skip(skip), RowSelector::select(hi - lo)]);
+    let mask = ProjectionMask::roots(builder.parquet_schema(), [ia, ic]);
+    let reader = builder
+        .with_projection(mask)
+        .with_row_groups(groups)
+        .with_row_selection(selection)
+        .with_batch_size(ROWS_PER_GROUP)
+        .build()?;
+    // Projected columns come in file order.
+    let (pa, pc) = if ia == ic {
+        (0, 0)
+    } else if ia < ic {
+        (0, 1)
+    } else {
+        (1, 0)
+    };
+    for batch in reader {
+        let batch = batch?;
+        out.axis.extend(floats(batch.column(pa))?.values().iter());
+        out.values.extend(floats(batch.column(pc))?.values().iter());
+    }
+    Ok(out)
+}
+
+fn floats(array: &ArrayRef) -> Result<&Float64Array, ColumnsError> {
+    array
+        .as_any()
+        .downcast_ref::<Float64Array>()
+        .ok_or_else(|| {
+            ColumnsError::Arrow(arrow_schema::ArrowError::CastError(format!(
+                "expected DOUBLE, found {}",
+                array.data_type()
+            )))
+        })
+}
+
+/// The uniform axis of a table: row count, first and last value, step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// Rows.
+    pub count: usize,
+    /// First value.
+    pub first: f64,
+    /// Last value.
+    pub last: f64,
+    /// Difference of the first two values (0 with fewer than two rows).
+    pub step: f64,
+}
+
+/// The axis column `axis` of the table in `path` (reads three values).
+pub fn axis_summary(path: &Path, axis: &str) -> Result<Axis, ColumnsError> {
+    let n = row_count(path)?;
+    let head = read_window(path, axis, axis, 0..2)?;
+    let tail = read_window(path, axis, axis, n.saturating_sub(1)..n)?;
+    let first = head.axis.first().copied().unwrap_or(0.0);
+    Ok(Axis {
+        count: n,
+        first,
+        last: tail.axis.first().copied().unwrap_or(first),
+        step: head.axis.get(1).map_or(0.0, |x| x - first),
+    })
+}
+
+/// The unit of `column` (from its field metadata).
+pub fn unit(path: &Path, column: &str) -> Option<String> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).ok()?).ok()?;
+    let schema = builder.schema();
+    let field = schema.field_with_name(column).ok()?;
+    field.metadata().get("unit").cloned()
+}
+
+/// The column names of the table in `path`, in file order (the axis first).
+pub fn column_names(path: &Path) -> Result<Vec<String>, ColumnsError> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
+    Ok(builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect())
+}
+
+/// Calls `each` with consecutive batches (about [`ROWS_PER_GROUP`] rows) of the columns
+/// `names` (in that order); stops early when `each` returns false.
+pub fn for_each_batch(
+    path: &Path,
+    names: &[String],
+    mut each: impl FnMut(&[&[f64]]) -> bool,
+) -> Result<(), ColumnsError> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
+    let indices = names
+        .iter()
+        .map(|n| {
+            builder
+                .schema()
+                .index_of(n)
+                .map_err(|_| ColumnsError::NoColumn(n.clone()))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mask = ProjectionMask::roots(builder.parquet_schema(), indices.iter().copied());
+    let reader = builder
+        .with_projection(mask)
+        .with_batch_size(ROWS_PER_GROUP)
+        .build()?;
+    for batch in reader {
+        let batch = batch?;
+        let columns = names
+            .iter()
+            .map(|n| {
+                let array = batch
+                    .column_by_name(n)
+                    .ok_or_else(|| ColumnsError::NoColumn(n.clone()))?;
+                Ok(floats(array)?.values().as_ref())
+            })
+            .collect::<Result<Vec<&[f64]>, ColumnsError>>()?;
+        if !each(&columns) {
+            break;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_window_reads_back_exactly_across_row_groups() {
+        let n = 3 * ROWS_PER_GROUP + 17;
+        let axis: Vec<f64> = (0..n).map(|i| i as f64 / 12_000.0).collect();
+        let channels = BTreeMap::from([
+            (
+                "b".to_string(),
+                axis.iter().map(|t| t.sin() * 1e-7).collect(),
+            ),
+            ("a".to_string(), axis.iter().map(|t| -t).collect::<Vec<_>>()),
+        ]);
+        let units = BTreeMap::from([("a".to_string(), "m".to_string())]);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.parquet");
+        let table = Table {
+            axis_name: "time_s",
+            axis: &axis,
+            channels: &channels,
+            units: &units,
+            axis_unit: "s",
+        };
+        write_file(&path, table, vec![("k".into(), "v".into())]).unwrap();
+        assert_eq!(row_count(&path).unwrap(), n);
+        assert_eq!(column_names(&path).unwrap(), ["time_s", "a", "b"]);
+        let lo = ROWS_PER_GROUP - 5;
+        let w = read_window(&path, "time_s", "b", lo..2 * ROWS_PER_GROUP + 3).unwrap();
+        assert_eq!(w.first, lo);
+        assert_eq!(w.axis, axis[lo..2 * ROWS_PER_GROUP + 3]);
+        assert_eq!(w.values, channels["b"][lo..2 * ROWS_PER_GROUP + 3]);
+        let end = read_window(&path, "time_s", "a", n - 2..n + 10).unwrap();
+        assert_eq!(end.values, channels["a"][n - 2..]);
+        assert!(matches!(
+            read_window(&path, "time_s", "c", 0..1),
+            Err(ColumnsError::NoColumn(_))
+        ));
+        let mut rows = 0;
+        for_each_batch(&path, &["b".to_string(), "time_s".to_string()], |cols| {
+            assert_eq!(cols[1][0], axis[rows]);
+            rows += cols[0].len();
+            true
+        })
+        .unwrap();
+        assert_eq!(rows, n);
+    }
+}

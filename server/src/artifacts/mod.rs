@@ -1,0 +1,385 @@
+//! The stored form of a run: a small summary (gzip JSON, in the database) and the sampled
+//! data as Parquet files (one directory per run under the artifacts directory, a cache of
+//! bounded size: runs are deterministic, so a run whose files were evicted is computed
+//! again from its stored configuration and checked against the summary's `data_sha256`):
+//!
+//! - `time-histories.parquet`: `time_s` and every time-history channel;
+//! - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution.
+//!
+//! Both are written once, when the run finishes, into a temporary directory that is renamed
+//! into place, so a reader never sees half a run. The channel endpoint reads one column of
+//! the row groups a window touches; the Parquet downloads are the files themselves; CSV is
+//! made from them batch by batch. Everything here is blocking file I/O and CPU work: call
+//! it from `spawn_blocking`.
+//!
+//! Results stored before this layout (one JSON document in the `results` table) are
+//! converted on first access by [`RunData::from_legacy_json`].
+
+pub mod columns;
+pub mod csv;
+pub mod summary;
+
+use columns::{ColumnsError, Table};
+use flate2::Compression;
+use flate2::read::GzDecoder;
+use flate2::write::GzEncoder;
+use model::simulate::TimeHistories;
+use model::spectrum::{Spectra, SpectrumSettings};
+use model::timefreq::TimeFrequencyMap;
+use model::{MODEL_VERSION, SimulationResult};
+use serde::Deserialize;
+use serde_json::{Map, Value};
+use std::collections::BTreeMap;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// File of the time histories.
+pub const TIME_HISTORIES: &str = "time-histories.parquet";
+/// File of the full-resolution spectra.
+pub const SPECTRA: &str = "spectra.parquet";
+/// Media type of Parquet files.
+pub const PARQUET_MEDIA_TYPE: &str = "application/vnd.apache.parquet";
+
+/// Errors of the artifact layer.
+#[derive(Debug, thiserror::Error)]
+pub enum ArtifactError {
+    /// A file operation failed.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// A table could not be written or read.
+    #[error("{0}")]
+    Columns(#[from] ColumnsError),
+    /// A JSON document could not be read or written.
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
+}
+
+/// A run split into its small sections and its sampled data.
+#[derive(Debug, Clone)]
+pub struct RunData {
+    /// The small sections of the result, as JSON (`model_version`, `metrics`, ...).
+    pub light: Map<String, Value>,
+    /// The time histories.
+    pub time_histories: TimeHistories,
+    /// Every spectrum at full resolution.
+    pub spectra: Spectra,
+    /// The time-frequency maps as computed by the model.
+    pub time_frequency: BTreeMap<String, TimeFrequencyMap>,
+}
+
+/// The spectra of a run at full resolution (the model's definition, see `model::analysis`):
+/// empty when the record is too short.
+fn full_spectra(th: &TimeHistories) -> Spectra {
+    if th.time_s.len() < 16 {
+        return Spectra::default();
+    }
+    let channels = th
+        .channels
+        .iter()
+        .filter(|(name, _)| model::analysis::is_spectrum_channel(name))
+        .map(|(name, x)| (name.clone(), x.as_slice()));
+    model::spectrum::spectra(th.sample_rate_hz, channels, &SpectrumSettings::default())
+        .unwrap_or_default()
+}
+
+impl RunData {
+    /// SHA-256 (hex) of the sampled data: sample rate, times and every channel's values
+    /// (little-endian bytes, channels in name order). Equal for a recomputed run exactly
+    /// when its data are bit-identical.
+    pub fn data_sha256(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let th = &self.time_histories;
+        let mut h = Sha256::new();
+        h.update(th.sample_rate_hz.to_le_bytes());
+        let mut column = |name: &str, values: &[f64]| {
+            h.update(name.as_bytes());
+            h.update([0u8]);
+            for v in values {
+                h.update(v.to_le_bytes());
+            }
+        };
+        column("time_s", &th.time_s);
+        for (name, values) in &th.channels {
+            column(name, values);
+        }
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// Splits a fresh result.
+    pub fn from_result(result: SimulationResult) -> Result<RunData, ArtifactError> {
+        let SimulationResult {
+            model_version,
+            metrics,
+            time_histories,
+            solver,
+            geometry,
+            spectra: _,
+            peaks,
+            time_frequency,
+            modal,
+            modal_run_mean,
+            warnings,
+        } = result;
+        let mut light = Map::new();
+        light.insert("model_version".into(), Value::String(model_version));
+        light.insert("metrics".into(), serde_json::to_value(metrics)?);
+        light.insert("solver".into(), serde_json::to_value(solver)?);
+        light.insert("geometry".into(), serde_json::to_value(geometry)?);
+        light.insert("peaks".into(), serde_json::to_value(peaks)?);
+        light.insert("modal".into(), serde_json::to_value(modal)?);
+        light.insert(
+            "modal_run_mean".into(),
+            serde_json::to_value(modal_run_mean)?,
+        );
+        light.insert("warnings".into(), serde_json::to_value(warnings)?);
+        Ok(RunData {
+            light,
+            spectra: full_spectra(&time_histories),
+            time_histories,
+            time_frequency,
+        })
+    }
+
+    /// Reads a result stored as one JSON document by an earlier version of the service
+    /// (any model version: sections it lacks are simply absent; its spectra are recomputed
+    /// at full resolution from its time histories).
+    pub fn from_legacy_json(text: &str) -> Result<RunData, ArtifactError> {
+        #[derive(Deserialize)]
+        struct Histories {
+            sample_rate_hz: f64,
+            time_s: Vec<f64>,
+            channels: BTreeMap<String, Vec<f64>>,
+            #[serde(default)]
+            units: BTreeMap<String, String>,
+        }
+        #[derive(Deserialize)]
+        struct Legacy {
+            time_histories: Histories,
+            #[serde(default)]
+            time_frequency: Map<String, Value>,
+            #[serde(flatten)]
+            rest: Map<String, Value>,
+        }
+        let Legacy {
+            time_histories: h,
+            time_frequency,
+            mut rest,
+        } = serde_json::from_str(text)?;
+        rest.remove("spectra");
+        rest.entry("model_version")
+            .or_insert_with(|| Value::String("unknown".into()));
+        let time_histories = TimeHistories {
+            sample_rate_hz: h.sample_rate_hz,
+            time_s: h.time_s,
+            channels: h.channels,
+            units: h.units,
+        };
+        // Maps of a shape this version does not know are left out, not fatal.
+        let time_frequency = time_frequency
+            .into_iter()
+            .filter_map(|(k, v)| serde_json::from_value(v).ok().map(|m| (k, m)))
+            .collect();
+        Ok(RunData {
+            light: rest,
+            spectra: full_spectra(&time_histories),
+            time_histories,
+            time_frequency,
+        })
+    }
+}
+
+/// What [`Artifacts::write`] stored.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// The summary JSON, gzip-compressed (stored in the database, served as is).
+    pub summary_gz: Vec<u8>,
+    /// Size of the summary JSON, bytes.
+    pub summary_bytes: u64,
+    /// Size of the Parquet files, bytes.
+    pub artifact_bytes: u64,
+}
+
+/// Gzip of `bytes` (level 6: the summary is written once and read often).
+pub fn gzip(bytes: &[u8]) -> Result<Vec<u8>, std::io::Error> {
+    let mut encoder = GzEncoder::new(Vec::with_capacity(bytes.len() / 3), Compression::new(6));
+    encoder.write_all(bytes)?;
+    encoder.finish()
+}
+
+/// The bytes of a gzip stream.
+pub fn gunzip(bytes: &[u8]) -> Result<Vec<u8>, std::io::Error> {
+    let mut out = Vec::with_capacity(bytes.len() * 4);
+    GzDecoder::new(bytes).read_to_end(&mut out)?;
+    Ok(out)
+}
+
+/// The Parquet file metadata of a run's tables.
+fn file_metadata(data: &RunData, summary_json: &str) -> Vec<(String, String)> {
+    let version = data
+        .light
+        .get("model_version")
+        .and_then(Value::as_str)
+        .unwrap_or(MODEL_VERSION);
+    vec![
+        ("rattle.model_version".into(), version.to_string()),
+        (
+            "rattle.sample_rate_hz".into(),
+            data.time_histories.sample_rate_hz.to_string(),
+        ),
+        ("rattle.summary".into(), summary_json.to_string()),
+    ]
+}
+
+/// Writes the two tables of `data` into `dir` (created); returns the summary JSON and the
+/// bytes written. Shared by the service and `rattle simulate --format parquet`.
+pub fn write_tables(
+    data: &RunData,
+    time_histories: &Path,
+    spectra: &Path,
+) -> Result<(String, u64), ArtifactError> {
+    let summary_json = serde_json::to_string(&summary::summary(data))?;
+    let th = &data.time_histories;
+    let mut bytes = columns::write_file(
+        time_histories,
+        Table {
+            axis_name: "time_s",
+            axis: &th.time_s,
+            channels: &th.channels,
+            units: &th.units,
+            axis_unit: "s",
+        },
+        file_metadata(data, &summary_json),
+    )?;
+    bytes += columns::write_file(
+        spectra,
+        Table {
+            axis_name: "frequency_hz",
+            axis: &data.spectra.frequency_hz,
+            channels: &data.spectra.channels,
+            units: &th.units,
+            axis_unit: "Hz",
+        },
+        // The summary once is enough (in the time histories).
+        file_metadata(data, &summary_json)
+            .into_iter()
+            .filter(|(k, _)| k != "rattle.summary")
+            .collect(),
+    )?;
+    Ok((summary_json, bytes))
+}
+
+/// The artifacts directory: one subdirectory per run, named by its id, at most `max_bytes`
+/// in all (the least recently used runs are evicted beyond).
+#[derive(Debug, Clone)]
+pub struct Artifacts {
+    dir: PathBuf,
+    max_bytes: u64,
+}
+
+impl Artifacts {
+    /// Artifacts kept under `dir` (created when the first run is written), at most
+    /// `max_bytes` in all.
+    pub fn new(dir: impl Into<PathBuf>, max_bytes: u64) -> Artifacts {
+        Artifacts {
+            dir: dir.into(),
+            max_bytes,
+        }
+    }
+
+    /// Marks run `id` as just used (eviction goes by the time of last use).
+    pub fn touch(&self, id: &str) {
+        let used = std::fs::File::options()
+            .write(true)
+            .open(self.path(id, TIME_HISTORIES))
+            .and_then(|f| f.set_modified(std::time::SystemTime::now()));
+        if let Err(e) = used {
+            tracing::debug!(job = %id, error = %e, "cannot mark the files as used");
+        }
+    }
+
+    /// Removes the least recently used runs (never `keep`) until the directory holds at most
+    /// `max_bytes`; returns how many runs were evicted.
+    pub fn evict(&self, keep: &str) -> usize {
+        let Ok(entries) = std::fs::read_dir(&self.dir) else {
+            return 0;
+        };
+        let mut runs: Vec<(std::time::SystemTime, u64, String)> = entries
+            .filter_map(Result::ok)
+            .filter_map(|e| {
+                let name = e.file_name().into_string().ok()?;
+                if name.starts_with('.') {
+                    return None;
+                }
+                let files = std::fs::read_dir(e.path()).ok()?;
+                let size = files
+                    .filter_map(Result::ok)
+                    .filter_map(|f| f.metadata().ok())
+                    .map(|m| m.len())
+                    .sum();
+                let used = std::fs::metadata(e.path().join(TIME_HISTORIES))
+                    .and_then(|m| m.modified())
+                    .unwrap_or(std::time::UNIX_EPOCH);
+                Some((used, size, name))
+            })
+            .collect();
+        let mut total: u64 = runs.iter().map(|r| r.1).sum();
+        runs.sort();
+        let mut evicted = 0;
+        for (_, size, name) in runs {
+            if total <= self.max_bytes {
+                break;
+            }
+            if name != keep && self.remove(&name).is_ok() {
+                total -= size;
+                evicted += 1;
+            }
+        }
+        evicted
+    }
+
+    /// The file `name` of run `id`.
+    pub fn path(&self, id: &str, name: &str) -> PathBuf {
+        self.dir.join(id).join(name)
+    }
+
+    /// Whether run `id` has its files.
+    pub fn exists(&self, id: &str) -> bool {
+        self.path(id, TIME_HISTORIES).is_file()
+    }
+
+    /// Writes the files of run `id` (replacing any), atomically: into a temporary
+    /// directory renamed into place.
+    pub fn write(&self, id: &str, data: &RunData) -> Result<Written, ArtifactError> {
+        std::fs::create_dir_all(&self.dir)?;
+        let tmp = tempfile::Builder::new()
+            .prefix(&format!(".{id}-"))
+            .tempdir_in(&self.dir)?;
+        let (summary_json, artifact_bytes) = write_tables(
+            data,
+            &tmp.path().join(TIME_HISTORIES),
+            &tmp.path().join(SPECTRA),
+        )?;
+        let target = self.dir.join(id);
+        if target.exists() {
+            std::fs::remove_dir_all(&target)?;
+        }
+        std::fs::rename(tmp.keep(), &target)?;
+        let evicted = self.evict(id);
+        if evicted > 0 {
+            tracing::info!(runs = evicted, "files of least recently used runs evicted");
+        }
+        Ok(Written {
+            summary_gz: gzip(summary_json.as_bytes())?,
+            summary_bytes: summary_json.len() as u64,
+            artifact_bytes,
+        })
+    }
+
+    /// Removes the files of run `id` (nothing to do when there are none).
+    pub fn remove(&self, id: &str) -> Result<(), std::io::Error> {
+        match std::fs::remove_dir_all(self.dir.join(id)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+            _ => Ok(()),
+        }
+    }
+}

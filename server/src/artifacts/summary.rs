@@ -1,0 +1,209 @@
+//! The summary of a run: what a person reads first, small enough to load at once (about
+//! 300 kB of JSON for the reference run, against 14 MB for the full result).
+//!
+//! It holds the result's small sections unchanged (`model_version`, `metrics`, `solver`,
+//! `geometry`, `peaks`, `modal`, `modal_run_mean`, `warnings`), and instead of the sampled
+//! data:
+//! - `time_histories`: sample rate, sample count and time span (no samples);
+//! - `channels`: the index of the data available from the channel endpoint (name, unit,
+//!   kind, group, sample rate or resolution, sample count, first and last axis value);
+//! - `spectra`: every spectrum at plot resolution, max-pooled to at most
+//!   [`SPECTRUM_POINTS`] points (each point the largest bin of its group, so no peak is lost)
+//!   and rounded to [`SIGNIFICANT_DIGITS`] significant digits;
+//! - `time_frequency`: the maps max-pooled to at most [`MAP_CELLS`] x [`MAP_CELLS`] cells,
+//!   rounded likewise.
+
+use super::RunData;
+use model::timefreq::TimeFrequencyMap;
+use serde_json::{Map, Value, json};
+use std::ops::Range;
+
+/// Version of the summary layout (`summary_format`).
+pub const SUMMARY_FORMAT: u32 = 1;
+/// Most points per spectrum in the summary.
+pub const SPECTRUM_POINTS: usize = 1024;
+/// Most cells along each axis of a time-frequency map in the summary.
+pub const MAP_CELLS: usize = 64;
+/// Significant digits of the plot-resolution numbers (the pooled spectra and maps).
+pub const SIGNIFICANT_DIGITS: usize = 5;
+/// Prefix of spectrum channel names in the index (`spectrum:x1`).
+pub const SPECTRUM_PREFIX: &str = "spectrum:";
+
+/// The group a channel belongs to, from its name (the page's plot groups).
+pub fn group_of(name: &str) -> &'static str {
+    let name = name.strip_prefix(SPECTRUM_PREFIX).unwrap_or(name);
+    if matches!(name, "x1" | "y1" | "x2" | "y2") {
+        "displacement"
+    } else if name.starts_with("accel_phi") {
+        "wheel_acceleration"
+    } else if name.starts_with("accel_") {
+        "shaft_acceleration"
+    } else if name.starts_with("film_") {
+        "film"
+    } else if name.starts_with("load_") {
+        "load"
+    } else if name.starts_with("bearing_") {
+        "bearing"
+    } else if name.starts_with("phi_") {
+        "angle"
+    } else {
+        "speed"
+    }
+}
+
+/// `x` rounded to `digits` significant digits (plot resolution); non-finite stays as is.
+pub fn round_sig(x: f64, digits: usize) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{:.*e}", digits.saturating_sub(1), x)
+        .parse()
+        .unwrap_or(x)
+}
+
+/// Consecutive ranges pooling `n` items into at most `max` groups of equal size (the last
+/// may be shorter).
+fn pools(n: usize, max: usize) -> Vec<Range<usize>> {
+    let size = n.div_ceil(max.max(1)).max(1);
+    (0..n.div_ceil(size))
+        .map(|g| g * size..((g + 1) * size).min(n))
+        .collect()
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len().max(1) as f64
+}
+
+fn rounded(values: impl IntoIterator<Item = f64>) -> Vec<f64> {
+    values
+        .into_iter()
+        .map(|v| round_sig(v, SIGNIFICANT_DIGITS))
+        .collect()
+}
+
+/// A map max-pooled to at most `cells` x `cells`.
+pub fn pooled_map(map: &TimeFrequencyMap, cells: usize) -> Value {
+    let tp = pools(map.time_s.len(), cells);
+    let fp = pools(map.frequency_hz.len(), cells);
+    let magnitude: Vec<Vec<f64>> = tp
+        .iter()
+        .map(|t| {
+            rounded(fp.iter().map(|f| {
+                map.magnitude[t.clone()]
+                    .iter()
+                    .flat_map(|row| row[f.clone()].iter().copied())
+                    .fold(0.0, f64::max)
+            }))
+        })
+        .collect();
+    json!({
+        "time_s": rounded(tp.iter().map(|r| mean(&map.time_s[r.clone()]))),
+        "frequency_hz": rounded(fp.iter().map(|r| mean(&map.frequency_hz[r.clone()]))),
+        "magnitude": magnitude,
+        "method": map.method,
+    })
+}
+
+/// The summary document of a run.
+pub fn summary(data: &RunData) -> Value {
+    let mut out: Map<String, Value> = data.light.clone();
+    out.insert("summary_format".into(), json!(SUMMARY_FORMAT));
+    out.insert("data_sha256".into(), json!(data.data_sha256()));
+    let th = &data.time_histories;
+    let n = th.time_s.len();
+    let first = th.time_s.first().copied().unwrap_or(0.0);
+    let last = th.time_s.last().copied().unwrap_or(0.0);
+    out.insert(
+        "time_histories".into(),
+        json!({
+            "sample_rate_hz": th.sample_rate_hz,
+            "sample_count": n,
+            "start_s": first,
+            "end_s": last,
+        }),
+    );
+    let mut channels: Vec<Value> = th
+        .channels
+        .keys()
+        .map(|name| {
+            json!({
+                "name": name,
+                "unit": th.units.get(name).cloned().unwrap_or_default(),
+                "kind": "time_history",
+                "group": group_of(name),
+                "axis": "time_s",
+                "sample_rate_hz": th.sample_rate_hz,
+                "sample_count": n,
+                "first": first,
+                "last": last,
+            })
+        })
+        .collect();
+    let sp = &data.spectra;
+    let bins = sp.frequency_hz.len();
+    let resolution = if bins > 1 {
+        sp.frequency_hz[1] - sp.frequency_hz[0]
+    } else {
+        0.0
+    };
+    channels.extend(sp.channels.keys().map(|name| {
+        json!({
+            "name": format!("{SPECTRUM_PREFIX}{name}"),
+            "unit": th.units.get(name).cloned().unwrap_or_default(),
+            "kind": "spectrum",
+            "group": group_of(name),
+            "axis": "frequency_hz",
+            "resolution_hz": resolution,
+            "sample_count": bins,
+            "first": sp.frequency_hz.first().copied().unwrap_or(0.0),
+            "last": sp.frequency_hz.last().copied().unwrap_or(0.0),
+        })
+    }));
+    out.insert("channels".into(), Value::Array(channels));
+    if bins > 0 {
+        let pooled = sp.decimated(SPECTRUM_POINTS, f64::INFINITY);
+        out.insert(
+            "spectra".into(),
+            json!({
+                "frequency_hz": rounded(pooled.frequency_hz.iter().copied()),
+                "channels": pooled
+                    .channels
+                    .iter()
+                    .map(|(k, v)| (k.clone(), json!(rounded(v.iter().copied()))))
+                    .collect::<Map<_, _>>(),
+                "bins": bins,
+                "resolution_hz": resolution,
+            }),
+        );
+    }
+    out.insert(
+        "time_frequency".into(),
+        data.time_frequency
+            .iter()
+            .map(|(k, m)| (k.clone(), pooled_map(m, MAP_CELLS)))
+            .collect::<Map<_, _>>()
+            .into(),
+    );
+    Value::Object(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounding_keeps_five_digits() {
+        assert_eq!(round_sig(1.234_567_89e-7, 5), 1.2346e-7);
+        assert_eq!(round_sig(-98_765.432_1, 5), -98_765.0);
+        assert_eq!(round_sig(0.0, 5), 0.0);
+        assert!(round_sig(f64::NAN, 5).is_nan());
+    }
+
+    #[test]
+    fn pools_cover_every_item() {
+        let p = pools(10, 4);
+        assert_eq!(p, vec![0..3, 3..6, 6..9, 9..10]);
+        assert!(pools(0, 4).is_empty());
+        assert_eq!(pools(3, 64).len(), 3);
+    }
+}

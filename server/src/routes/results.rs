@@ -1,0 +1,747 @@
+//! The result of a succeeded job: the summary, its channels on demand (full samples or a
+//! min/max envelope of any window), and the bulk data as Parquet files and CSV.
+//!
+//! The summary is stored gzip-compressed and sent as it is to clients that accept gzip;
+//! Parquet files are sent from disk as they are (their columns are zstd-compressed
+//! inside); CSV is written and, when accepted, gzip-compressed on a blocking thread. So no
+//! answer of this module is compressed on the async threads.
+
+use crate::app::AppState;
+use crate::artifacts::columns::{self, ColumnsError};
+use crate::artifacts::summary::SPECTRUM_PREFIX;
+use crate::artifacts::{
+    PARQUET_MEDIA_TYPE, RunData, SPECTRA, TIME_HISTORIES, Written, csv, gunzip,
+};
+use crate::error::{ApiError, Problem};
+use crate::jobs::Status;
+use crate::openapi::SummarySchema;
+use crate::routes::simulations::find;
+use axum::body::Body;
+use axum::extract::rejection::QueryRejection;
+use axum::extract::{Path, Query, Request, State};
+use axum::http::{HeaderMap, HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+use model::FieldError;
+use model::envelope::{bucket_start, envelope};
+use serde::Deserialize;
+use serde_json::{Value, json};
+use std::collections::HashMap;
+use std::path::PathBuf;
+use utoipa::IntoParams;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+/// A result never changes once stored: caches may keep it.
+pub const IMMUTABLE: &str = "public, max-age=31536000, immutable";
+/// Most envelope buckets (or samples) a channel request may ask for.
+pub const MAX_POINTS: u64 = 100_000;
+
+/// Routes of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(result))
+        .routes(routes!(channel))
+        .routes(routes!(download))
+}
+
+/// Whether the request accepts a gzip-encoded answer.
+fn accepts_gzip(headers: &HeaderMap) -> bool {
+    headers
+        .get_all(header::ACCEPT_ENCODING)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(','))
+        .any(|item| {
+            let mut parts = item.split(';').map(str::trim);
+            let coding = parts.next().unwrap_or_default();
+            let refused = parts.any(|p| matches!(p.replace(' ', "").as_str(), "q=0" | "q=0.0"));
+            (coding.eq_ignore_ascii_case("gzip") || coding == "*") && !refused
+        })
+}
+
+async fn blocking<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
+    tokio::task::spawn_blocking(f)
+        .await
+        .map_err(ApiError::internal)?
+}
+
+/// The gzip summary of a succeeded job; a result stored by an earlier version gets its
+/// summary and files first (once: restoring is serialised, a second caller finds it done).
+async fn summary_gz(state: &AppState, id: &str) -> Result<Vec<u8>, ApiError> {
+    let job = find(state, id).await?;
+    if job.status != Status::Succeeded {
+        let why = match (&job.status, &job.error) {
+            (Status::Failed, Some(e)) => format!("the simulation failed: {e}"),
+            (status, _) => format!(
+                "the simulation is {}; the result is there once it has succeeded",
+                status.as_str()
+            ),
+        };
+        return Err(ApiError::Conflict(why));
+    }
+    if let Some(gz) = state.store.summary(id).await? {
+        return Ok(gz);
+    }
+    let _one_at_a_time = state.restoring.lock().await;
+    if let Some(gz) = state.store.summary(id).await? {
+        return Ok(gz);
+    }
+    let written = restore_legacy(state, id)
+        .await?
+        .ok_or_else(|| ApiError::internal(format!("result of succeeded job {id} missing")))?;
+    state.store.add_legacy_summary(id, &written).await?;
+    tracing::info!(job = %id, "result of an earlier version given its summary and files");
+    Ok(written.summary_gz)
+}
+
+/// Writes the files of a result stored as one document by an earlier version; `None` when
+/// the job has no such document.
+async fn restore_legacy(state: &AppState, id: &str) -> Result<Option<Written>, ApiError> {
+    let Some(body) = state.store.legacy_result(id).await? else {
+        return Ok(None);
+    };
+    let (artifacts, id) = (state.artifacts.clone(), id.to_string());
+    blocking(move || {
+        let data = RunData::from_legacy_json(&body).map_err(ApiError::internal)?;
+        artifacts.write(&id, &data).map_err(ApiError::internal)
+    })
+    .await
+    .map(Some)
+}
+
+/// Computes a run again from its stored configuration and writes its files, if the data come
+/// out bit-identical to those the summary describes (`data_sha256`).
+async fn recompute(state: &AppState, id: &str, summary_gz: Vec<u8>) -> Result<(), ApiError> {
+    let config = state
+        .store
+        .config(id)
+        .await?
+        .ok_or_else(|| ApiError::internal(format!("configuration of job {id} missing")))?;
+    let (artifacts, owned_id) = (state.artifacts.clone(), id.to_string());
+    let timeout = state.settings.job_timeout;
+    let started = std::time::Instant::now();
+    blocking(move || {
+        let gone = |why: String| {
+            ApiError::Gone(format!(
+                "the sampled data of simulation {owned_id} were evicted from this server's \
+                 cache and cannot be computed again identically ({why}); its summary stays"
+            ))
+        };
+        let summary: Value =
+            serde_json::from_slice(&gunzip(&summary_gz).map_err(ApiError::internal)?)
+                .map_err(ApiError::internal)?;
+        let expected = summary["data_sha256"]
+            .as_str()
+            .unwrap_or_default()
+            .to_string();
+        let gearbox = model::Gearbox::from_json(&config).map_err(|e| gone(e.to_string()))?;
+        let deadline = std::time::Instant::now() + timeout;
+        let result = model::simulate_with(&gearbox, |_| {
+            if std::time::Instant::now() > deadline {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        })
+        .map_err(|e| gone(e.to_string()))?;
+        let data = RunData::from_result(result).map_err(ApiError::internal)?;
+        if data.data_sha256() != expected {
+            return Err(gone(format!(
+                "this build's model ({}) gives other data",
+                model::MODEL_VERSION
+            )));
+        }
+        artifacts
+            .write(&owned_id, &data)
+            .map_err(ApiError::internal)?;
+        Ok(())
+    })
+    .await?;
+    tracing::info!(job = %id, seconds = started.elapsed().as_secs_f64(), "files computed again");
+    Ok(())
+}
+
+/// The path of a file of a succeeded job, restoring the run's files first when they are
+/// not (or no longer) there.
+async fn artifact(state: &AppState, id: &str, name: &str) -> Result<PathBuf, ApiError> {
+    let summary = summary_gz(state, id).await?;
+    if !state.artifacts.exists(id) {
+        let _one_at_a_time = state.restoring.lock().await;
+        if !state.artifacts.exists(id) && restore_legacy(state, id).await?.is_none() {
+            recompute(state, id, summary).await?;
+        }
+    }
+    state.artifacts.touch(id);
+    Ok(state.artifacts.path(id, name))
+}
+
+/// The summary of the result: metrics, peaks, modes, geometry, solver counters, warnings,
+/// the index of the channels, and spectra and time-frequency maps at plot resolution.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/result",
+    tag = "results",
+    params(("id" = String, Path, description = "Job id")),
+    responses(
+        (status = OK, description = "The summary (gzip-encoded when accepted)",
+            body = SummarySchema),
+        (status = NOT_FOUND, description = "No such job", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn result(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let gz = summary_gz(&state, &id).await?;
+    let common = [
+        (header::CONTENT_TYPE, "application/json"),
+        (header::CACHE_CONTROL, IMMUTABLE),
+        (header::VARY, "accept-encoding"),
+    ];
+    if accepts_gzip(&headers) {
+        return Ok((common, [(header::CONTENT_ENCODING, "gzip")], gz).into_response());
+    }
+    let json = blocking(move || gunzip(&gz).map_err(ApiError::internal)).await?;
+    Ok((common, json).into_response())
+}
+
+/// Which table a channel name refers to.
+struct ChannelRef {
+    file: &'static str,
+    column: String,
+    axis: &'static str,
+    from_key: &'static str,
+    to_key: &'static str,
+    unit: &'static str,
+}
+
+fn channel_ref(name: &str) -> ChannelRef {
+    match name.strip_prefix(SPECTRUM_PREFIX) {
+        Some(column) => ChannelRef {
+            file: SPECTRA,
+            column: column.to_string(),
+            axis: "frequency_hz",
+            from_key: "from_hz",
+            to_key: "to_hz",
+            unit: "Hz",
+        },
+        None => ChannelRef {
+            file: TIME_HISTORIES,
+            column: name.to_string(),
+            axis: "time_s",
+            from_key: "from_s",
+            to_key: "to_s",
+            unit: "s",
+        },
+    }
+}
+
+/// Query of the channel endpoint (documentation; parsed by hand to name every bad value).
+#[derive(Debug, Deserialize, IntoParams)]
+#[allow(
+    dead_code,
+    reason = "describes the query for OpenAPI; parsed by `ChannelQuery`"
+)]
+struct ChannelParams {
+    /// Window start, s (time histories; default: the first sample).
+    from_s: Option<f64>,
+    /// Window end, s (time histories; default: the last sample).
+    to_s: Option<f64>,
+    /// Window start, Hz (spectra; default: 0).
+    from_hz: Option<f64>,
+    /// Window end, Hz (spectra; default: the last bin).
+    to_hz: Option<f64>,
+    /// At most this many min/max buckets (1 to 100000): a window with more than
+    /// `2 x points` samples is answered as an envelope; absent: every sample of the window.
+    points: Option<u64>,
+    /// `json` (default), `f64` or `f32`: the values as little-endian floats.
+    format: Option<String>,
+}
+
+/// The parsed query of the channel endpoint.
+struct ChannelQuery {
+    from: Option<f64>,
+    to: Option<f64>,
+    points: Option<u64>,
+    format: Format,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Format {
+    Json,
+    F64,
+    F32,
+}
+
+fn parse_query(
+    raw: &HashMap<String, String>,
+    r: &ChannelRef,
+) -> Result<ChannelQuery, Vec<FieldError>> {
+    let mut errors = Vec::new();
+    let mut bad = |field: &str, message: String| {
+        errors.push(FieldError {
+            field: field.to_string(),
+            message,
+        })
+    };
+    for key in raw.keys() {
+        if ![r.from_key, r.to_key, "points", "format"].contains(&key.as_str()) {
+            bad(
+                key,
+                format!(
+                    "is not a parameter of this channel; the parameters are {}, {}, points \
+                     and format",
+                    r.from_key, r.to_key
+                ),
+            );
+        }
+    }
+    let mut number = |key: &str| {
+        let text = raw.get(key)?;
+        match text.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Some(v),
+            _ => {
+                bad(
+                    key,
+                    format!("must be a finite number in {}, got {text:?}", r.unit),
+                );
+                None
+            }
+        }
+    };
+    let (from, to) = (number(r.from_key), number(r.to_key));
+    let points = raw
+        .get("points")
+        .and_then(|text| match text.trim().parse::<u64>() {
+            Ok(p) if (1..=MAX_POINTS).contains(&p) => Some(p),
+            _ => {
+                bad(
+                    "points",
+                    format!("must be a whole number from 1 to {MAX_POINTS}, got {text:?}"),
+                );
+                None
+            }
+        });
+    let format = match raw.get("format").map(String::as_str) {
+        None | Some("json") => Format::Json,
+        Some("f64") => Format::F64,
+        Some("f32") => Format::F32,
+        Some(other) => {
+            bad(
+                "format",
+                format!("must be one of json, f64, f32, got {other:?}"),
+            );
+            Format::Json
+        }
+    };
+    if errors.is_empty() {
+        Ok(ChannelQuery {
+            from,
+            to,
+            points,
+            format,
+        })
+    } else {
+        Err(errors)
+    }
+}
+
+/// One channel of the result, in a window, as samples or as a min/max envelope.
+///
+/// Time histories by name (`x1`), spectra as `spectrum:` and the name (`spectrum:x1`); the
+/// summary's `channels` lists them. The window is `from_s`..`to_s` (spectra:
+/// `from_hz`..`to_hz`), both included, default the whole channel. With `points`, a window of
+/// more than `2 x points` samples comes as `points` buckets of consecutive samples (bucket
+/// `b` of `n` starts at sample `floor(b n / points)` of the window) with each bucket's exact
+/// minimum and maximum; otherwise every sample. JSON by default; `format=f64` or `f32`
+/// answers little-endian floats (samples, or min and max of each bucket in turn), described
+/// by the `X-Rattle-*` headers.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/channels/{name}",
+    tag = "results",
+    params(
+        ("id" = String, Path, description = "Job id"),
+        ("name" = String, Path, description = "Channel name, e.g. `x1` or `spectrum:x1`"),
+        ChannelParams
+    ),
+    responses(
+        (status = OK, description = "The window: JSON `{channel, unit, axis, envelope, \
+            first_index, sample_count, ...}` with the axis values and `values` (samples) or \
+            `min` and `max` (envelope); or little-endian floats with `format=f64|f32`",
+            body = Object),
+        (status = BAD_REQUEST, description = "A bad parameter (named, with its value and \
+            allowed range)", body = Problem, content_type = "application/problem+json"),
+        (status = NOT_FOUND, description = "No such job or channel", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn channel(
+    State(state): State<AppState>,
+    Path((id, name)): Path<(String, String)>,
+    query: Result<Query<HashMap<String, String>>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    let Query(raw) = query?;
+    let r = channel_ref(&name);
+    let q = parse_query(&raw, &r).map_err(ApiError::BadParameters)?;
+    let path = artifact(&state, &id, r.file).await?;
+    let answer = blocking(move || read_channel(&path, &name, &r, &q)).await?;
+    Ok(answer)
+}
+
+fn columns_error(e: ColumnsError) -> ApiError {
+    ApiError::internal(e)
+}
+
+fn read_channel(
+    path: &std::path::Path,
+    name: &str,
+    r: &ChannelRef,
+    q: &ChannelQuery,
+) -> Result<Response, ApiError> {
+    let names = columns::column_names(path).map_err(columns_error)?;
+    if !names.iter().skip(1).any(|n| *n == r.column) {
+        let prefix = if r.file == SPECTRA {
+            SPECTRUM_PREFIX
+        } else {
+            ""
+        };
+        let list: Vec<String> = names
+            .iter()
+            .skip(1)
+            .map(|n| format!("{prefix}{n}"))
+            .collect();
+        return Err(ApiError::NotFound(format!(
+            "no channel {name:?} in this result; the channels of this table are: {}",
+            list.join(", ")
+        )));
+    }
+    let axis = columns::axis_summary(path, r.axis).map_err(columns_error)?;
+    let (lo, hi) = (axis.first, axis.last);
+    let mut errors = Vec::new();
+    let mut check = |key: &str, v: Option<f64>| {
+        if let Some(v) = v {
+            if !(lo..=hi).contains(&v) {
+                errors.push(FieldError {
+                    field: key.to_string(),
+                    message: format!("must be from {lo} to {hi} {}, got {v}", r.unit),
+                });
+            }
+        }
+    };
+    check(r.from_key, q.from);
+    check(r.to_key, q.to);
+    let (from, to) = (q.from.unwrap_or(lo), q.to.unwrap_or(hi));
+    if errors.is_empty() && from > to {
+        errors.push(FieldError {
+            field: r.to_key.to_string(),
+            message: format!("must not be below {} ({from}), got {to}", r.from_key),
+        });
+    }
+    if !errors.is_empty() {
+        return Err(ApiError::BadParameters(errors));
+    }
+    // Rows whose axis value lies in [from, to] (the axis is uniform).
+    let step = axis.step;
+    let rows = if step > 0.0 {
+        let i0 = ((from - lo) / step - 1e-9).ceil().max(0.0) as usize;
+        let i1 = ((to - lo) / step + 1e-9).floor().max(0.0) as usize;
+        i0..(i1 + 1).min(axis.count)
+    } else {
+        0..axis.count
+    };
+    let window =
+        columns::read_window(path, r.axis, &r.column, rows.clone()).map_err(columns_error)?;
+    let n = window.values.len();
+    let buckets = q.points.map(|p| p as usize).filter(|&p| n > 2 * p);
+    let unit = unit_of(path, &r.column);
+    let headers = |layout: &str, count: usize, dtype: &str| {
+        let mut h = HeaderMap::new();
+        let mut put = |k: &'static str, v: String| {
+            if let Ok(v) = HeaderValue::from_str(&v) {
+                h.insert(k, v);
+            }
+        };
+        put("x-rattle-dtype", dtype.to_string());
+        put("x-rattle-layout", layout.to_string());
+        put("x-rattle-values", count.to_string());
+        put("x-rattle-first-index", window.first.to_string());
+        put("x-rattle-window-samples", n.to_string());
+        put(
+            "x-rattle-axis-start",
+            window.axis.first().copied().unwrap_or(lo).to_string(),
+        );
+        put("x-rattle-axis-step", step.to_string());
+        put("x-rattle-unit", unit.clone());
+        h
+    };
+    let mut body = json!({
+        "channel": name,
+        "unit": unit,
+        "axis": r.axis,
+        "first_index": window.first,
+        "sample_count": n,
+        "total_count": axis.count,
+    });
+    let values: Vec<f64> = match buckets {
+        Some(b) => {
+            let e = envelope(&window.values, b);
+            let starts: Vec<f64> = e.starts.iter().map(|&s| window.axis[s]).collect();
+            body["envelope"] = json!(true);
+            body["buckets"] = json!(e.starts.len());
+            body[r.axis] = json!(starts);
+            debug_assert_eq!(e.starts.last().copied(), Some(bucket_start(b - 1, n, b)));
+            if q.format == Format::Json {
+                body["min"] = json!(e.min);
+                body["max"] = json!(e.max);
+                return Ok(json_response(&body));
+            }
+            e.min
+                .iter()
+                .zip(&e.max)
+                .flat_map(|(a, b)| [*a, *b])
+                .collect()
+        }
+        None => {
+            body["envelope"] = json!(false);
+            if q.format == Format::Json {
+                body[r.axis] = json!(window.axis);
+                body["values"] = json!(window.values);
+                return Ok(json_response(&body));
+            }
+            window.values.clone()
+        }
+    };
+    let layout = if buckets.is_some() {
+        "min-max"
+    } else {
+        "samples"
+    };
+    let (dtype, bytes): (&str, Vec<u8>) = match q.format {
+        Format::F32 => (
+            "float32",
+            values
+                .iter()
+                .flat_map(|v| (*v as f32).to_le_bytes())
+                .collect(),
+        ),
+        _ => (
+            "float64",
+            values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        ),
+    };
+    let mut response = (
+        [
+            (header::CONTENT_TYPE, "application/octet-stream"),
+            (header::CACHE_CONTROL, IMMUTABLE),
+        ],
+        bytes,
+    )
+        .into_response();
+    response
+        .headers_mut()
+        .extend(headers(layout, values.len(), dtype));
+    Ok(response)
+}
+
+fn json_response(body: &Value) -> Response {
+    (
+        [
+            (header::CONTENT_TYPE, "application/json"),
+            (header::CACHE_CONTROL, IMMUTABLE),
+        ],
+        body.to_string(),
+    )
+        .into_response()
+}
+
+fn unit_of(path: &std::path::Path, column: &str) -> String {
+    columns::unit(path, column).unwrap_or_default()
+}
+
+/// Query of a CSV export.
+#[derive(Debug, Deserialize, IntoParams)]
+pub struct CsvQuery {
+    /// Comma-separated channel names (default: all).
+    pub channels: Option<String>,
+}
+
+async fn csv(
+    state: AppState,
+    id: String,
+    file: &'static str,
+    query: Result<Query<CsvQuery>, QueryRejection>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let Query(query) = query?;
+    let path = artifact(&state, &id, file).await?;
+    let names = {
+        let path = path.clone();
+        blocking(move || columns::column_names(&path).map_err(columns_error)).await?
+    };
+    let mut columns = vec![names[0].clone()];
+    match query.channels {
+        None => columns.extend(names.iter().skip(1).cloned()),
+        Some(list) => {
+            for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+                if !names.iter().skip(1).any(|n| n == name) {
+                    return Err(ApiError::Validation(vec![FieldError {
+                        field: "channels".to_string(),
+                        message: format!(
+                            "unknown channel {name:?}; the channels are: {}",
+                            names[1..].join(", ")
+                        ),
+                    }]));
+                }
+                columns.push(name.to_string());
+            }
+        }
+    }
+    let gzip = accepts_gzip(&headers);
+    let (tx, rx) = tokio::sync::mpsc::channel::<Result<bytes::Bytes, std::io::Error>>(2);
+    tokio::task::spawn_blocking(move || {
+        let sent = tx.clone();
+        let outcome = csv::write_csv(path, columns, gzip, move |piece| {
+            sent.blocking_send(Ok(piece)).is_ok()
+        });
+        if let Err(e) = outcome {
+            tracing::error!(error = %e, "CSV export failed");
+            let _ = tx.blocking_send(Err(std::io::Error::other(e.to_string())));
+        }
+    });
+    let stream = futures_util::stream::unfold(rx, |mut rx| async move {
+        rx.recv().await.map(|item| (item, rx))
+    });
+    let stem = file.trim_end_matches(".parquet");
+    let disposition = format!("attachment; filename=\"rattle-{id}-{stem}.csv\"");
+    let mut response = (
+        [
+            (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
+            (header::CONTENT_DISPOSITION, disposition),
+            (header::CACHE_CONTROL, IMMUTABLE.to_string()),
+            (header::VARY, "accept-encoding".to_string()),
+        ],
+        Body::from_stream(stream),
+    )
+        .into_response();
+    if gzip {
+        response
+            .headers_mut()
+            .insert(header::CONTENT_ENCODING, HeaderValue::from_static("gzip"));
+    }
+    Ok(response)
+}
+
+/// A download of the result's bulk data, by file name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Download {
+    Csv(&'static str),
+    Parquet(&'static str),
+}
+
+/// The downloads, by file name.
+const DOWNLOADS: [(&str, Download); 4] = [
+    ("time-histories.parquet", Download::Parquet(TIME_HISTORIES)),
+    ("spectra.parquet", Download::Parquet(SPECTRA)),
+    ("time-histories.csv", Download::Csv(TIME_HISTORIES)),
+    ("spectra.csv", Download::Csv(SPECTRA)),
+];
+
+/// The bulk data of the result, as the files themselves or as CSV.
+///
+/// - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the unit in each
+///   field's metadata, the summary JSON in the file metadata `rattle.summary`;
+/// - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
+/// - `time-histories.csv`, `spectra.csv`: the same tables as CSV (header line, one row per
+///   sample or bin), streamed; `?channels=a,b` selects channels in that order.
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/result/{file}",
+    tag = "results",
+    params(
+        ("id" = String, Path, description = "Job id"),
+        ("file" = String, Path, description = "`time-histories.parquet`, \
+            `spectra.parquet`, `time-histories.csv` or `spectra.csv`"),
+        CsvQuery
+    ),
+    responses(
+        (status = OK, description = "Parquet (`application/vnd.apache.parquet`, ranges \
+            supported) or CSV (`text/csv`)", body = String),
+        (status = NOT_FOUND, description = "No such job or file", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+        (status = UNPROCESSABLE_ENTITY, description = "Unknown channel (CSV)", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn download(
+    State(state): State<AppState>,
+    Path((id, file)): Path<(String, String)>,
+    query: Result<Query<CsvQuery>, QueryRejection>,
+    request: Request,
+) -> Result<Response, ApiError> {
+    let found = DOWNLOADS.iter().find(|(name, _)| *name == file);
+    match found.map(|d| d.1) {
+        Some(Download::Parquet(stored)) => parquet(state, id, stored, request).await,
+        Some(Download::Csv(stored)) => {
+            let headers = request.headers().clone();
+            csv(state, id, stored, query, headers).await
+        }
+        None => Err(ApiError::NotFound(format!(
+            "no file {file:?}; the files of a result are: {}",
+            DOWNLOADS.map(|d| d.0).join(", ")
+        ))),
+    }
+}
+
+async fn parquet(
+    state: AppState,
+    id: String,
+    file: &'static str,
+    request: Request,
+) -> Result<Response, ApiError> {
+    let path = artifact(&state, &id, file).await?;
+    let served = tower_http::services::ServeFile::new(&path)
+        .try_call(request)
+        .await
+        .map_err(ApiError::internal)?;
+    let mut response = served.map(Body::new);
+    let h = response.headers_mut();
+    h.insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static(PARQUET_MEDIA_TYPE),
+    );
+    h.insert(header::CACHE_CONTROL, HeaderValue::from_static(IMMUTABLE));
+    if let Ok(v) = HeaderValue::from_str(&format!("attachment; filename=\"rattle-{id}-{file}\"")) {
+        h.insert(header::CONTENT_DISPOSITION, v);
+    }
+    Ok(response)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gzip_acceptance() {
+        let h = |v: &str| {
+            let mut m = HeaderMap::new();
+            m.insert(header::ACCEPT_ENCODING, HeaderValue::from_str(v).unwrap());
+            accepts_gzip(&m)
+        };
+        assert!(h("gzip, deflate"));
+        assert!(h("br;q=1.0, gzip;q=0.8"));
+        assert!(!h("gzip;q=0"));
+        assert!(!h("identity"));
+        assert!(!accepts_gzip(&HeaderMap::new()));
+    }
+}
