@@ -175,10 +175,9 @@ test('configure, run a short reference run, read the spectra, share the link', {
   assert.ok(Number(await page.getAttribute('#spectrum-plot', 'data-points')) > 80);
   assert.ok(await pixelsOfColour(page, '#spectrum-plot', [0, 114, 178]) > 100, 'the x1 line is drawn on the canvas');
 
-  // the model's own sections are used where the result has them
-  const hint = await page.innerText('#spectrum-hint');
-  if (result.spectra?.channels?.x1) assert.doesNotMatch(hint, /Computed in the browser/);
-  else assert.match(hint, /Computed in the browser/);
+  // the page draws the summary's sections: plot-resolution spectra, modes, maps
+  assert.ok(result.spectra?.channels?.x1, 'the summary has spectra');
+  assert.equal(result.time_histories.channels, undefined, 'the summary holds no sampled data');
   const elastic = (result.modal?.modes ?? []).filter((m) => !m.rigid_body && m.frequency_hz > 0).length;
   assert.match(await page.innerText('#spectra-side'), new RegExp(`Natural frequencies \\(${elastic}\\)`));
   if (result.modal?.modes?.length) {
@@ -207,7 +206,8 @@ test('configure, run a short reference run, read the spectra, share the link', {
   assert.match(readout[0], /\d/, `frequency readout: ${readout}`);
   assert.match(readout[1], /\d/, `x1 readout: ${readout}`);
 
-  // time histories and the time-frequency map have data
+  // time histories (fetched from the channel endpoint) and the time-frequency map have data
+  await page.waitForSelector('#history-plot[data-loaded]');
   const history = await seriesData(page, '#history-plot');
   assert.ok(history[0].finite > 100 && history[1].finite > 100, `time history points: ${JSON.stringify(history.slice(0, 2))}`);
   assert.ok(Number(await page.getAttribute('#tf-canvas', 'data-cells')) > 10);
@@ -236,7 +236,11 @@ test('configure, run a short reference run, read the spectra, share the link', {
   const csv = await (await context.request.get(new URL(csvHref, base).href)).text();
   const csvLines = csv.trim().split('\n');
   assert.match(csvLines[0], /^time_s,/);
-  assert.equal(csvLines.length, result.time_histories.time_s.length + 1, 'a CSV row per sample');
+  assert.equal(csvLines.length, result.time_histories.sample_count + 1, 'a CSV row per sample');
+  const parquetHref = await page.getAttribute('a.parquet[href*="time-histories"]', 'href');
+  const parquet = await context.request.get(new URL(parquetHref, base).href);
+  assert.equal(parquet.headers()['content-type'], 'application/vnd.apache.parquet');
+  assert.equal((await parquet.body()).subarray(0, 4).toString(), 'PAR1');
 
   const other = await openPage({ width: 1366, height: 768 });
   await other.page.goto(link);
@@ -321,52 +325,76 @@ test('an invalid value shows the API error next to its field', { timeout: 120_00
   await context.close();
 });
 
-test('a result with 100 000-sample series draws and zooms without freezing', { timeout: 120_000 }, async () => {
+test('a result with 100 000-sample series draws from envelopes and fetches each zoomed window', { timeout: 120_000 }, async () => {
   const { context, page, problems } = await openPage();
-  // a synthetic result served in place of the API's, under an id the server does not know
+  // a synthetic run served in place of the API's, under an id the server does not know: its
+  // summary, and a channel endpoint that answers envelopes as the server does
   const n = 100_000, fs = 12_000;
-  const time_s = Array.from({ length: n }, (_, i) => +(i / fs).toFixed(7));
-  const wave = (f, a, k) => time_s.map((t) => +(a * Math.sin(2 * Math.PI * f * t + k) + 0.1 * a * Math.sin(2 * Math.PI * 7.3 * f * t)).toPrecision(6));
+  const time_s = Array.from({ length: n }, (_, i) => i / fs);
+  const wave = (f, a, k) => time_s.map((t) => a * Math.sin(2 * Math.PI * f * t + k) + 0.1 * a * Math.sin(2 * Math.PI * 7.3 * f * t));
   const channels = { x1: wave(173, 1e-6, 0), y1: wave(293, 8e-7, 1), x2: wave(466, 5e-7, 2), y2: wave(506, 4e-7, 3) };
-  for (let g = 1; g <= 6; g++) channels[`accel_phi_${g}`] = wave(100 * g, 1e3, g);
+  // one spike in x1 that a decimation by sampling would lose
+  channels.x1[54_321] = 5e-6;
   const gears = ['1st', '2nd', '3rd', '4th', '5th', '6th', 'reverse'];
   const gm = { impacts_per_cycle_drive: 1, impacts_per_cycle_coast: 2, mean_impact_velocity_m_s: 0.02, rattle_power_w: 0.01, rms_acceleration_rad_s2: 700, peak_acceleration_rad_s2: 3e4, min_film_drive_m: 1e-7, min_film_coast_m: 2e-7, rattle_ratio: 4, rattles: true };
-  const big = {
+  const summary = {
     model_version: 'synthetic',
     metrics: { gears: Object.fromEntries(gears.map((g) => [g, gm])), rattling_gears: gears, engine_cycles: 55, recorded_s: n / fs, total_rattle_power_w: 0.07, film_floor_steps: 0 },
-    time_histories: { sample_rate_hz: fs, time_s, channels, units: Object.fromEntries(Object.keys(channels).map((k) => [k, k.startsWith('accel') ? 'rad/s^2' : 'm'])) },
+    time_histories: { sample_rate_hz: fs, sample_count: n, start_s: 0, end_s: time_s[n - 1] },
+    channels: Object.keys(channels).map((name) => ({ name, unit: 'm', kind: 'time_history', group: 'displacement', axis: 'time_s', sample_rate_hz: fs, sample_count: n, first: 0, last: time_s[n - 1] })),
     geometry: Object.fromEntries(gears.map((g, i) => [g, { mesh_frequency_hz: 100 + 60 * i }])),
   };
-  const body = JSON.stringify(big);
-  // the server answers /r/{unknown id} with the page and status 404; serve it as for a known one
+  const requested = [];
   await page.route('**/r/synthetic-big', async (r) => r.fulfill({ response: await r.fetch({ url: `${base}/` }) }));
   await page.route('**/api/v1/simulations/synthetic-big', (r) => r.fulfill({ json: { id: 'synthetic-big', status: 'succeeded', progress: 1 } }));
-  await page.route('**/api/v1/simulations/synthetic-big/result', (r) => r.fulfill({ body, contentType: 'application/json' }));
+  await page.route('**/api/v1/simulations/synthetic-big/result', (r) => r.fulfill({ json: summary }));
+  await page.route('**/api/v1/simulations/synthetic-big/channels/*', (r) => {
+    const url = new URL(r.request().url());
+    const name = decodeURIComponent(url.pathname.split('/').pop());
+    const q = url.searchParams;
+    const i0 = Math.max(0, Math.ceil(Number(q.get('from_s') ?? 0) * fs - 1e-9));
+    const i1 = Math.min(n - 1, Math.floor(Number(q.get('to_s') ?? time_s[n - 1]) * fs + 1e-9));
+    const values = channels[name].slice(i0, i1 + 1), t = time_s.slice(i0, i1 + 1);
+    const points = Number(q.get('points'));
+    requested.push({ name, i0, i1, points });
+    const m = values.length;
+    if (!(m > 2 * points)) return r.fulfill({ json: { channel: name, envelope: false, first_index: i0, sample_count: m, time_s: t, values } });
+    const starts = [], min = [], max = [];
+    for (let b = 0; b < points; b++) {
+      const s = Math.floor((b * m) / points), e = Math.floor(((b + 1) * m) / points);
+      let lo = Infinity, hi = -Infinity;
+      for (let k = s; k < e; k++) { lo = Math.min(lo, values[k]); hi = Math.max(hi, values[k]); }
+      starts.push(t[s]); min.push(lo); max.push(hi);
+    }
+    return r.fulfill({ json: { channel: name, envelope: true, first_index: i0, sample_count: m, buckets: points, time_s: starts, min, max } });
+  });
   const t0 = Date.now();
   await page.goto(`${base}/r/synthetic-big`);
   await page.waitForSelector('#metrics-table tbody tr');
-  await page.waitForSelector('#history-plot canvas');
-  const loadMs = Date.now() - t0;
-  const renderMs = Number(await page.getAttribute('#result-view', 'data-render-ms'));
-  console.log(`100k samples x ${Object.keys(channels).length} channels: page ${loadMs} ms, result view built in ${renderMs} ms`);
-  assert.ok(renderMs < 8000, `result view built in ${renderMs} ms`);
-  // drawn decimated: far fewer points than samples, and still the whole signal range
+  await page.waitForSelector('#history-plot[data-loaded="1"] canvas');
+  console.log(`100k samples x 4 channels from envelopes: page ${Date.now() - t0} ms, first view ${await page.getAttribute('#result-view', 'data-first-view-ms')} ms`);
+  // one request per shown channel, at the plot's width, for the whole run
+  assert.equal(requested.length, 4);
+  assert.ok(requested.every((q) => q.i0 === 0 && q.i1 === n - 1 && q.points >= 300 && q.points < 3000), JSON.stringify(requested));
   const drawn = Number(await page.getAttribute('#history-plot', 'data-points'));
-  assert.ok(drawn > 1000 && drawn < 4 * 4 * 1500, `history points drawn: ${drawn}`);
+  assert.ok(drawn > 1000 && drawn <= 4 * 2 * requested[0].points + 8, `history points drawn: ${drawn}`);
   const yRange = await page.$eval('#history-plot', (el) => [el.__plot.scales.y.min, el.__plot.scales.y.max]);
-  assert.ok(yRange[1] >= 1e-6 && yRange[0] <= -1e-6, `peaks survive decimation: ${yRange}`);
-  // a zoom step re-decimates the full series quickly, and shows more detail
+  assert.ok(yRange[1] >= 5e-6 && yRange[0] <= -1e-6, `the spike and the peaks survive: ${yRange}`);
+  // zoom steps: the local data are re-decimated at once, then the last view is fetched
+  requested.length = 0;
   const zoomMs = await page.$eval('#history-plot', (el) => {
     const t = performance.now();
-    el.dispatchEvent(new KeyboardEvent('keydown', { key: '+', bubbles: true }));
-    for (let i = 0; i < 5; i++) el.dispatchEvent(new KeyboardEvent('keydown', { key: '+', bubbles: true }));
+    for (let i = 0; i < 6; i++) el.dispatchEvent(new KeyboardEvent('keydown', { key: '+', bubbles: true }));
     return (performance.now() - t) / 6;
   });
   assert.ok(zoomMs < 250, `one zoom step took ${zoomMs} ms`);
+  // the window has fewer samples than 2 per pixel: they come as samples, drawn as they are
+  await page.waitForSelector('#history-plot[data-envelope="false"]');
   const span = await page.$eval('#history-plot', (el) => el.__plot.scales.x.max - el.__plot.scales.x.min);
   assert.ok(span < (n / fs) / 50, `zoomed to ${span} s`);
-  // the spectra computed here from 100 000 samples are drawn too
-  assert.ok(Number(await page.getAttribute('#spectrum-plot', 'data-points')) > 1000);
+  const last = requested.slice(-4);
+  assert.ok(requested.length < 4 * 6, `a burst of zoom steps does not fetch every step: ${requested.length} requests`);
+  assert.ok(last.every((q) => q.i1 - q.i0 + 1 < n / 50), `the zoomed window is fetched: ${JSON.stringify(last)}`);
   await page.screenshot({ path: join(artifacts, 'big-result.png'), fullPage: true });
   assert.deepEqual(problems, []);
   await context.close();

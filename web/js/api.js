@@ -93,9 +93,27 @@ export function job(id, opts) {
   return request('GET', `simulations/${encodeURIComponent(id)}`, opts);
 }
 
-/** GET /api/v1/simulations/{id}/result: the result JSON (as `rattle simulate` writes it). */
+/**
+ * GET /api/v1/simulations/{id}/result: the result summary (metrics, peaks, modes, the
+ * channel index, spectra and time-frequency maps at plot resolution; no sampled data).
+ */
 export function result(id, opts) {
   return request('GET', `simulations/${encodeURIComponent(id)}/result`, opts);
+}
+
+/**
+ * GET /api/v1/simulations/{id}/channels/{name}: one channel in the window [from, to] (s for
+ * time histories, Hz for `spectrum:` channels), as every sample or, when the window holds
+ * more than 2 x points samples, as `points` buckets with each bucket's exact min and max.
+ */
+export function channel(id, name, { from, to, points, signal } = {}) {
+  const spectrum = name.startsWith('spectrum:');
+  const q = new URLSearchParams();
+  if (from != null) q.set(spectrum ? 'from_hz' : 'from_s', String(from));
+  if (to != null) q.set(spectrum ? 'to_hz' : 'to_s', String(to));
+  if (points != null) q.set('points', String(Math.max(1, Math.round(points))));
+  const query = q.toString();
+  return request('GET', `simulations/${encodeURIComponent(id)}/channels/${encodeURIComponent(name)}${query ? `?${query}` : ''}`, { signal });
 }
 
 /** POST /api/v1/simulations/{id}/cancel. */
@@ -114,7 +132,7 @@ export async function recent(limit = 20, opts) {
   return [];
 }
 
-/** URL of the stored result JSON, for a download link. */
+/** URL of the result summary JSON, for a download link. */
 export function resultUrl(id) {
   return `${BASE}/simulations/${encodeURIComponent(id)}/result`;
 }

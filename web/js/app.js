@@ -302,7 +302,8 @@ async function openResult(id, { push }) {
   selectTab('result');
   const head = $('result-header');
   const view = $('result-view');
-  head.replaceChildren(h('h2', {}, 'Result ', h('code', {}, id)), h('p', { id: 'result-state' }, 'Loading…'));
+  head.replaceChildren(h('h2', {}, 'Result ', h('code', {}, id)), h('p', { id: 'result-state' }, 'Loading…'),
+    h('progress', { id: 'result-loading', 'aria-label': 'Loading the result' }));
   let job;
   try {
     job = await api.job(id);
@@ -325,12 +326,15 @@ async function openResult(id, { push }) {
     return;
   }
   let result;
+  $('result-state').textContent = 'Loading the result summary…';
   try {
     result = await api.result(id);
   } catch (err) {
     $('result-state').textContent = `Cannot load the result: ${err.message}`;
+    $('result-loading')?.remove();
     return;
   }
+  $('result-loading')?.remove();
   if (state.shownId !== id) return;
   const name = job.name ?? job.config_name ?? result.name ?? '';
   const bits = [name && `“${name}”`, result.model_version, job.finished_at && `finished ${new Date(job.finished_at).toLocaleString()}`].filter(Boolean);
@@ -343,14 +347,21 @@ async function openResult(id, { push }) {
     id, job, result,
     onOverlay: async (other) => {
       if (!other) { resultView.setOverlay(null); return; }
+      // the other run's summary only: its spectra are there at plot resolution
       const o = await api.result(other);
       resultView.setOverlay(o, { id: other });
     },
   });
   const t0 = performance.now();
+  const viewBox = $('result-view');
+  delete viewBox.dataset.firstViewMs;
+  // the first view is complete when the time histories (the one section fetched apart) are in
+  resultView.onHistoriesDrawn = () => {
+    viewBox.dataset.firstViewMs ??= String(Math.round(performance.now() - t0));
+  };
   resultView.show(result, { id, name });
   document.body.dataset.resultId = id;
-  $('result-view').dataset.renderMs = String(Math.round(performance.now() - t0));
+  viewBox.dataset.renderMs = String(Math.round(performance.now() - t0));
 }
 
 function route() {

@@ -5,7 +5,8 @@
 // uPlot the full series: for the visible x range it keeps, per pixel column, the first
 // and last sample positions with the smallest and largest value of each series (min/max
 // decimation), which looks the same as the full series at that width, peaks included.
-// Zooming (drag, keys or buttons) decimates the full data again for the new range.
+// Zooming (drag, keys or buttons) decimates the data again for the new range; a plot
+// whose data come from the server (`onViewChange`) is handed the new window's data too.
 
 // web/vendor/ is filled by `npm ci` in web/; without it the page works, without plots
 const uPlot = await import('../vendor/uPlot.esm.js').then((m) => m.default, () => null);
@@ -86,7 +87,9 @@ function upperBound(a, v) {
  *
  * tables: [{x, series: [{label, values, stroke, dash, width, show}]}]
  * options: {xLabel, yLabel, logX, logY, height, markers: [{x, label, color, dash}],
- *           points: [{x, y, series: label}], valueFormat}
+ *           points: [{x, y, series: label}], valueFormat,
+ *           domain: {min, max} (the whole x range when the tables hold only a window of it),
+ *           onViewChange: (view) => void (after every zoom or pan, to fetch that window)}
  */
 export class LinePlot {
   constructor(container, options = {}) {
@@ -135,6 +138,8 @@ export class LinePlot {
   }
 
   fullRange() {
+    const d = this.options.domain;
+    if (d && d.max > d.min) return { min: d.min, max: d.max };
     let lo = Infinity, hi = -Infinity;
     for (const t of this.tables) {
       const x = t.x;
@@ -270,11 +275,14 @@ export class LinePlot {
     const hi = Math.min(this.full.max, Math.max(min, max));
     if (!(hi > lo)) return;
     this.view = { min: lo, max: hi };
-    this.plot.batch(() => {
-      this.plot.setData(this.data(), false);
-      this.plot.setScale('x', { min: lo, max: hi });
-    });
-    this.updateStatus();
+    if (this.plot) {
+      this.plot.batch(() => {
+        this.plot.setData(this.data(), false);
+        this.plot.setScale('x', { min: lo, max: hi });
+      });
+      this.updateStatus();
+    }
+    this.options.onViewChange?.(this.view);
   }
 
   reset() {

@@ -1,13 +1,16 @@
 // The result view: rattle metrics per gear, mesh and natural frequencies, spectra with
 // peaks and overlay, time histories, the time-frequency map and the mode shapes.
 //
-// Sections the result does not carry are shown as "not available"; spectra, peaks and the
-// time-frequency map fall back to being computed here from the time histories, labelled so.
+// The view works from the result summary (GET .../result: metrics, modes, peaks, the channel
+// index, spectra and time-frequency maps at plot resolution) and fetches the time histories
+// it shows from the channel endpoint, at the plot's width for the visible window: on first
+// view the shown channels of the shown group, again for each zoom or pan. Sections the
+// summary does not carry are shown as "not available".
 
 import { h, svg, fmt } from './dom.js';
 import { LinePlot, PALETTE } from './plots.js';
 import { HeatMap } from './heatmap.js';
-import { spectraFromHistories, findPeaks, stft } from './spectrum.js';
+import * as api from './api.js';
 import { GEARS } from './form.js';
 
 const SPECTRUM_GROUPS = [
@@ -186,7 +189,7 @@ export class ResultView {
 
   // ---- spectra ------------------------------------------------------------------------
 
-  /** The spectra of a result for one group: from the result, else computed here. */
+  /** The spectra of a result for one group (the summary's, at plot resolution). */
   spectraOf(result, group) {
     let cache = this.spectrumCache.get(result);
     if (!cache) this.spectrumCache.set(result, (cache = {}));
@@ -196,11 +199,6 @@ export class ResultView {
     if (sp?.frequency_hz && sp.channels) {
       const names = Object.keys(sp.channels).filter(group.match).sort(channelOrder);
       if (names.length) out = { frequency_hz: sp.frequency_hz, channels: Object.fromEntries(names.map((n) => [n, sp.channels[n]])), fromResult: true };
-    }
-    if (!out && result?.time_histories?.channels) {
-      const th = result.time_histories;
-      const names = Object.keys(th.channels).filter(group.match).sort(channelOrder);
-      if (names.length) out = spectraFromHistories(th, names);
     }
     cache[group.key] = out;
     return out;
@@ -258,7 +256,7 @@ export class ResultView {
     // peaks: the result's, else the largest local maxima here
     const peaks = [];
     for (const n of names) {
-      const list = Array.isArray(r.peaks?.[n]) ? r.peaks[n] : findPeaks(sp.frequency_hz, sp.channels[n], 3);
+      const list = Array.isArray(r.peaks?.[n]) ? r.peaks[n] : [];
       for (const p of list.slice(0, 5)) peaks.push({ channel: n, ...p });
     }
     const markers = [];
@@ -280,7 +278,8 @@ export class ResultView {
         }),
         h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
     const plotBox = h('div', { id: 'spectrum-plot', 'aria-label': `Amplitude spectra of ${group.label}; keys: + and − zoom, arrows pan, 0 resets` });
-    const source = sp.fromResult ? '' : ` Computed in the browser from the time histories (Hann window, one-sided amplitude): this result has no spectra of ${group.label.toLowerCase()}.`;
+    const bins = r.spectra?.bins;
+    const source = bins > sp.frequency_hz.length ? ` Drawn at plot resolution: ${sp.frequency_hz.length.toLocaleString('en')} points, each the largest of its ${Math.ceil(bins / sp.frequency_hz.length)} bins; the full spectra are in the downloads.` : '';
     box.replaceChildren(controls, toggles,
       h('p', { class: 'hint', id: 'spectrum-hint' }, `Amplitude (${group.unit}) against frequency. Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
       plotBox,
@@ -314,24 +313,26 @@ export class ResultView {
   renderHistories() {
     const box = this.historyBox;
     const th = this.result?.time_histories;
-    if (!th?.time_s?.length || !th.channels) {
+    const index = (Array.isArray(this.result?.channels) ? this.result.channels : []).filter((c) => c.kind === 'time_history');
+    if (!index.length || !(th?.end_s > th?.start_s) || !this.meta?.id) {
       box.replaceChildren(notAvailable('Time histories'));
       return;
     }
     this.historyState ??= { group: 'displacement', hidden: {} };
     const st = this.historyState;
-    const groups = HISTORY_GROUPS.filter((g) => Object.keys(th.channels).some(g.match));
+    const all = index.map((c) => c.name);
+    const groups = HISTORY_GROUPS.filter((g) => all.some(g.match));
     if (!groups.some((g) => g.key === st.group)) st.group = groups[0]?.key;
     const group = groups.find((g) => g.key === st.group);
-    const names = Object.keys(th.channels).filter(group.match).sort(channelOrder);
+    const names = all.filter(group.match).sort(channelOrder);
     if (!st.hidden[group.key]) {
       st.hidden[group.key] = new Set(group.firstShown ? names.slice(group.firstShown) : []);
     }
     const hidden = st.hidden[group.key];
-    const unitOf = (n) => (th.units?.[n] ?? group.unit).replace('^2', '²');
+    const unitOf = (n) => (index.find((c) => c.name === n)?.unit || group.unit).replace('^2', '²');
     const unit = group.unit || [...new Set(names.map(unitOf))].join(', ');
     const colourOf = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
-    let logY = !!group.logY && names.every((n) => th.channels[n].every((v) => v > 0));
+    let logY = !!group.logY;
     const controls = h('div', { class: 'controls' },
       h('label', {}, 'Channels ', h('select', {
         id: 'history-group',
@@ -345,30 +346,79 @@ export class ResultView {
       names.map((n) => h('label', { class: 'check' },
         h('input', {
           type: 'checkbox', checked: !hidden.has(n),
-          onchange: (e) => { if (e.target.checked) hidden.delete(n); else hidden.add(n); this.historyPlot.setShow(n, e.target.checked); },
+          onchange: (e) => {
+            if (e.target.checked) hidden.delete(n); else hidden.add(n);
+            this.historyPlot.setShow(n, e.target.checked);
+            if (e.target.checked) this.fetchHistories(this.historyPlot.view);
+          },
         }),
         h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
     const plotBox = h('div', { id: 'history-plot', 'aria-label': `Time histories of ${group.label}; keys: + and − zoom, arrows pan, 0 resets` });
+    this.historyLoading = h('p', { class: 'loading', id: 'history-loading', 'aria-live': 'polite' });
     box.replaceChildren(controls, toggles,
-      h('p', { class: 'hint' }, `${th.time_s.length.toLocaleString('en')} samples per channel at ${fmt(th.sample_rate_hz)} Hz, after the discarded start-up; drawn decimated to the screen width.`),
-      plotBox, zoomButtons(() => this.historyPlot));
+      h('p', { class: 'hint' }, `${Number(th.sample_count).toLocaleString('en')} samples per channel at ${fmt(th.sample_rate_hz)} Hz, after the discarded start-up; fetched for the visible window at the plot's width (each pixel column's minimum and maximum, so no spike is lost).`),
+      this.historyLoading, plotBox, zoomButtons(() => this.historyPlot));
     this.historyPlot?.destroy();
-    this.historyPlot = new LinePlot(plotBox, { xLabel: 'time (s)', yLabel: unit ? `${group.label.toLowerCase()} (${unit})` : group.label, logY });
-    this.historyPlot.setTables([{
-      x: th.time_s,
-      series: names.map((n) => ({ label: n, values: th.channels[n], stroke: colourOf(n), show: !hidden.has(n) })),
-    }]);
+    this.history = { names, hidden, colourOf, group };
+    const domain = { min: th.start_s, max: th.end_s };
+    this.historyPlot = new LinePlot(plotBox, {
+      xLabel: 'time (s)', yLabel: unit ? `${group.label.toLowerCase()} (${unit})` : group.label, logY,
+      domain, emptyText: 'Loading…', onViewChange: (view) => this.fetchHistories(view),
+    });
+    this.fetchHistories(domain);
+  }
+
+  /**
+   * Fetches the shown channels of the time-history group for `view` at the plot's width and
+   * draws them; a newer request (zoom, pan, toggle) supersedes an older one.
+   */
+  fetchHistories(view) {
+    clearTimeout(this.historyTimer);
+    this.historyAbort?.abort();
+    const abort = new AbortController();
+    this.historyAbort = abort;
+    // a burst of zoom steps asks once, for the last view
+    this.historyTimer = setTimeout(() => this.loadHistories(view, abort), this.historyPlot?.plot ? 60 : 0);
+  }
+
+  async loadHistories(view, abort) {
+    const plot = this.historyPlot;
+    const { names, hidden, colourOf } = this.history;
+    const shown = names.filter((n) => !hidden.has(n));
+    const th = this.result.time_histories;
+    const from = Math.max(th.start_s, view.min), to = Math.min(th.end_s, view.max);
+    const points = Math.max(100, Math.round(plot.width()));
+    const status = this.historyLoading;
+    let done = 0;
+    status.textContent = `Loading ${shown.length} channel${shown.length === 1 ? '' : 's'}…`;
+    const started = performance.now();
+    let answers;
+    try {
+      answers = await Promise.all(shown.map((n) => api.channel(this.meta.id, n, { from, to, points, signal: abort.signal }).then((a) => {
+        done++;
+        status.textContent = `Loading channels: ${done} of ${shown.length}…`;
+        return a;
+      })));
+    } catch (err) {
+      if (err.name !== 'AbortError') status.textContent = `Cannot load the time histories: ${err.message}`;
+      return;
+    }
+    if (abort.signal.aborted || plot !== this.historyPlot) return;
+    status.textContent = '';
+    const byName = new Map(shown.map((n, i) => [n, answers[i]]));
+    plot.setTables([historyTable(names, byName, colourOf, hidden)], { keepView: true });
+    plot.container.dataset.loaded = String(Number(plot.container.dataset.loaded ?? 0) + 1);
+    plot.container.dataset.envelope = String(answers.some((a) => a.envelope));
+    plot.container.dataset.fetchMs = String(Math.round(performance.now() - started));
+    this.onHistoriesDrawn?.();
   }
 
   // ---- time-frequency map ---------------------------------------------------------------
 
   renderTimeFrequency() {
     const box = this.tfBox;
-    const r = this.result;
-    const fromResult = r?.time_frequency && typeof r.time_frequency === 'object' ? Object.keys(r.time_frequency) : [];
-    const th = r?.time_histories;
-    const computable = th?.channels ? Object.keys(th.channels).filter((n) => /^[xy][12]$|^accel_|^bearing_/.test(n)).sort(channelOrder) : [];
-    const channels = fromResult.length ? fromResult : computable;
+    const maps = this.result?.time_frequency && typeof this.result.time_frequency === 'object' ? this.result.time_frequency : {};
+    const channels = Object.keys(maps).sort(channelOrder);
     if (!channels.length) {
       box.replaceChildren(notAvailable('Time-frequency map'));
       return;
@@ -378,16 +428,8 @@ export class ResultView {
     const canvas = h('canvas', { id: 'tf-canvas', class: 'heatmap', 'aria-label': 'Time-frequency map; arrow keys move the readout cursor' });
     const method = h('p', { class: 'hint' });
     const load = () => {
-      let map;
-      if (fromResult.length) {
-        map = r.time_frequency[this.tfChannel];
-        method.textContent = map?.method ? `Method: ${map.method}.` : '';
-      } else {
-        const t0 = th.time_s[0] ?? 0;
-        map = this.tfCache?.[this.tfChannel] ?? stft(th.channels[this.tfChannel], th.sample_rate_hz, t0);
-        (this.tfCache ??= {})[this.tfChannel] = map;
-        method.textContent = `${map?.method ?? 'STFT'}: this result has no time-frequency section.`;
-      }
+      const map = maps[this.tfChannel];
+      method.textContent = map?.method ? `Method: ${map.method}.` : '';
       this.heat.setMap(map, this.tfChannel);
     };
     box.replaceChildren(
@@ -405,6 +447,38 @@ export class ResultView {
     load();
   }
 
+}
+
+/**
+ * One plot table from channel answers of the same window (the server splits a window the
+ * same way for every channel of a run): an envelope is drawn through each bucket's minimum
+ * at its start and its maximum half-way, samples as they are; channels not fetched (hidden)
+ * have no values.
+ */
+function historyTable(names, byName, colourOf, hidden) {
+  const first = byName.values().next().value;
+  let x = [];
+  if (first?.envelope) {
+    const t = first.time_s;
+    const last = t.length - 1;
+    for (let b = 0; b <= last; b++) {
+      const next = b < last ? t[b + 1] : t[b] + (last > 0 ? t[b] - t[b - 1] : 0);
+      x.push(t[b], (t[b] + next) / 2);
+    }
+  } else if (first) {
+    x = first.time_s;
+  }
+  const valuesOf = (a) => {
+    if (!a) return new Array(x.length).fill(null);
+    if (!a.envelope) return a.values;
+    const out = new Array(2 * a.min.length);
+    for (let b = 0; b < a.min.length; b++) { out[2 * b] = a.min[b]; out[2 * b + 1] = a.max[b]; }
+    return out;
+  };
+  return {
+    x,
+    series: names.map((n) => ({ label: n, values: valuesOf(byName.get(n)), stroke: colourOf(n), show: !hidden.has(n) })),
+  };
 }
 
 /** The modes of a modal result (`{modes: [...]}`) as a table with each shape drawn. */

@@ -1,32 +1,24 @@
 // The share bar of a result: its permanent link /r/{id} with a copy button, downloads
-// (result JSON and CSV), and overlaying a second result, named by its link, on the spectra.
+// (the summary JSON, the time histories and spectra as Parquet and CSV), and overlaying a
+// second result, named by its link, on the spectra.
 
 import * as api from './api.js';
-import { h, download, announce } from './dom.js';
+import { h, announce } from './dom.js';
 
 /**
- * The CSV exports the server offers for a job (its `links.*_csv`), by label. The spectra
- * export is left out for a result without spectra.
+ * The downloads the server offers for a job (its `links.*_parquet` and `links.*_csv`), by
+ * label: the bulk data of the run, full resolution.
  */
-function csvLinks(job, result) {
+function downloadLinks(job) {
   const out = [];
   for (const [key, value] of Object.entries(job?.links ?? {})) {
     const href = typeof value === 'string' ? value : value?.href;
-    if (!href || !/csv/i.test(key + href)) continue;
-    if (/spectr/i.test(key) && result && !result.spectra) continue;
-    const label = key.replace(/_?csv$/i, '').replace(/_/g, ' ');
-    out.push({ label: `${label.charAt(0).toUpperCase()}${label.slice(1)} CSV`, href });
+    const kind = /_(csv|parquet)$/.exec(key)?.[1];
+    if (!href || !kind) continue;
+    const label = key.slice(0, -kind.length - 1).replace(/_/g, ' ');
+    out.push({ label: `${label.charAt(0).toUpperCase()}${label.slice(1)} ${kind === 'csv' ? 'CSV' : 'Parquet'}`, href, kind });
   }
   return out;
-}
-
-/** A CSV of the time histories, made here from the result JSON. */
-export function historiesCsv(result) {
-  const th = result.time_histories;
-  const names = Object.keys(th.channels);
-  const lines = [['time_s', ...names.map((n) => (th.units?.[n] ? `${n} (${th.units[n]})` : n))].join(',')];
-  for (let i = 0; i < th.time_s.length; i++) lines.push([th.time_s[i], ...names.map((n) => th.channels[n][i])].join(','));
-  return lines.join('\n') + '\n';
 }
 
 /**
@@ -36,7 +28,7 @@ export function historiesCsv(result) {
  */
 export function renderShareBar(root, { id, job, result, onOverlay }) {
   const url = api.shareUrl(id);
-  const csv = csvLinks(job, result);
+  const files = downloadLinks(job);
   const status = h('span', { class: 'copy-status', role: 'status' });
   const link = h('input', { id: 'share-link', type: 'text', readOnly: true, value: url, 'aria-label': 'Permanent link to this result', onfocus: (e) => e.target.select() });
   const copy = h('button', {
@@ -80,10 +72,8 @@ export function renderShareBar(root, { id, job, result, onOverlay }) {
       h('label', { for: 'share-link' }, 'Share'), link, copy, status),
     h('div', { class: 'share-row' },
       h('span', { class: 'label' }, 'Download'),
-      h('a', { class: 'button', id: 'download-json', href: api.resultUrl(id), download: `rattle-${id}.json` }, 'Result JSON'),
-      csv.map((l) => h('a', { class: 'button csv', href: l.href, download: '' }, l.label)),
-      // without the server's export, the page writes the time histories itself
-      !csv.length && result?.time_histories ? h('button', { type: 'button', onclick: () => download(`rattle-${id}-time-histories.csv`, historiesCsv(result), 'text/csv') }, 'Time histories CSV') : null),
+      h('a', { class: 'button', id: 'download-json', href: api.resultUrl(id), download: `rattle-${id}.json` }, 'Summary JSON'),
+      result ? files.map((l) => h('a', { class: `button ${l.kind}`, href: l.href, download: '' }, l.label)) : null),
     overlayForm,
   );
 }
