@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
 # All checks and tests of the project, as CI runs them. Installs what a fresh machine lacks
-# (Debian's chromium, the npm packages from their lockfiles).
+# (Debian's chromium, the npm packages from their lockfiles, pyarrow from PyPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The Parquet read-back test (server/tests/cli.rs) reads files with pyarrow.
+if ! python3 -c 'import pyarrow' 2>/dev/null; then
+  echo "tests: installing pyarrow with pip"
+  if ! command -v python3 >/dev/null; then
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq && apt-get install -y -qq python3 python3-pip >/dev/null
+  fi
+  python3 -m pip install --quiet pyarrow 2>/dev/null \
+    || python3 -m pip install --quiet --break-system-packages pyarrow
+fi
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace

@@ -296,7 +296,88 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             "## Batch: {runs} runs of {run_length} s (dopri5 tol=1e-6), `simulate_batch`\n\n{table}\n"
         ),
     );
+    // 5. Writing the result of the full run in each format.
+    w(&mut out, write_costs(&full.result, duration, full.wall)?);
     Ok(out)
+}
+
+/// Wall time and size of writing `result` (a run of `duration` simulated seconds that took
+/// `run_wall` s) in each format, per simulated second, each repeated for at least 0.3 s.
+fn write_costs(
+    result: &model::SimulationResult,
+    duration: f64,
+    run_wall: f64,
+) -> Result<String, String> {
+    use rattle_server::artifacts::{RunData, csv, gzip, summary, write_tables};
+    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+    let (th, sp) = (dir.path().join("t.parquet"), dir.path().join("s.parquet"));
+    let json_path = dir.path().join("r.json");
+    let repeat = |f: &mut dyn FnMut() -> Result<u64, String>| -> Result<(f64, u64), String> {
+        let start = Instant::now();
+        let mut n = 0u32;
+        loop {
+            let bytes = f()?;
+            n += 1;
+            if start.elapsed().as_secs_f64() >= 0.3 {
+                return Ok((start.elapsed().as_secs_f64() / f64::from(n), bytes));
+            }
+        }
+    };
+    let mut rows = Vec::new();
+    rows.push((
+        "full JSON (`--format json`)",
+        repeat(&mut || {
+            let json = serde_json::to_vec(result).map_err(|e| e.to_string())?;
+            std::fs::write(&json_path, &json).map_err(|e| e.to_string())?;
+            Ok(json.len() as u64)
+        })?,
+    ));
+    let data = RunData::from_result(result.clone()).map_err(|e| e.to_string())?;
+    rows.push((
+        "Parquet, both files (`--format parquet`, the service's files)",
+        repeat(&mut || {
+            write_tables(&data, &th, &sp)
+                .map(|r| r.1)
+                .map_err(|e| e.to_string())
+        })?,
+    ));
+    rows.push((
+        "summary JSON, gzip (the service's database row)",
+        repeat(&mut || {
+            let json = serde_json::to_vec(&summary::summary(&data)).map_err(|e| e.to_string())?;
+            gzip(&json)
+                .map(|g| g.len() as u64)
+                .map_err(|e| e.to_string())
+        })?,
+    ));
+    let names = rattle_server::artifacts::columns::column_names(&th).map_err(|e| e.to_string())?;
+    rows.push((
+        "time-histories CSV from the Parquet file",
+        repeat(&mut || {
+            let mut bytes = 0u64;
+            csv::write_csv(th.clone(), names.clone(), false, |b: bytes::Bytes| {
+                bytes += b.len() as u64;
+                true
+            })
+            .map_err(|e| e.to_string())?;
+            Ok(bytes)
+        })?,
+    ));
+    let mut table = String::from(
+        "| format | ms / sim s | MB / sim s | share of the run's wall time |\n|---|---|---|---|",
+    );
+    for (label, (wall, bytes)) in rows {
+        let _ = write!(
+            table,
+            "\n| {label} | {:.1} | {:.2} | {:.0} % |",
+            1e3 * wall / duration,
+            bytes as f64 / 1e6 / duration,
+            100.0 * wall / (run_wall + wall)
+        );
+    }
+    Ok(format!(
+        "## Writing the result of the full run ({duration} s), per simulated second\n\n{table}\n"
+    ))
 }
 
 /// The tolerance of the reference ensemble: 100 x tighter than the default.

@@ -6,10 +6,15 @@
 mod bench;
 
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 use model::{Gearbox, reference_config};
-use std::io::Write;
-use std::path::PathBuf;
+use rattle_server::artifacts::{RunData, write_tables};
+use rayon::prelude::*;
+use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Rattle: idle gear rattle of a manual transmission, by the tribo-dynamic model of
 /// Tangasawi, Theodossiades and Rahnejat (2007).
@@ -24,15 +29,22 @@ pub struct Cli {
 enum Command {
     /// Print the reference gearbox configuration (JSON) on standard output.
     ReferenceConfig,
-    /// Run a simulation and write the result JSON. Several `--config` files run as a
-    /// parallel batch; their results go to `--out-dir` as `<config stem>.result.json`.
+    /// Run a simulation and write its result: the full JSON document, or Apache Parquet
+    /// (`<out>` holds `time_s` and every time-history channel, the summary JSON in its file
+    /// metadata `rattle.summary`; `<out stem>.spectra.parquet` the full-resolution spectra).
+    /// Several `--config` files run as a parallel batch; their results go to `--out-dir` as
+    /// `<config stem>.result.json` or `<config stem>.parquet`. On a terminal a progress bar
+    /// shows the simulated time and an estimate of the time left.
     Simulate {
         /// Configuration file (JSON); repeat for a batch.
         #[arg(long, required = true)]
         config: Vec<PathBuf>,
-        /// Where to write the result of a single run (default: standard output).
+        /// Where to write the result of a single run (default: standard output, JSON only).
         #[arg(long, conflicts_with = "out_dir")]
         out: Option<PathBuf>,
+        /// `json` or `parquet` (default: from the extension of `--out`, else JSON).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
         /// Directory for the results of a batch (default: beside each configuration).
         #[arg(long)]
         out_dir: Option<PathBuf>,
@@ -66,6 +78,31 @@ enum Command {
     },
     /// Run the HTTP service (API, share links, web page) until SIGINT or SIGTERM.
     Serve(rattle_server::Settings),
+}
+
+/// The file format of `rattle simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    /// The full result document (`model_version`, `metrics`, `time_histories`, ...).
+    Json,
+    /// Apache Parquet: time histories, and the spectra beside (`*.spectra.parquet`).
+    Parquet,
+}
+
+impl Format {
+    /// The format asked for, else the one of the output's extension, else JSON.
+    fn resolve(asked: Option<Format>, out: Option<&Path>) -> Format {
+        asked.unwrap_or_else(|| {
+            let parquet = out
+                .and_then(Path::extension)
+                .is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
+            if parquet {
+                Format::Parquet
+            } else {
+                Format::Json
+            }
+        })
+    }
 }
 
 /// Runs the command line; failures print a message on standard error and exit non-zero.
@@ -105,14 +142,30 @@ fn execute(command: Command) -> Result<(), String> {
             config,
             out_dir,
             threads,
+            format,
             ..
-        } if config.len() > 1 || out_dir.is_some() => batch(&config, out_dir.as_deref(), threads),
-        Command::Simulate { config, out, .. } => {
+        } if config.len() > 1 || out_dir.is_some() => batch(
+            &config,
+            out_dir.as_deref(),
+            threads,
+            format.unwrap_or(Format::Json),
+        ),
+        Command::Simulate {
+            config,
+            out,
+            format,
+            ..
+        } => {
+            let format = Format::resolve(format, out.as_deref());
+            if format == Format::Parquet && out.is_none() {
+                return Err("--format parquet writes files: give --out FILE.parquet".into());
+            }
             let gearbox = load_gearbox(&config[0])?;
-            let result =
-                model::simulate(&gearbox).map_err(|e| format!("simulation failed: {e}"))?;
-            let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
-            write_output(out.as_deref(), &json)
+            let progress = Progress::new(gearbox.config().simulation.duration_s);
+            let result = model::simulate_with(&gearbox, |f| progress.advance(0, f))
+                .map_err(|e| format!("simulation failed: {e}"))?;
+            progress.finish();
+            write_result(result, out.as_deref(), format)
         }
         Command::ValidationReport { out } => {
             let report = crate::report::validation_report(&model::reference_gearbox())?;
@@ -129,12 +182,102 @@ fn execute(command: Command) -> Result<(), String> {
     }
 }
 
-/// Runs several configurations in parallel; each result goes to `<stem>.result.json` in
-/// `out_dir` (or beside its configuration). Every failure is reported.
+/// Writes a result in `format` to `out` (JSON: standard output without `out`).
+fn write_result(
+    result: model::SimulationResult,
+    out: Option<&Path>,
+    format: Format,
+) -> Result<(), String> {
+    match (format, out) {
+        (Format::Json, out) => {
+            let json = serde_json::to_vec(&result).map_err(|e| e.to_string())?;
+            write_output(out, &json)
+        }
+        (Format::Parquet, Some(path)) => {
+            let data = RunData::from_result(result).map_err(|e| e.to_string())?;
+            write_tables(&data, path, &spectra_path(path))
+                .map(|_| ())
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        }
+        (Format::Parquet, None) => Err("Parquet needs an output file".into()),
+    }
+}
+
+/// `run.parquet` -> `run.spectra.parquet`, beside it.
+fn spectra_path(path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy());
+    path.with_file_name(format!("{stem}.spectra.parquet"))
+}
+
+/// A progress bar over the simulated time of one or more runs, on standard error when it is
+/// a terminal; nothing at all otherwise.
+struct Progress {
+    bar: Option<ProgressBar>,
+    /// Simulated time of every run, s.
+    durations: Vec<f64>,
+    /// Fraction done of every run, as f64 bits.
+    done: Vec<AtomicU64>,
+}
+
+impl Progress {
+    fn new(duration_s: f64) -> Progress {
+        Progress::batch(vec![duration_s])
+    }
+
+    fn batch(durations: Vec<f64>) -> Progress {
+        let total: f64 = durations.iter().sum();
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(1000);
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{bar:40} {msg} simulated, {elapsed} elapsed, about {eta} left",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            bar.set_message(format!("0 of {total:.3} s"));
+            bar
+        });
+        Progress {
+            bar,
+            done: durations.iter().map(|_| AtomicU64::new(0)).collect(),
+            durations,
+        }
+    }
+
+    /// Run `run` is `fraction` done; never stops it.
+    fn advance(&self, run: usize, fraction: f64) -> ControlFlow<()> {
+        if let Some(bar) = &self.bar {
+            self.done[run].store(fraction.to_bits(), Ordering::Relaxed);
+            let simulated: f64 = self
+                .done
+                .iter()
+                .zip(&self.durations)
+                .map(|(f, d)| f64::from_bits(f.load(Ordering::Relaxed)) * d)
+                .sum();
+            let total: f64 = self.durations.iter().sum();
+            bar.set_position((1000.0 * simulated / total.max(1e-12)) as u64);
+            bar.set_message(format!("{simulated:.3} of {total:.3} s"));
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Runs several configurations in parallel; each result goes to `<stem>.result.json` (or
+/// `<stem>.parquet`) in `out_dir` (or beside its configuration) as soon as it is done.
+/// Every failure is reported.
 fn batch(
     configs: &[PathBuf],
-    out_dir: Option<&std::path::Path>,
+    out_dir: Option<&Path>,
     threads: usize,
+    format: Format,
 ) -> Result<(), String> {
     let gearboxes = configs
         .iter()
@@ -144,25 +287,39 @@ fn batch(
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    let results = model::integrate::batch::simulate_batch(&gearboxes, threads);
-    let mut failures = Vec::new();
-    for (path, result) in configs.iter().zip(results) {
+    let progress = Progress::batch(
+        gearboxes
+            .iter()
+            .map(|g| g.config().simulation.duration_s)
+            .collect(),
+    );
+    let run = |(i, (path, gearbox)): (usize, (&PathBuf, &Gearbox))| -> Result<(), String> {
         let stem = path
             .file_stem()
             .map_or("run".into(), |s| s.to_string_lossy());
-        let dir = out_dir
-            .or(path.parent())
-            .unwrap_or(std::path::Path::new("."));
-        let target = dir.join(format!("{stem}.result.json"));
-        match result {
-            Ok(r) => {
-                let json = serde_json::to_vec(&r).map_err(|e| e.to_string())?;
-                write_output(Some(&target), &json)?;
-                eprintln!("{} -> {}", path.display(), target.display());
-            }
-            Err(e) => failures.push(format!("{}: simulation failed: {e}", path.display())),
+        let dir = out_dir.or(path.parent()).unwrap_or(Path::new("."));
+        let target = dir.join(match format {
+            Format::Json => format!("{stem}.result.json"),
+            Format::Parquet => format!("{stem}.parquet"),
+        });
+        let result = model::simulate_with(gearbox, |f| progress.advance(i, f))
+            .map_err(|e| format!("{}: simulation failed: {e}", path.display()))?;
+        write_result(result, Some(&target), format)?;
+        if progress.bar.is_none() {
+            eprintln!("{} -> {}", path.display(), target.display());
         }
-    }
+        Ok(())
+    };
+    let jobs = configs.iter().zip(&gearboxes).enumerate();
+    let outcomes: Vec<Result<(), String>> = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+    {
+        Ok(pool) => pool.install(|| jobs.collect::<Vec<_>>().into_par_iter().map(run).collect()),
+        Err(_) => jobs.map(run).collect(),
+    };
+    progress.finish();
+    let failures: Vec<String> = outcomes.into_iter().filter_map(Result::err).collect();
     if failures.is_empty() {
         Ok(())
     } else {
@@ -171,7 +328,7 @@ fn batch(
 }
 
 /// Reads and validates a configuration file; every problem is listed with its field path.
-fn load_gearbox(path: &std::path::Path) -> Result<Gearbox, String> {
+fn load_gearbox(path: &Path) -> Result<Gearbox, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read configuration {}: {e}", path.display()))?;
     Gearbox::from_json(&text).map_err(|errors| {
@@ -191,7 +348,7 @@ fn load_gearbox(path: &std::path::Path) -> Result<Gearbox, String> {
     })
 }
 
-fn write_output(out: Option<&std::path::Path>, bytes: &[u8]) -> Result<(), String> {
+fn write_output(out: Option<&Path>, bytes: &[u8]) -> Result<(), String> {
     match out {
         Some(path) => {
             std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))

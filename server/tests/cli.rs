@@ -72,6 +72,65 @@ fn simulate_one_second_of_the_reference_gearbox() {
             .len()
             == t.len()
     );
+
+    // The same run as Parquet (chosen by the extension), read back by pyarrow and compared
+    // value for value with the JSON.
+    let parquet = dir.join("result.parquet");
+    let status = rattle()
+        .args(["simulate", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(&parquet)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert!(dir.join("result.spectra.parquet").is_file());
+    let has_pyarrow = Command::new("python3")
+        .args(["-c", "import pyarrow"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if has_pyarrow {
+        let script = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../tests/python/check_parquet.py"
+        );
+        let out = Command::new("python3")
+            .arg(script)
+            .arg(&parquet)
+            .arg(dir.join("result.spectra.parquet"))
+            .arg(&result)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        eprintln!("{}", String::from_utf8_lossy(&out.stdout));
+    } else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "pyarrow is missing (scripts/test.sh installs it with pip)"
+        );
+        eprintln!("pyarrow missing: the Parquet file was not read back in Python");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn parquet_needs_an_output_file() {
+    let dir = temp_dir("parquet-stdout");
+    let config = dir.join("reference.json");
+    let out = rattle().arg("reference-config").output().unwrap();
+    std::fs::write(&config, &out.stdout).unwrap();
+    let out = rattle()
+        .args(["simulate", "--format", "parquet", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out FILE.parquet"));
     std::fs::remove_dir_all(dir).ok();
 }
 
