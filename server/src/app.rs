@@ -127,6 +127,10 @@ pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
             ))
         })
         .collect();
+    let mut workers: Vec<JoinHandle<()>> = workers;
+    if let Some(keep) = app.settings.keep_results {
+        workers.push(tokio::spawn(retention(app.clone(), keep)));
+    }
     let router = routes::router(AppState(app.clone()));
     let http_shutdown = CancellationToken::new();
     let http = tokio::spawn(
@@ -180,6 +184,43 @@ impl RunningServer {
         }
         self.app.store.close().await;
         tracing::info!("rattle service stopped");
+    }
+}
+
+/// Deletes results older than `keep` now and then (every quarter of `keep`, between a
+/// second and an hour), until shutdown. Their jobs stay, `expired`, saying when and why.
+async fn retention(app: Arc<App>, keep: Duration) {
+    let every = (keep / 4).clamp(Duration::from_secs(1), Duration::from_secs(3600));
+    loop {
+        let now = crate::jobs::store::now_ms();
+        let cutoff = now - keep.as_millis().min(i64::MAX as u128) as i64;
+        let stamp = humantime::format_rfc3339_seconds(std::time::SystemTime::now());
+        let reason = format!(
+            "the result was deleted on {stamp} by this server's retention setting: results are \
+             kept {} after their run (the configuration is still here: run it again to get \
+             the same result)",
+            humantime::format_duration(keep)
+        );
+        match app.store.expire_finished_before(cutoff, &reason).await {
+            Ok(ids) => {
+                for id in &ids {
+                    if let Err(e) = app.artifacts.remove(id) {
+                        tracing::warn!(job = %id, error = %e, "cannot remove the files");
+                    }
+                }
+                if !ids.is_empty() {
+                    tracing::info!(
+                        results = ids.len(),
+                        "results deleted by the retention setting"
+                    );
+                }
+            }
+            Err(e) => tracing::error!(error = %e, "retention sweep failed"),
+        }
+        tokio::select! {
+            () = tokio::time::sleep(every) => {}
+            () = app.runner.shutdown_requested() => return,
+        }
     }
 }
 

@@ -350,7 +350,9 @@ fn write_costs(
                 .map_err(|e| e.to_string())
         })?,
     ));
-    let names = rattle_server::artifacts::columns::column_names(&th).map_err(|e| e.to_string())?;
+    let names = rattle_server::artifacts::columns::TableFile::open(&th)
+        .map_err(|e| e.to_string())?
+        .names();
     rows.push((
         "time-histories CSV from the Parquet file",
         repeat(&mut || {

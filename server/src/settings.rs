@@ -33,6 +33,12 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_ARTIFACTS_MAX_MB", default_value_t = 4096)]
     pub artifacts_max_mb: u64,
 
+    /// How long results are kept after their run finished, e.g. `90d` or `30days` (unset:
+    /// for ever). An older result is deleted with its files; its job stays as `expired`,
+    /// with its configuration, so that its share link says when and why it went.
+    #[arg(long, env = "RATTLE_KEEP_RESULTS", value_parser = parse_duration)]
+    pub keep_results: Option<Duration>,
+
     /// Number of simulations run at the same time (default: the number of cores).
     #[arg(long, env = "RATTLE_WORKERS")]
     pub workers: Option<usize>,
@@ -78,6 +84,7 @@ impl Settings {
             database_url: None,
             artifacts_dir: None,
             artifacts_max_mb: 4096,
+            keep_results: None,
             data_dir: data_dir.into(),
             workers: None,
             queue_capacity: 64,

@@ -161,7 +161,7 @@ export function idFromLink(text) {
 }
 
 /** Polls a job until it leaves queued/running; calls onUpdate with every status read. */
-export async function pollUntilDone(id, { onUpdate, signal, intervalMs = 250 } = {}) {
+export async function pollUntilDone(id, { onUpdate, signal, intervalMs = 100 } = {}) {
   let failures = 0;
   for (;;) {
     let status;

@@ -211,7 +211,7 @@ async function watchJob(id, first) {
   refreshRuns();
   if (final.status === 'succeeded') {
     announce('Simulation finished');
-    await openResult(id, { push: true });
+    await openResult(id, { push: true, job: final });
   } else {
     const msg = errorText(final);
     $('run-percent').textContent = `${final.status}${msg ? `: ${msg}` : ''}`;
@@ -296,7 +296,7 @@ async function refreshRuns() {
 
 // ---- result -----------------------------------------------------------------------------
 
-async function openResult(id, { push }) {
+async function openResult(id, { push, job: known = null }) {
   state.shownId = id;
   if (push && location.pathname !== `/r/${id}`) history.pushState({}, '', `/r/${encodeURIComponent(id)}`);
   selectTab('result');
@@ -306,7 +306,8 @@ async function openResult(id, { push }) {
     h('progress', { id: 'result-loading', 'aria-label': 'Loading the result' }));
   let job;
   try {
-    job = await api.job(id);
+    // the final status of a run just watched is the job already
+    job = known?.config ? known : await api.job(id);
   } catch (err) {
     $('result-state').textContent = err.status === 404 ? 'No result has this id.' : `Cannot load: ${err.message}`;
     view.replaceChildren();
@@ -317,6 +318,14 @@ async function openResult(id, { push }) {
     $('result-state').textContent = `This run is ${job.status}; the result opens when it finishes.`;
     view.replaceChildren();
     if (state.watching?.id !== id) watchJob(id, job);
+    return;
+  }
+  if (job.status === 'expired') {
+    // deleted by the server's retention setting: the link says so, and offers the rerun
+    $('result-state').textContent = `This result is no longer stored: ${errorText(job)}`;
+    view.replaceChildren();
+    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
+    if (job.config) head.append(h('button', { type: 'button', onclick: () => { setConfig(structuredClone(job.config)); selectTab('configure', { focus: true }); history.pushState({}, '', '/'); } }, 'Edit this configuration'));
     return;
   }
   if (job.status !== 'succeeded') {

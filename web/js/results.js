@@ -108,9 +108,10 @@ export class ResultView {
           h('h3', { id: 'h-modes' }, 'Linearised modes'),
           this.modesBox)),
     );
+    // the time histories first: their channels are fetched while the rest is drawn
+    this.renderHistories();
     this.renderModes();
     this.renderSpectra();
-    this.renderHistories();
     this.renderTimeFrequency();
   }
 

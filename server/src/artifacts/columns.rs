@@ -5,14 +5,18 @@
 //! Layout of a file: the axis column first (`time_s` or `frequency_hz`), then one `DOUBLE`
 //! column per channel in name order, every column required (no nulls); each field carries
 //! its unit in the Arrow field metadata (`unit`), the file its `rattle.*` key-value metadata.
-//! Row groups of [`ROWS_PER_GROUP`] rows; zstd per column chunk; plain encoding (readable by
-//! every Parquet reader, MATLAB's included).
+//! Row groups of [`ROWS_PER_GROUP`] rows; zstd level 1 per column chunk (the doubles of a
+//! chaotic response hardly compress: level 1 gets what there is, fastest); plain encoding
+//! (readable by every Parquet reader, MATLAB's included).
 
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 use parquet::arrow::ProjectionMask;
-use parquet::arrow::arrow_reader::{ParquetRecordBatchReaderBuilder, RowSelection, RowSelector};
+use parquet::arrow::arrow_reader::{
+    ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder, RowSelection,
+    RowSelector,
+};
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
@@ -78,7 +82,7 @@ pub fn write<W: Write + Send>(
     );
     let schema = Arc::new(Schema::new(fields));
     let props = WriterProperties::builder()
-        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?))
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?))
         .set_dictionary_enabled(false)
         .set_max_row_group_row_count(Some(ROWS_PER_GROUP))
         .set_key_value_metadata(Some(
@@ -135,72 +139,176 @@ pub struct ColumnWindow {
     pub values: Vec<f64>,
 }
 
-/// Number of rows of the table in `path`.
-pub fn row_count(path: &Path) -> Result<usize, ColumnsError> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
-    Ok(builder.metadata().file_metadata().num_rows().max(0) as usize)
+/// The uniform axis of a table: row count, first and last value, step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// Rows.
+    pub count: usize,
+    /// First value.
+    pub first: f64,
+    /// Last value.
+    pub last: f64,
+    /// Difference of the first two values (0 with fewer than two rows).
+    pub step: f64,
 }
 
-/// Reads the rows `rows` of `axis` and `column`, decoding only the row groups they touch.
-pub fn read_window(
-    path: &Path,
-    axis: &str,
-    column: &str,
-    rows: Range<usize>,
-) -> Result<ColumnWindow, ColumnsError> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
-    let total = builder.metadata().file_metadata().num_rows().max(0) as usize;
-    let (lo, hi) = (rows.start.min(total), rows.end.min(total));
-    let index_of = |name: &str| {
-        builder
+/// A table file whose footer has been read once: the reads that follow decode only the
+/// column chunks they need.
+#[derive(Debug, Clone)]
+pub struct TableFile {
+    path: std::path::PathBuf,
+    meta: ArrowReaderMetadata,
+}
+
+impl TableFile {
+    /// Opens the table at `path` and reads its footer.
+    pub fn open(path: &Path) -> Result<TableFile, ColumnsError> {
+        let meta = ArrowReaderMetadata::load(&File::open(path)?, ArrowReaderOptions::default())?;
+        Ok(TableFile {
+            path: path.to_path_buf(),
+            meta,
+        })
+    }
+
+    fn builder(&self) -> Result<ParquetRecordBatchReaderBuilder<File>, ColumnsError> {
+        Ok(ParquetRecordBatchReaderBuilder::new_with_metadata(
+            File::open(&self.path)?,
+            self.meta.clone(),
+        ))
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.meta.metadata().file_metadata().num_rows().max(0) as usize
+    }
+
+    /// The column names, in file order (the axis first).
+    pub fn names(&self) -> Vec<String> {
+        self.meta
+            .schema()
+            .fields()
+            .iter()
+            .map(|f| f.name().clone())
+            .collect()
+    }
+
+    /// The unit of `column` (from its field metadata).
+    pub fn unit(&self, column: &str) -> Option<String> {
+        let schema = self.meta.schema();
+        let field = schema.field_with_name(column).ok()?;
+        field.metadata().get("unit").cloned()
+    }
+
+    fn index_of(&self, name: &str) -> Result<usize, ColumnsError> {
+        self.meta
             .schema()
             .index_of(name)
             .map_err(|_| ColumnsError::NoColumn(name.to_string()))
-    };
-    let (ia, ic) = (index_of(axis)?, index_of(column)?);
-    let mut out = ColumnWindow {
-        first: lo,
-        axis: Vec::with_capacity(hi - lo),
-        values: Vec::with_capacity(hi - lo),
-    };
-    if lo >= hi {
-        return Ok(out);
     }
-    // The row groups holding [lo, hi), and the rows wanted inside them.
-    let mut groups = Vec::new();
-    let mut group_start = 0;
-    let mut first_start = None;
-    for (g, rg) in builder.metadata().row_groups().iter().enumerate() {
-        let n = rg.num_rows().max(0) as usize;
-        if group_start < hi && group_start + n > lo {
-            groups.push(g);
-            first_start.get_or_insert(group_start);
+
+    /// The axis column `axis` (reads three values).
+    pub fn axis(&self, axis: &str) -> Result<Axis, ColumnsError> {
+        let n = self.rows();
+        let head = self.read_window(axis, axis, 0..2)?;
+        let tail = self.read_window(axis, axis, n.saturating_sub(1)..n)?;
+        let first = head.axis.first().copied().unwrap_or(0.0);
+        Ok(Axis {
+            count: n,
+            first,
+            last: tail.axis.first().copied().unwrap_or(first),
+            step: head.axis.get(1).map_or(0.0, |x| x - first),
+        })
+    }
+
+    /// Reads the rows `rows` of `axis` and `column`, decoding only the row groups they touch.
+    pub fn read_window(
+        &self,
+        axis: &str,
+        column: &str,
+        rows: Range<usize>,
+    ) -> Result<ColumnWindow, ColumnsError> {
+        let total = self.rows();
+        let (lo, hi) = (rows.start.min(total), rows.end.min(total));
+        let (ia, ic) = (self.index_of(axis)?, self.index_of(column)?);
+        let mut out = ColumnWindow {
+            first: lo,
+            axis: Vec::with_capacity(hi.saturating_sub(lo)),
+            values: Vec::with_capacity(hi.saturating_sub(lo)),
+        };
+        if lo >= hi {
+            return Ok(out);
         }
-        group_start += n;
+        // The row groups holding [lo, hi), and the rows wanted inside them.
+        let mut groups = Vec::new();
+        let mut group_start = 0;
+        let mut first_start = None;
+        for (g, rg) in self.meta.metadata().row_groups().iter().enumerate() {
+            let n = rg.num_rows().max(0) as usize;
+            if group_start < hi && group_start + n > lo {
+                groups.push(g);
+                first_start.get_or_insert(group_start);
+            }
+            group_start += n;
+        }
+        let skip = lo - first_start.unwrap_or(lo);
+        let selection =
+            RowSelection::from(vec![RowSelector::skip(skip), RowSelector::select(hi - lo)]);
+        let builder = self.builder()?;
+        let mask = ProjectionMask::roots(builder.parquet_schema(), [ia, ic]);
+        let reader = builder
+            .with_projection(mask)
+            .with_row_groups(groups)
+            .with_row_selection(selection)
+            .with_batch_size(ROWS_PER_GROUP)
+            .build()?;
+        // Projected columns come in file order.
+        let (pa, pc) = match ia.cmp(&ic) {
+            std::cmp::Ordering::Equal => (0, 0),
+            std::cmp::Ordering::Less => (0, 1),
+            std::cmp::Ordering::Greater => (1, 0),
+        };
+        for batch in reader {
+            let batch = batch?;
+            out.axis.extend(floats(batch.column(pa))?.values().iter());
+            out.values.extend(floats(batch.column(pc))?.values().iter());
+        }
+        Ok(out)
     }
-    let skip = lo - first_start.unwrap_or(lo);
-    let selection = RowSelection::from(vec![RowSelector::skip(skip), RowSelector::select(hi - lo)]);
-    let mask = ProjectionMask::roots(builder.parquet_schema(), [ia, ic]);
-    let reader = builder
-        .with_projection(mask)
-        .with_row_groups(groups)
-        .with_row_selection(selection)
-        .with_batch_size(ROWS_PER_GROUP)
-        .build()?;
-    // Projected columns come in file order.
-    let (pa, pc) = if ia == ic {
-        (0, 0)
-    } else if ia < ic {
-        (0, 1)
-    } else {
-        (1, 0)
-    };
-    for batch in reader {
-        let batch = batch?;
-        out.axis.extend(floats(batch.column(pa))?.values().iter());
-        out.values.extend(floats(batch.column(pc))?.values().iter());
+
+    /// Calls `each` with consecutive batches (about [`ROWS_PER_GROUP`] rows) of the columns
+    /// `names` (in that order); stops early when `each` returns false.
+    pub fn for_each_batch(
+        &self,
+        names: &[String],
+        mut each: impl FnMut(&[&[f64]]) -> bool,
+    ) -> Result<(), ColumnsError> {
+        let indices = names
+            .iter()
+            .map(|n| self.index_of(n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let builder = self.builder()?;
+        let mask = ProjectionMask::roots(builder.parquet_schema(), indices.iter().copied());
+        let reader = builder
+            .with_projection(mask)
+            .with_batch_size(ROWS_PER_GROUP)
+            .build()?;
+        for batch in reader {
+            let batch = batch?;
+            let columns = names
+                .iter()
+                .map(|n| {
+                    let array = batch
+                        .column_by_name(n)
+                        .ok_or_else(|| ColumnsError::NoColumn(n.clone()))?;
+                    Ok(floats(array)?.values().as_ref())
+                })
+                .collect::<Result<Vec<&[f64]>, ColumnsError>>()?;
+            if !each(&columns) {
+                break;
+            }
+        }
+        Ok(())
     }
-    Ok(out)
 }
 
 fn floats(array: &ArrayRef) -> Result<&Float64Array, ColumnsError> {
@@ -215,100 +323,18 @@ fn floats(array: &ArrayRef) -> Result<&Float64Array, ColumnsError> {
         })
 }
 
-/// The uniform axis of a table: row count, first and last value, step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Axis {
-    /// Rows.
-    pub count: usize,
-    /// First value.
-    pub first: f64,
-    /// Last value.
-    pub last: f64,
-    /// Difference of the first two values (0 with fewer than two rows).
-    pub step: f64,
-}
-
-/// The axis column `axis` of the table in `path` (reads three values).
-pub fn axis_summary(path: &Path, axis: &str) -> Result<Axis, ColumnsError> {
-    let n = row_count(path)?;
-    let head = read_window(path, axis, axis, 0..2)?;
-    let tail = read_window(path, axis, axis, n.saturating_sub(1)..n)?;
-    let first = head.axis.first().copied().unwrap_or(0.0);
-    Ok(Axis {
-        count: n,
-        first,
-        last: tail.axis.first().copied().unwrap_or(first),
-        step: head.axis.get(1).map_or(0.0, |x| x - first),
-    })
-}
-
-/// The unit of `column` (from its field metadata).
-pub fn unit(path: &Path, column: &str) -> Option<String> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).ok()?).ok()?;
-    let schema = builder.schema();
-    let field = schema.field_with_name(column).ok()?;
-    field.metadata().get("unit").cloned()
-}
-
-/// The column names of the table in `path`, in file order (the axis first).
-pub fn column_names(path: &Path) -> Result<Vec<String>, ColumnsError> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
-    Ok(builder
-        .schema()
-        .fields()
-        .iter()
-        .map(|f| f.name().clone())
-        .collect())
-}
-
-/// Calls `each` with consecutive batches (about [`ROWS_PER_GROUP`] rows) of the columns
-/// `names` (in that order); stops early when `each` returns false.
-pub fn for_each_batch(
-    path: &Path,
-    names: &[String],
-    mut each: impl FnMut(&[&[f64]]) -> bool,
-) -> Result<(), ColumnsError> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
-    let indices = names
-        .iter()
-        .map(|n| {
-            builder
-                .schema()
-                .index_of(n)
-                .map_err(|_| ColumnsError::NoColumn(n.clone()))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let mask = ProjectionMask::roots(builder.parquet_schema(), indices.iter().copied());
-    let reader = builder
-        .with_projection(mask)
-        .with_batch_size(ROWS_PER_GROUP)
-        .build()?;
-    for batch in reader {
-        let batch = batch?;
-        let columns = names
-            .iter()
-            .map(|n| {
-                let array = batch
-                    .column_by_name(n)
-                    .ok_or_else(|| ColumnsError::NoColumn(n.clone()))?;
-                Ok(floats(array)?.values().as_ref())
-            })
-            .collect::<Result<Vec<&[f64]>, ColumnsError>>()?;
-        if !each(&columns) {
-            break;
-        }
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn axis_values(n: usize) -> Vec<f64> {
+        (0..n).map(|i| i as f64 / 12_000.0).collect()
+    }
+
     #[test]
     fn a_window_reads_back_exactly_across_row_groups() {
         let n = 3 * ROWS_PER_GROUP + 17;
-        let axis: Vec<f64> = (0..n).map(|i| i as f64 / 12_000.0).collect();
+        let axis = axis_values(n);
         let channels = BTreeMap::from([
             (
                 "b".to_string(),
@@ -327,21 +353,28 @@ mod tests {
             axis_unit: "s",
         };
         write_file(&path, table, vec![("k".into(), "v".into())]).unwrap();
-        assert_eq!(row_count(&path).unwrap(), n);
-        assert_eq!(column_names(&path).unwrap(), ["time_s", "a", "b"]);
+        let file = TableFile::open(&path).unwrap();
+        assert_eq!(file.rows(), n);
+        assert_eq!(file.names(), ["time_s", "a", "b"]);
+        assert_eq!(file.unit("a").as_deref(), Some("m"));
+        let a = file.axis("time_s").unwrap();
+        assert_eq!((a.count, a.first, a.last), (n, 0.0, axis[n - 1]));
+        assert_eq!(a.step, axis[1]);
         let lo = ROWS_PER_GROUP - 5;
-        let w = read_window(&path, "time_s", "b", lo..2 * ROWS_PER_GROUP + 3).unwrap();
+        let w = file
+            .read_window("time_s", "b", lo..2 * ROWS_PER_GROUP + 3)
+            .unwrap();
         assert_eq!(w.first, lo);
         assert_eq!(w.axis, axis[lo..2 * ROWS_PER_GROUP + 3]);
         assert_eq!(w.values, channels["b"][lo..2 * ROWS_PER_GROUP + 3]);
-        let end = read_window(&path, "time_s", "a", n - 2..n + 10).unwrap();
+        let end = file.read_window("time_s", "a", n - 2..n + 10).unwrap();
         assert_eq!(end.values, channels["a"][n - 2..]);
         assert!(matches!(
-            read_window(&path, "time_s", "c", 0..1),
+            file.read_window("time_s", "c", 0..1),
             Err(ColumnsError::NoColumn(_))
         ));
         let mut rows = 0;
-        for_each_batch(&path, &["b".to_string(), "time_s".to_string()], |cols| {
+        file.for_each_batch(&["b".to_string(), "time_s".to_string()], |cols| {
             assert_eq!(cols[1][0], axis[rows]);
             rows += cols[0].len();
             true

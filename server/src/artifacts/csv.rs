@@ -73,7 +73,7 @@ pub fn write_csv(
         Ok(true)
     };
     let mut send = |b: Bytes| sink.send(b);
-    columns::for_each_batch(&path, &columns, |cols| {
+    columns::TableFile::open(&path)?.for_each_batch(&columns, |cols| {
         let rows = cols.first().map_or(0, |c| c.len());
         for i in 0..rows {
             for (j, c) in cols.iter().enumerate() {

@@ -26,6 +26,9 @@ pub enum Status {
     Failed,
     /// Cancelled on request.
     Cancelled,
+    /// Succeeded, and its result was deleted by the retention setting; `error` says when.
+    /// The job and its configuration stay, so its link can say what happened.
+    Expired,
 }
 
 impl Status {
@@ -37,12 +40,16 @@ impl Status {
             Status::Succeeded => "succeeded",
             Status::Failed => "failed",
             Status::Cancelled => "cancelled",
+            Status::Expired => "expired",
         }
     }
 
     /// Whether the job will not change any more.
     pub fn is_final(self) -> bool {
-        matches!(self, Status::Succeeded | Status::Failed | Status::Cancelled)
+        matches!(
+            self,
+            Status::Succeeded | Status::Failed | Status::Cancelled | Status::Expired
+        )
     }
 }
 
@@ -55,6 +62,7 @@ impl FromStr for Status {
             "succeeded" => Status::Succeeded,
             "failed" => Status::Failed,
             "cancelled" => Status::Cancelled,
+            "expired" => Status::Expired,
             other => return Err(format!("unknown job status {other:?}")),
         })
     }
@@ -427,6 +435,45 @@ impl Store {
         .execute(&self.pool)
         .await?;
         Ok(updated.rows_affected())
+    }
+
+    /// Retention: the succeeded jobs that finished before `cutoff_ms` become `expired` with
+    /// `reason`, and their summaries and result documents are deleted (the job rows and
+    /// their configurations stay). Returns the ids, whose files are to be removed.
+    pub async fn expire_finished_before(
+        &self,
+        cutoff_ms: i64,
+        reason: &str,
+    ) -> Result<Vec<String>, sqlx::Error> {
+        let ids: Vec<(String,)> = sqlx::query_as(
+            "SELECT id FROM simulations WHERE status = 'succeeded' AND finished_at < $1",
+        )
+        .bind(cutoff_ms)
+        .fetch_all(&self.pool)
+        .await?;
+        let mut expired = Vec::with_capacity(ids.len());
+        for (id,) in ids {
+            let mut tx = self.pool.begin().await?;
+            let updated = sqlx::query(
+                "UPDATE simulations SET status = 'expired', error = $1 \
+                 WHERE id = $2 AND status = 'succeeded'",
+            )
+            .bind(reason)
+            .bind(&id)
+            .execute(&mut *tx)
+            .await?;
+            if updated.rows_affected() == 1 {
+                for table in ["summaries", "results"] {
+                    sqlx::query(&format!("DELETE FROM {table} WHERE simulation_id = $1"))
+                        .bind(&id)
+                        .execute(&mut *tx)
+                        .await?;
+                }
+                expired.push(id);
+            }
+            tx.commit().await?;
+        }
+        Ok(expired)
     }
 
     /// The gzip-compressed summary JSON of a succeeded job.

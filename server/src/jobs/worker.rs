@@ -122,6 +122,11 @@ impl Runner {
         self.typical_run_ms.load(Ordering::Relaxed) as f64 / 1000.0
     }
 
+    /// Resolves once shutdown was asked for.
+    pub async fn shutdown_requested(&self) {
+        self.shutdown.cancelled().await;
+    }
+
     /// Shutdown: workers take no new jobs, running jobs stop and go back to the queue.
     pub fn stop(&self) {
         self.stopping.store(true, Ordering::SeqCst);

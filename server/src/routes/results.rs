@@ -71,6 +71,9 @@ async fn blocking<T: Send + 'static>(
 /// summary and files first (once: restoring is serialised, a second caller finds it done).
 async fn summary_gz(state: &AppState, id: &str) -> Result<Vec<u8>, ApiError> {
     let job = find(state, id).await?;
+    if let (Status::Expired, Some(why)) = (job.status, &job.error) {
+        return Err(ApiError::Gone(why.clone()));
+    }
     if job.status != Status::Succeeded {
         let why = match (&job.status, &job.error) {
             (Status::Failed, Some(e)) => format!("the simulation failed: {e}"),
@@ -407,7 +410,8 @@ fn read_channel(
     r: &ChannelRef,
     q: &ChannelQuery,
 ) -> Result<Response, ApiError> {
-    let names = columns::column_names(path).map_err(columns_error)?;
+    let table = columns::TableFile::open(path).map_err(columns_error)?;
+    let names = table.names();
     if !names.iter().skip(1).any(|n| *n == r.column) {
         let prefix = if r.file == SPECTRA {
             SPECTRUM_PREFIX
@@ -424,7 +428,7 @@ fn read_channel(
             list.join(", ")
         )));
     }
-    let axis = columns::axis_summary(path, r.axis).map_err(columns_error)?;
+    let axis = table.axis(r.axis).map_err(columns_error)?;
     let (lo, hi) = (axis.first, axis.last);
     let mut errors = Vec::new();
     let mut check = |key: &str, v: Option<f64>| {
@@ -458,11 +462,12 @@ fn read_channel(
     } else {
         0..axis.count
     };
-    let window =
-        columns::read_window(path, r.axis, &r.column, rows.clone()).map_err(columns_error)?;
+    let window = table
+        .read_window(r.axis, &r.column, rows.clone())
+        .map_err(columns_error)?;
     let n = window.values.len();
     let buckets = q.points.map(|p| p as usize).filter(|&p| n > 2 * p);
-    let unit = unit_of(path, &r.column);
+    let unit = table.unit(&r.column).unwrap_or_default();
     let headers = |layout: &str, count: usize, dtype: &str| {
         let mut h = HeaderMap::new();
         let mut put = |k: &'static str, v: String| {
@@ -563,10 +568,6 @@ fn json_response(body: &Value) -> Response {
         .into_response()
 }
 
-fn unit_of(path: &std::path::Path, column: &str) -> String {
-    columns::unit(path, column).unwrap_or_default()
-}
-
 /// Query of a CSV export.
 #[derive(Debug, Deserialize, IntoParams)]
 pub struct CsvQuery {
@@ -585,7 +586,12 @@ async fn csv(
     let path = artifact(&state, &id, file).await?;
     let names = {
         let path = path.clone();
-        blocking(move || columns::column_names(&path).map_err(columns_error)).await?
+        blocking(move || {
+            columns::TableFile::open(&path)
+                .map(|t| t.names())
+                .map_err(columns_error)
+        })
+        .await?
     };
     let mut columns = vec![names[0].clone()];
     match query.channels {

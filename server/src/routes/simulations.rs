@@ -36,7 +36,8 @@ pub fn router() -> OpenApiRouter<AppState> {
 pub struct Simulation {
     /// Random id (also the share link `/r/{id}`).
     pub id: String,
-    /// `queued`, `running`, `succeeded`, `failed` or `cancelled`.
+    /// `queued`, `running`, `succeeded`, `failed`, `cancelled` or `expired` (succeeded, and
+    /// the result deleted by the server's retention setting; `error` says when).
     pub status: Status,
     /// Fraction done, 0 to 1.
     pub progress: f64,
@@ -111,7 +112,7 @@ fn rfc3339(ms: i64) -> String {
 fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
     let progress = match job.status {
         Status::Running => state.runner.progress(&job.id).unwrap_or(job.progress),
-        Status::Succeeded => 1.0,
+        Status::Succeeded | Status::Expired => 1.0,
         _ => job.progress,
     };
     let base = format!("/api/v1/simulations/{}", job.id);
@@ -382,7 +383,7 @@ async fn cancel(
     let job = find(&state, &id).await?;
     match job.status {
         Status::Cancelled => Ok(Json(view(&state, job, false))),
-        Status::Succeeded | Status::Failed => Err(ApiError::Conflict(format!(
+        Status::Succeeded | Status::Failed | Status::Expired => Err(ApiError::Conflict(format!(
             "the simulation has {}; it can no longer be cancelled",
             job.status.as_str()
         ))),

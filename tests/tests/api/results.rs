@@ -1,7 +1,7 @@
 //! Light results (issue 10): the summary, channels on demand with exact min/max envelopes,
 //! the Parquet files, eviction and recomputation, and results stored before all this.
 
-use crate::helpers::{JOB_WAIT, TestApp, config, spawn_app};
+use crate::helpers::{JOB_WAIT, TestApp, config, spawn_app, spawn_app_with};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
@@ -273,4 +273,32 @@ async fn a_result_stored_before_summaries_still_opens() {
         .await
         .unwrap();
     assert_eq!(csv.lines().count(), result.time_histories.time_s.len() + 1);
+}
+
+#[tokio::test]
+async fn retention_deletes_old_results_and_their_link_says_so() {
+    let app =
+        spawn_app_with(|s| s.keep_results = Some(std::time::Duration::from_millis(1500))).await;
+    let c = config("kept briefly", 0.03);
+    let id = app.submit_ok(&c).await;
+    assert_eq!(app.wait_final(&id, JOB_WAIT).await["status"], "succeeded");
+    app.wait_until(&id, JOB_WAIT, |s| s["status"] == "expired")
+        .await;
+    let s = app.status(&id).await;
+    let why = s["error"].as_str().unwrap();
+    assert!(
+        why.contains("retention setting") && why.contains("1s 500ms"),
+        "{why}"
+    );
+    assert_eq!(s["config"], c, "the configuration stays, to run it again");
+    for path in ["result", "channels/x1", "result/time-histories.parquet"] {
+        let r = app.get(&format!("/api/v1/simulations/{id}/{path}")).await;
+        assert_eq!(r.status(), StatusCode::GONE, "{path}");
+        let body: Value = r.json().await.unwrap();
+        assert_eq!(body["detail"], why);
+    }
+    assert!(!app.settings.artifacts_dir().join(&id).exists());
+    // The share page is still there (and shows the reason); the same configuration runs again.
+    assert_eq!(app.get(&format!("/r/{id}")).await.status(), StatusCode::OK);
+    assert_eq!(app.submit(&c).await.status(), StatusCode::ACCEPTED);
 }
