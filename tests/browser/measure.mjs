@@ -65,7 +65,8 @@ async function scenario(label, duration, name) {
   const id = await page.evaluate(() => document.body.dataset.resultId);
   const job = await (await context.request.get(`${base}/api/v1/simulations/${id}`)).json();
   const computeMs = new Date(job.finished_at) - new Date(job.started_at);
-  const out = { label, click_to_plots_ms: ms, compute_ms: computeMs, transferred_bytes: bytes, requests, db_growth_bytes: dbBytes() - db0, files_bytes: sizeOf(join(data, 'artifacts', id)) };
+  const page_ms = await page.evaluate(() => ({ first_view: Number(document.getElementById('result-view').dataset.firstViewMs), render: Number(document.getElementById('result-view').dataset.renderMs), fetch: Number(document.getElementById('history-plot').dataset.fetchMs) }));
+  const out = { label, click_to_plots_ms: ms, page_ms, compute_ms: computeMs, transferred_bytes: bytes, requests, db_growth_bytes: dbBytes() - db0, files_bytes: sizeOf(join(data, 'artifacts', id)) };
   console.log(JSON.stringify(out));
   if (process.env.TIMELINE) console.log(timeline.filter((l) => !l.endsWith('…') || true).join('\n'));
   await context.close();

@@ -356,17 +356,22 @@ test('a result with 100 000-sample series draws from envelopes and fetches each 
     const i1 = Math.min(n - 1, Math.floor(Number(q.get('to_s') ?? time_s[n - 1]) * fs + 1e-9));
     const values = channels[name].slice(i0, i1 + 1), t = time_s.slice(i0, i1 + 1);
     const points = Number(q.get('points'));
-    requested.push({ name, i0, i1, points });
+    requested.push({ name, i0, i1, points, format: q.get('format') });
     const m = values.length;
-    if (!(m > 2 * points)) return r.fulfill({ json: { channel: name, envelope: false, first_index: i0, sample_count: m, time_s: t, values } });
-    const starts = [], min = [], max = [];
-    for (let b = 0; b < points; b++) {
-      const s = Math.floor((b * m) / points), e = Math.floor(((b + 1) * m) / points);
-      let lo = Infinity, hi = -Infinity;
-      for (let k = s; k < e; k++) { lo = Math.min(lo, values[k]); hi = Math.max(hi, values[k]); }
-      starts.push(t[s]); min.push(lo); max.push(hi);
+    // as the server answers format=f32: little-endian floats described by headers
+    const headers = { 'x-rattle-window-samples': String(m), 'x-rattle-axis-start': String(t[0]), 'x-rattle-axis-step': String(1 / fs), 'x-rattle-layout': 'samples' };
+    let out = values;
+    if (m > 2 * points) {
+      out = [];
+      for (let b = 0; b < points; b++) {
+        const s = Math.floor((b * m) / points), e = Math.floor(((b + 1) * m) / points);
+        let lo = Infinity, hi = -Infinity;
+        for (let k = s; k < e; k++) { lo = Math.min(lo, values[k]); hi = Math.max(hi, values[k]); }
+        out.push(lo, hi);
+      }
+      headers['x-rattle-layout'] = 'min-max';
     }
-    return r.fulfill({ json: { channel: name, envelope: true, first_index: i0, sample_count: m, buckets: points, time_s: starts, min, max } });
+    return r.fulfill({ body: Buffer.from(new Float32Array(out).buffer), contentType: 'application/octet-stream', headers });
   });
   const t0 = Date.now();
   await page.goto(`${base}/r/synthetic-big`);
@@ -375,11 +380,11 @@ test('a result with 100 000-sample series draws from envelopes and fetches each 
   console.log(`100k samples x 4 channels from envelopes: page ${Date.now() - t0} ms, first view ${await page.getAttribute('#result-view', 'data-first-view-ms')} ms`);
   // one request per shown channel, at the plot's width, for the whole run
   assert.equal(requested.length, 4);
-  assert.ok(requested.every((q) => q.i0 === 0 && q.i1 === n - 1 && q.points >= 300 && q.points < 3000), JSON.stringify(requested));
+  assert.ok(requested.every((q) => q.i0 === 0 && q.i1 === n - 1 && q.points >= 300 && q.points < 3000 && q.format === 'f32'), JSON.stringify(requested));
   const drawn = Number(await page.getAttribute('#history-plot', 'data-points'));
   assert.ok(drawn > 1000 && drawn <= 4 * 2 * requested[0].points + 8, `history points drawn: ${drawn}`);
   const yRange = await page.$eval('#history-plot', (el) => [el.__plot.scales.y.min, el.__plot.scales.y.max]);
-  assert.ok(yRange[1] >= 5e-6 && yRange[0] <= -1e-6, `the spike and the peaks survive: ${yRange}`);
+  assert.ok(yRange[1] >= 4.99e-6 && yRange[0] <= -0.99e-6, `the spike and the peaks survive: ${yRange}`);
   // zoom steps: the local data are re-decimated at once, then the last view is fetched
   requested.length = 0;
   const zoomMs = await page.$eval('#history-plot', (el) => {

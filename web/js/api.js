@@ -24,7 +24,7 @@ export class ApiError extends Error {
   }
 }
 
-async function request(method, path, { body, signal, accept = 'application/json', headers: extra = {} } = {}) {
+async function request(method, path, { body, signal, accept = 'application/json', headers: extra = {}, binary = false } = {}) {
   const headers = { Accept: `${accept}, application/problem+json`, ...extra };
   let payload;
   if (body !== undefined) {
@@ -62,6 +62,7 @@ async function request(method, path, { body, signal, accept = 'application/json'
     });
   }
   if (response.status === 204) return null;
+  if (binary) return { headers: response.headers, buffer: await response.arrayBuffer() };
   return type.includes('json') ? response.json() : response.text();
 }
 
@@ -105,15 +106,36 @@ export function result(id, opts) {
  * GET /api/v1/simulations/{id}/channels/{name}: one channel in the window [from, to] (s for
  * time histories, Hz for `spectrum:` channels), as every sample or, when the window holds
  * more than 2 x points samples, as `points` buckets with each bucket's exact min and max.
+ *
+ * Asked for as little-endian float32 (`format=f32`: 4 bytes a value, no compression to
+ * undo; a third of the gzip JSON, see docs/performance.md) and answered in the JSON shape:
+ * `{envelope, sample_count, time_s, values}` or `{envelope, sample_count, time_s, min, max}`
+ * with `time_s` the time of each sample or of each bucket's first sample.
  */
-export function channel(id, name, { from, to, points, signal } = {}) {
+export async function channel(id, name, { from, to, points, signal } = {}) {
   const spectrum = name.startsWith('spectrum:');
-  const q = new URLSearchParams();
+  const q = new URLSearchParams({ format: 'f32' });
   if (from != null) q.set(spectrum ? 'from_hz' : 'from_s', String(from));
   if (to != null) q.set(spectrum ? 'to_hz' : 'to_s', String(to));
   if (points != null) q.set('points', String(Math.max(1, Math.round(points))));
-  const query = q.toString();
-  return request('GET', `simulations/${encodeURIComponent(id)}/channels/${encodeURIComponent(name)}${query ? `?${query}` : ''}`, { signal });
+  const { headers, buffer } = await request('GET', `simulations/${encodeURIComponent(id)}/channels/${encodeURIComponent(name)}?${q}`, {
+    signal, accept: 'application/octet-stream', binary: true,
+  });
+  const header = (k) => Number(headers.get(`x-rattle-${k}`));
+  const values = new Float32Array(buffer);
+  const n = header('window-samples'), start = header('axis-start'), step = header('axis-step');
+  if (headers.get('x-rattle-layout') === 'min-max') {
+    const buckets = values.length / 2;
+    const time_s = new Array(buckets), min = new Array(buckets), max = new Array(buckets);
+    for (let b = 0; b < buckets; b++) {
+      // bucket b starts at sample floor(b n / buckets) of the window
+      time_s[b] = start + Math.floor((b * n) / buckets) * step;
+      min[b] = values[2 * b];
+      max[b] = values[2 * b + 1];
+    }
+    return { envelope: true, sample_count: n, time_s, min, max };
+  }
+  return { envelope: false, sample_count: n, time_s: Array.from(values, (_, i) => start + i * step), values: Array.from(values) };
 }
 
 /** POST /api/v1/simulations/{id}/cancel. */

@@ -378,8 +378,9 @@ export class ResultView {
     this.historyAbort?.abort();
     const abort = new AbortController();
     this.historyAbort = abort;
-    // a burst of zoom steps asks once, for the last view
-    this.historyTimer = setTimeout(() => this.loadHistories(view, abort), this.historyPlot?.plot ? 60 : 0);
+    // the first view asks at once; a burst of zoom steps asks once, for the last view
+    if (!this.historyPlot?.plot) this.loadHistories(view, abort);
+    else this.historyTimer = setTimeout(() => this.loadHistories(view, abort), 60);
   }
 
   async loadHistories(view, abort) {
