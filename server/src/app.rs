@@ -1,6 +1,7 @@
 //! The application: shared state, start-up (database, recovery, workers, listener) and
 //! graceful shutdown.
 
+use crate::artifacts::Artifacts;
 use crate::jobs::{Runner, Store, worker};
 use crate::routes;
 use crate::settings::Settings;
@@ -20,6 +21,12 @@ pub struct App {
     pub settings: Settings,
     /// Jobs and results.
     pub store: Store,
+    /// The runs' Parquet files.
+    pub artifacts: Artifacts,
+    /// Serialises the restoring of a run's files (from a result document of an earlier
+    /// version, or by computing the run again): one at a time, and a second request for
+    /// the same run finds it done.
+    pub restoring: Mutex<()>,
     /// Running jobs and the workers' wake-up.
     pub runner: Arc<Runner>,
     /// Serialises "is the queue full?" with the insert that follows, so that the queue
@@ -98,16 +105,32 @@ pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
     })?;
     let runner = Arc::new(Runner::new(settings.job_timeout));
     let worker_count = settings.worker_count();
+    let artifacts = Artifacts::new(
+        settings.artifacts_dir(),
+        settings.artifacts_max_mb.saturating_mul(1 << 20),
+    );
     let app = Arc::new(App {
         tokens: settings.tokens(),
+        artifacts: artifacts.clone(),
+        restoring: Mutex::new(()),
         settings,
         store: store.clone(),
         runner: runner.clone(),
         admission: Mutex::new(()),
     });
     let workers = (0..worker_count)
-        .map(|_| tokio::spawn(worker::work(store.clone(), runner.clone())))
+        .map(|_| {
+            tokio::spawn(worker::work(
+                store.clone(),
+                runner.clone(),
+                artifacts.clone(),
+            ))
+        })
         .collect();
+    let mut workers: Vec<JoinHandle<()>> = workers;
+    if let Some(keep) = app.settings.keep_results {
+        workers.push(tokio::spawn(retention(app.clone(), keep)));
+    }
     let router = routes::router(AppState(app.clone()));
     let http_shutdown = CancellationToken::new();
     let http = tokio::spawn(
@@ -161,6 +184,43 @@ impl RunningServer {
         }
         self.app.store.close().await;
         tracing::info!("rattle service stopped");
+    }
+}
+
+/// Deletes results older than `keep` now and then (every quarter of `keep`, between a
+/// second and an hour), until shutdown. Their jobs stay, `expired`, saying when and why.
+async fn retention(app: Arc<App>, keep: Duration) {
+    let every = (keep / 4).clamp(Duration::from_secs(1), Duration::from_secs(3600));
+    loop {
+        let now = crate::jobs::store::now_ms();
+        let cutoff = now - keep.as_millis().min(i64::MAX as u128) as i64;
+        let stamp = humantime::format_rfc3339_seconds(std::time::SystemTime::now());
+        let reason = format!(
+            "the result was deleted on {stamp} by this server's retention setting: results are \
+             kept {} after their run (the configuration is still here: run it again to get \
+             the same result)",
+            humantime::format_duration(keep)
+        );
+        match app.store.expire_finished_before(cutoff, &reason).await {
+            Ok(ids) => {
+                for id in &ids {
+                    if let Err(e) = app.artifacts.remove(id) {
+                        tracing::warn!(job = %id, error = %e, "cannot remove the files");
+                    }
+                }
+                if !ids.is_empty() {
+                    tracing::info!(
+                        results = ids.len(),
+                        "results deleted by the retention setting"
+                    );
+                }
+            }
+            Err(e) => tracing::error!(error = %e, "retention sweep failed"),
+        }
+        tokio::select! {
+            () = tokio::time::sleep(every) => {}
+            () = app.runner.shutdown_requested() => return,
+        }
     }
 }
 

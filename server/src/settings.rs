@@ -23,6 +23,22 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_DATA_DIR", default_value = "data")]
     pub data_dir: PathBuf,
 
+    /// Directory of the stored result artifacts (the Parquet files of every run).
+    /// Default: `artifacts` in the data directory.
+    #[arg(long, env = "RATTLE_ARTIFACTS_DIR")]
+    pub artifacts_dir: Option<PathBuf>,
+
+    /// Most megabytes of run files kept in the artifacts directory (a cache: the least
+    /// recently used runs are evicted beyond, and computed again when asked for).
+    #[arg(long, env = "RATTLE_ARTIFACTS_MAX_MB", default_value_t = 4096)]
+    pub artifacts_max_mb: u64,
+
+    /// How long results are kept after their run finished, e.g. `90d` or `30days` (unset:
+    /// for ever). An older result is deleted with its files; its job stays as `expired`,
+    /// with its configuration, so that its share link says when and why it went.
+    #[arg(long, env = "RATTLE_KEEP_RESULTS", value_parser = parse_duration)]
+    pub keep_results: Option<Duration>,
+
     /// Number of simulations run at the same time (default: the number of cores).
     #[arg(long, env = "RATTLE_WORKERS")]
     pub workers: Option<usize>,
@@ -48,6 +64,10 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_MAX_OUTPUT_SAMPLES", default_value_t = 240_000)]
     pub max_output_samples: u64,
 
+    /// Most members a study submitted to this server may have (more: `422` naming the limit).
+    #[arg(long, env = "RATTLE_MAX_STUDY_MEMBERS", default_value_t = 1000)]
+    pub max_study_members: usize,
+
     /// Bearer tokens allowed to submit and cancel simulations, comma-separated. Unset or
     /// empty: anyone may. Reading results by id stays open either way.
     #[arg(
@@ -66,6 +86,9 @@ impl Settings {
         Settings {
             addr,
             database_url: None,
+            artifacts_dir: None,
+            artifacts_max_mb: 4096,
+            keep_results: None,
             data_dir: data_dir.into(),
             workers: None,
             queue_capacity: 64,
@@ -73,6 +96,7 @@ impl Settings {
             web_dir: PathBuf::from("web"),
             max_body_bytes: 256 * 1024,
             max_output_samples: 240_000,
+            max_study_members: 1000,
             api_tokens: Vec::new(),
         }
     }
@@ -83,6 +107,13 @@ impl Settings {
             Some(url) => url.clone(),
             None => format!("sqlite://{}", self.data_dir.join("rattle.db").display()),
         }
+    }
+
+    /// The artifacts directory in effect.
+    pub fn artifacts_dir(&self) -> PathBuf {
+        self.artifacts_dir
+            .clone()
+            .unwrap_or_else(|| self.data_dir.join("artifacts"))
     }
 
     /// The number of workers in effect (at least one).

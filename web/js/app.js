@@ -211,7 +211,7 @@ async function watchJob(id, first) {
   refreshRuns();
   if (final.status === 'succeeded') {
     announce('Simulation finished');
-    await openResult(id, { push: true });
+    await openResult(id, { push: true, job: final });
   } else {
     const msg = errorText(final);
     $('run-percent').textContent = `${final.status}${msg ? `: ${msg}` : ''}`;
@@ -296,16 +296,18 @@ async function refreshRuns() {
 
 // ---- result -----------------------------------------------------------------------------
 
-async function openResult(id, { push }) {
+async function openResult(id, { push, job: known = null }) {
   state.shownId = id;
   if (push && location.pathname !== `/r/${id}`) history.pushState({}, '', `/r/${encodeURIComponent(id)}`);
   selectTab('result');
   const head = $('result-header');
   const view = $('result-view');
-  head.replaceChildren(h('h2', {}, 'Result ', h('code', {}, id)), h('p', { id: 'result-state' }, 'Loading…'));
+  head.replaceChildren(h('h2', {}, 'Result ', h('code', {}, id)), h('p', { id: 'result-state' }, 'Loading…'),
+    h('progress', { id: 'result-loading', 'aria-label': 'Loading the result' }));
   let job;
   try {
-    job = await api.job(id);
+    // the final status of a run just watched is the job already
+    job = known?.config ? known : await api.job(id);
   } catch (err) {
     $('result-state').textContent = err.status === 404 ? 'No result has this id.' : `Cannot load: ${err.message}`;
     view.replaceChildren();
@@ -318,6 +320,14 @@ async function openResult(id, { push }) {
     if (state.watching?.id !== id) watchJob(id, job);
     return;
   }
+  if (job.status === 'expired') {
+    // deleted by the server's retention setting: the link says so, and offers the rerun
+    $('result-state').textContent = `This result is no longer stored: ${errorText(job)}`;
+    view.replaceChildren();
+    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
+    if (job.config) head.append(h('button', { type: 'button', onclick: () => { setConfig(structuredClone(job.config)); selectTab('configure', { focus: true }); history.pushState({}, '', '/'); } }, 'Edit this configuration'));
+    return;
+  }
   if (job.status !== 'succeeded') {
     $('result-state').textContent = `This run ${job.status === 'failed' ? 'failed' : `was ${job.status}`}${errorText(job) ? `: ${errorText(job)}` : '.'}`;
     view.replaceChildren();
@@ -325,12 +335,15 @@ async function openResult(id, { push }) {
     return;
   }
   let result;
+  $('result-state').textContent = 'Loading the result summary…';
   try {
     result = await api.result(id);
   } catch (err) {
     $('result-state').textContent = `Cannot load the result: ${err.message}`;
+    $('result-loading')?.remove();
     return;
   }
+  $('result-loading')?.remove();
   if (state.shownId !== id) return;
   const name = job.name ?? job.config_name ?? result.name ?? '';
   const bits = [name && `“${name}”`, result.model_version, job.finished_at && `finished ${new Date(job.finished_at).toLocaleString()}`].filter(Boolean);
@@ -343,14 +356,21 @@ async function openResult(id, { push }) {
     id, job, result,
     onOverlay: async (other) => {
       if (!other) { resultView.setOverlay(null); return; }
+      // the other run's summary only: its spectra are there at plot resolution
       const o = await api.result(other);
       resultView.setOverlay(o, { id: other });
     },
   });
   const t0 = performance.now();
+  const viewBox = $('result-view');
+  delete viewBox.dataset.firstViewMs;
+  // the first view is complete when the time histories (the one section fetched apart) are in
+  resultView.onHistoriesDrawn = () => {
+    viewBox.dataset.firstViewMs ??= String(Math.round(performance.now() - t0));
+  };
   resultView.show(result, { id, name });
   document.body.dataset.resultId = id;
-  $('result-view').dataset.renderMs = String(Math.round(performance.now() - t0));
+  viewBox.dataset.renderMs = String(Math.round(performance.now() - t0));
 }
 
 function route() {

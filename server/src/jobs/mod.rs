@@ -2,6 +2,7 @@
 //! run them on blocking threads.
 
 pub mod store;
+pub mod studies;
 pub mod worker;
 
 pub use store::{Job, Status, Store};

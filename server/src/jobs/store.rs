@@ -4,6 +4,7 @@
 //! SQLite and PostgreSQL; status changes are guarded in the `WHERE` clause so that two
 //! actors (a worker and a cancel request) can never both move a job.
 
+use crate::artifacts::Written;
 use serde::Serialize;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
 use sqlx::{FromRow, SqlitePool};
@@ -25,6 +26,9 @@ pub enum Status {
     Failed,
     /// Cancelled on request.
     Cancelled,
+    /// Succeeded, and its result was deleted by the retention setting; `error` says when.
+    /// The job and its configuration stay, so its link can say what happened.
+    Expired,
 }
 
 impl Status {
@@ -36,12 +40,16 @@ impl Status {
             Status::Succeeded => "succeeded",
             Status::Failed => "failed",
             Status::Cancelled => "cancelled",
+            Status::Expired => "expired",
         }
     }
 
     /// Whether the job will not change any more.
     pub fn is_final(self) -> bool {
-        matches!(self, Status::Succeeded | Status::Failed | Status::Cancelled)
+        matches!(
+            self,
+            Status::Succeeded | Status::Failed | Status::Cancelled | Status::Expired
+        )
     }
 }
 
@@ -54,6 +62,7 @@ impl FromStr for Status {
             "succeeded" => Status::Succeeded,
             "failed" => Status::Failed,
             "cancelled" => Status::Cancelled,
+            "expired" => Status::Expired,
             other => return Err(format!("unknown job status {other:?}")),
         })
     }
@@ -205,6 +214,11 @@ impl Store {
         Ok(Store { pool })
     }
 
+    /// The connection pool (for the study tables, `studies.rs`).
+    pub(crate) fn pool(&self) -> &SqlitePool {
+        &self.pool
+    }
+
     /// Closes every connection.
     pub async fn close(&self) {
         self.pool.close().await;
@@ -348,9 +362,10 @@ impl Store {
         }
     }
 
-    /// Stores the result of a running job and marks it succeeded. Returns false (and stores
-    /// nothing) if the job is no longer running, e.g. cancelled meanwhile.
-    pub async fn succeed(&self, id: &str, result_json: &str) -> Result<bool, sqlx::Error> {
+    /// Stores the summary of a running job's result and marks it succeeded (its Parquet
+    /// files are written before). Returns false (and stores nothing) if the job is no longer
+    /// running, e.g. cancelled meanwhile.
+    pub async fn succeed(&self, id: &str, summary: &Written) -> Result<bool, sqlx::Error> {
         let mut tx = self.pool.begin().await?;
         let updated = sqlx::query(
             "UPDATE simulations SET status = 'succeeded', progress = 1, error = NULL, \
@@ -364,13 +379,17 @@ impl Store {
             tx.rollback().await?;
             return Ok(false);
         }
-        sqlx::query("INSERT INTO results (simulation_id, body) VALUES ($1, $2)")
-            .bind(id)
-            .bind(result_json)
-            .execute(&mut *tx)
-            .await?;
+        insert_summary(&mut tx, id, summary).await?;
         tx.commit().await?;
         Ok(true)
+    }
+
+    /// Stores the summary of a result document of an earlier version (which stays: it is
+    /// the source of the run's files when they are evicted).
+    pub async fn add_legacy_summary(&self, id: &str, summary: &Written) -> Result<(), sqlx::Error> {
+        let mut tx = self.pool.begin().await?;
+        insert_summary(&mut tx, id, summary).await?;
+        tx.commit().await
     }
 
     /// Marks a running (or, when giving up on it, queued) job failed.
@@ -423,8 +442,58 @@ impl Store {
         Ok(updated.rows_affected())
     }
 
-    /// The stored result JSON of a succeeded job.
-    pub async fn result(&self, id: &str) -> Result<Option<String>, sqlx::Error> {
+    /// Retention: the succeeded jobs that finished before `cutoff_ms` become `expired` with
+    /// `reason`, and their summaries and result documents are deleted (the job rows and
+    /// their configurations stay). Returns the ids, whose files are to be removed.
+    pub async fn expire_finished_before(
+        &self,
+        cutoff_ms: i64,
+        reason: &str,
+    ) -> Result<Vec<String>, sqlx::Error> {
+        let ids: Vec<(String,)> = sqlx::query_as(
+            "SELECT id FROM simulations WHERE status = 'succeeded' AND finished_at < $1",
+        )
+        .bind(cutoff_ms)
+        .fetch_all(&self.pool)
+        .await?;
+        let mut expired = Vec::with_capacity(ids.len());
+        for (id,) in ids {
+            let mut tx = self.pool.begin().await?;
+            let updated = sqlx::query(
+                "UPDATE simulations SET status = 'expired', error = $1 \
+                 WHERE id = $2 AND status = 'succeeded'",
+            )
+            .bind(reason)
+            .bind(&id)
+            .execute(&mut *tx)
+            .await?;
+            if updated.rows_affected() == 1 {
+                for table in ["summaries", "results"] {
+                    sqlx::query(&format!("DELETE FROM {table} WHERE simulation_id = $1"))
+                        .bind(&id)
+                        .execute(&mut *tx)
+                        .await?;
+                }
+                expired.push(id);
+            }
+            tx.commit().await?;
+        }
+        Ok(expired)
+    }
+
+    /// The gzip-compressed summary JSON of a succeeded job.
+    pub async fn summary(&self, id: &str) -> Result<Option<Vec<u8>>, sqlx::Error> {
+        let row: Option<(Vec<u8>,)> =
+            sqlx::query_as("SELECT body FROM summaries WHERE simulation_id = $1")
+                .bind(id)
+                .fetch_optional(&self.pool)
+                .await?;
+        Ok(row.map(|r| r.0))
+    }
+
+    /// The result JSON of a job that succeeded under an earlier version of the service
+    /// (before summaries).
+    pub async fn legacy_result(&self, id: &str) -> Result<Option<String>, sqlx::Error> {
         let row: Option<(String,)> =
             sqlx::query_as("SELECT body FROM results WHERE simulation_id = $1")
                 .bind(id)
@@ -432,6 +501,24 @@ impl Store {
                 .await?;
         Ok(row.map(|r| r.0))
     }
+}
+
+async fn insert_summary(
+    tx: &mut sqlx::Transaction<'_, sqlx::Sqlite>,
+    id: &str,
+    summary: &Written,
+) -> Result<(), sqlx::Error> {
+    sqlx::query(
+        "INSERT INTO summaries (simulation_id, body, summary_bytes, artifact_bytes) \
+         VALUES ($1, $2, $3, $4)",
+    )
+    .bind(id)
+    .bind(&summary.summary_gz)
+    .bind(summary.summary_bytes as i64)
+    .bind(summary.artifact_bytes as i64)
+    .execute(&mut **tx)
+    .await?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -445,6 +532,14 @@ mod tests {
             config_hash: format!("hash-{id}"),
             model_version: "test".to_string(),
             idempotency_key: key.map(str::to_string),
+        }
+    }
+
+    fn written(body: &[u8]) -> Written {
+        Written {
+            summary_gz: body.to_vec(),
+            summary_bytes: 1,
+            artifact_bytes: 2,
         }
     }
 
@@ -478,18 +573,18 @@ mod tests {
 
         // Cancelled while running: the late result is not stored.
         assert!(store.cancel("second").await.unwrap());
-        assert!(!store.succeed("second", "{\"late\":true}").await.unwrap());
+        assert!(!store.succeed("second", &written(b"late")).await.unwrap());
         assert_eq!(
             store.get("second").await.unwrap().unwrap().status,
             Status::Cancelled
         );
-        assert!(store.result("second").await.unwrap().is_none());
+        assert!(store.summary("second").await.unwrap().is_none());
         assert!(!store.cancel("second").await.unwrap());
 
-        assert!(store.succeed("first", "{\"ok\":1}").await.unwrap());
+        assert!(store.succeed("first", &written(b"ok")).await.unwrap());
         assert_eq!(
-            store.result("first").await.unwrap().as_deref(),
-            Some("{\"ok\":1}")
+            store.summary("first").await.unwrap().as_deref(),
+            Some(&b"ok"[..])
         );
         assert_eq!(
             store

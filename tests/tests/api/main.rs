@@ -6,3 +6,5 @@ mod jobs;
 mod openapi;
 mod persistence;
 mod requests;
+mod results;
+mod studies;
