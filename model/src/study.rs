@@ -1010,3 +1010,137 @@ impl Criterion {
         })
     }
 }
+
+/// A study template: a name, what it is for, and the study (editable before it is run).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Preset {
+    /// Short name.
+    pub name: String,
+    /// What it studies, and where its conditions come from.
+    pub description: String,
+    /// The study.
+    pub spec: StudySpec,
+}
+
+/// Oil temperatures of the idle-rattle test conditions, C: cold (ambient), intermediate and
+/// hot. SAE J2555 (Vehicle Idle Gear Rattle Evaluation Procedure) evaluates rattle with the
+/// transmission oil cold (ambient), at an intermediate temperature of about 100-110 F and hot
+/// (maximum stabilised); 20, 40 and 80 C are this project's values for them.
+pub const J2555_OIL_TEMPERATURES_C: [f64; 3] = [20.0, 40.0, 80.0];
+
+/// The reference gearbox with its lubricant given as a viscosity-temperature line, so that
+/// the oil temperature is a parameter: an SAE 75W-80 manual-transmission oil (SAE J306: 7.0
+/// to below 11.0 cSt at 100 C) through the paper's 0.05122 Pa s at 39.4 C (58.8736 cSt at
+/// 870 kg/m^3; the line gives 0.0512200 Pa s there) and 9.6 cSt at 100 C, at 39.4 C.
+pub fn reference_with_oil_line() -> Value {
+    let mut base = serde_json::to_value(crate::reference_config()).expect("serialises");
+    base["lubricant"] = serde_json::json!({
+        "viscosity_temperature": {
+            "points": [
+                {"temperature_c": 39.4, "kinematic_viscosity_cst": 58.8736},
+                {"temperature_c": 100.0, "kinematic_viscosity_cst": 9.6}
+            ],
+            "density_kg_m3": 870.0,
+            "oil_temperature_c": 39.4
+        }
+    });
+    base
+}
+
+/// The study templates of the idle-rattle test conditions (SAE J2555's cold, intermediate
+/// and hot oil; idle speed low and high; the engine's irregularity with and without
+/// accessory load) and of production scatter, on the reference gearbox.
+pub fn presets() -> Vec<Preset> {
+    let base = reference_with_oil_line();
+    let oil = "lubricant.viscosity_temperature.oil_temperature_c";
+    let grid = |name: &str, parameters: Vec<GridParameter>| StudySpec::Grid {
+        name: name.to_string(),
+        base: base.clone(),
+        parameters,
+    };
+    let values = |path: &str, values: &[f64]| GridParameter {
+        path: path.to_string(),
+        values: Some(values.to_vec()),
+        start: None,
+        stop: None,
+        count: None,
+    };
+    vec![
+        Preset {
+            name: "oil-temperature".into(),
+            description: "Cold, intermediate and hot transmission oil (SAE J2555's three oil \
+                          conditions: 20, 40, 80 C here) at the reference idle."
+                .into(),
+            spec: grid(
+                "oil temperature",
+                vec![values(oil, &J2555_OIL_TEMPERATURES_C)],
+            ),
+        },
+        Preset {
+            name: "operating-envelope".into(),
+            description: "Oil temperature (cold, intermediate, hot) against idle speed (low \
+                          700, nominal 794.4, high 900 rpm): does the gearbox rattle anywhere \
+                          in its idle envelope?"
+                .into(),
+            spec: grid(
+                "operating envelope",
+                vec![
+                    values(oil, &J2555_OIL_TEMPERATURES_C),
+                    values("excitation.mean_speed_rpm", &[700.0, 794.4, 900.0]),
+                ],
+            ),
+        },
+        Preset {
+            name: "accessory-load".into(),
+            description: "The engine's firing irregularity without and with accessory load \
+                          (SAE J2555 evaluates with accessories off and on; the load raises \
+                          the 2nd-order speed fluctuation, here by 30 %: 28.7 and 37.3 rpm) \
+                          against oil temperature."
+                .into(),
+            spec: grid(
+                "accessory load",
+                vec![
+                    values("excitation.orders[0].amplitude_rpm", &[28.7, 37.3]),
+                    values(oil, &J2555_OIL_TEMPERATURES_C),
+                ],
+            ),
+        },
+        Preset {
+            name: "production-scatter".into(),
+            description: "Production scatter of the 3rd pair: backlash 110 +- 20 um, needle \
+                          clearance 20 +- 5 um (toleranced: normal, 3 sd = tolerance) and wheel \
+                          inertia 7e-4 kg m^2 +- 10 % (uniform); 200 Latin hypercube members."
+                .into(),
+            spec: StudySpec::MonteCarlo {
+                name: "production scatter".into(),
+                base: base.clone(),
+                parameters: vec![
+                    RandomParameter {
+                        path: "gear_pairs.3rd.backlash_um".into(),
+                        distribution: Distribution::Tolerance {
+                            nominal: 110.0,
+                            plus_minus: 20.0,
+                        },
+                    },
+                    RandomParameter {
+                        path: "gear_pairs.3rd.needle_bearing.radial_clearance_um".into(),
+                        distribution: Distribution::Tolerance {
+                            nominal: 20.0,
+                            plus_minus: 5.0,
+                        },
+                    },
+                    RandomParameter {
+                        path: "gear_pairs.3rd.wheel_inertia_kg_m2".into(),
+                        distribution: Distribution::Uniform {
+                            low: 6.3e-4,
+                            high: 7.7e-4,
+                        },
+                    },
+                ],
+                samples: 200,
+                seed: 1,
+                sampling: Sampling::LatinHypercube,
+            },
+        },
+    ]
+}

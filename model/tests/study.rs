@@ -260,3 +260,52 @@ fn the_gate_criterion_reads_any_metric_and_refuses_nonsense() {
     assert!("total_rattle_power_w > lots".parse::<Criterion>().is_err());
     assert!("total_rattle_power_w".parse::<Criterion>().is_err());
 }
+
+#[test]
+fn rattle_power_rises_with_the_oil_temperature_on_the_reference_gearbox() {
+    // The paper's finding: the viscosity governs the behaviour. Thinner (hotter) oil damps
+    // the impacts less and drags less. Measured (1 s runs, 0.2 s dropped): total rattle
+    // power 0.0552 W at 20 C, 0.1439 W at 40 C, 0.2030 W at 80 C; the 3rd gear's rattle
+    // ratio 2.17, 5.61, 20.96.
+    let preset = model::study::presets()
+        .into_iter()
+        .find(|p| p.name == "oil-temperature")
+        .unwrap();
+    let members = preset.spec.members(10).unwrap();
+    let temperatures: Vec<f64> = members
+        .iter()
+        .map(|m| m.parameters["lubricant.viscosity_temperature.oil_temperature_c"])
+        .collect();
+    assert_eq!(temperatures, [20.0, 40.0, 80.0]);
+    let power: Vec<f64> = run_members(&members, |_, _| {})
+        .into_iter()
+        .map(|r| r.unwrap().total_rattle_power_w)
+        .collect();
+    assert!(power[0] < power[1] && power[1] < power[2], "{power:?}");
+    assert!(power[2] > 2.0 * power[0], "{power:?}");
+}
+
+#[test]
+fn more_needle_bearing_drag_lowers_the_rattle_ratio() {
+    // Petrov's drag (eqs 16-17) is pi eta l r^3 omega / C: halving the clearance doubles the
+    // drag and halves the ratio exactly (the 3rd wheel carries no other wheel); a longer
+    // bearing drags more too. Measured: 5.47 at 20 um, 2.73 at 10 um.
+    let s = spec(json!({
+        "kind": "grid", "base": base(),
+        "parameters": [
+            {"path": "gear_pairs.3rd.needle_bearing.radial_clearance_um", "values": [10, 20]},
+            {"path": "gear_pairs.3rd.needle_bearing.length_mm", "values": [20, 25]}
+        ]
+    }));
+    let m = margins(&s.members(10).unwrap());
+    let r: Vec<f64> = m
+        .iter()
+        .map(|g| g[&model::MeshId::Third].unwrap())
+        .collect();
+    // Members: (10, 20), (10, 25), (20, 20), (20, 25).
+    assert!((r[0] / r[2] - 0.5).abs() < 1e-12, "{r:?}");
+    assert!((r[1] / r[0] - 20.0 / 25.0).abs() < 1e-12, "{r:?}");
+    assert!((r[2] - 5.47).abs() < 0.01, "{r:?}");
+    // The other gears do not see the 3rd wheel's bearing.
+    assert_eq!(m[0][&model::MeshId::Second], m[3][&model::MeshId::Second]);
+}

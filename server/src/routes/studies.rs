@@ -26,6 +26,7 @@ use utoipa_axum::routes;
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(submit))
+        .routes(routes!(presets))
         .routes(routes!(get_study))
         .routes(routes!(cancel))
 }
@@ -350,6 +351,20 @@ async fn view(state: &AppState, id: &str, fail_if: Option<&str>) -> Result<Study
         gate,
         spec,
     })
+}
+
+/// Study templates: the idle-rattle test conditions of SAE J2555 (cold, intermediate and
+/// hot oil; idle speed low and high; with and without accessory load) and production
+/// scatter, each a study on the reference gearbox to edit and submit.
+#[utoipa::path(
+    get,
+    path = "/api/v1/studies/presets",
+    tag = "studies",
+    responses((status = OK, description = "The templates (name, description, spec)",
+        body = Object)),
+)]
+async fn presets() -> Json<Vec<model::study::Preset>> {
+    Json(model::study::presets())
 }
 
 /// A study: status, progress, members (each with its simulation and metrics) and the model's

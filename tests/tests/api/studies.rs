@@ -162,6 +162,20 @@ async fn invalid_members_and_too_many_members_are_422_with_the_member_named() {
             .contains("15 members; this server runs at most 10"),
         "{body}"
     );
+    // The templates submit as they are (here: the 3-member oil-temperature grid, shortened).
+    let presets = app.get_json("/api/v1/studies/presets").await;
+    let oil = presets
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "oil-temperature")
+        .unwrap();
+    let mut spec = oil["spec"].clone();
+    spec["base"]["simulation"]["duration_s"] = json!(0.05);
+    spec["base"]["simulation"]["discard_s"] = json!(0.01);
+    let (status, body, _) = submit_study(&app, &spec).await;
+    assert_eq!(status, StatusCode::ACCEPTED, "{body}");
+    assert_eq!(body["progress"]["total"], 3);
     let (status, body, _) = submit_study(&app, &json!({"kind": "grid", "base": {}})).await;
     assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{body}");
     assert_eq!(
