@@ -24,28 +24,79 @@ pub fn bucket_start(b: usize, n: usize, buckets: usize) -> usize {
     ((b as u128 * n as u128) / buckets.max(1) as u128) as usize
 }
 
+/// Builds the envelope of a window of `n` samples fed one at a time, in order (for windows
+/// read in batches: memory stays that of the envelope).
+#[derive(Debug, Clone)]
+pub struct EnvelopeBuilder {
+    n: usize,
+    count: usize,
+    bucket: usize,
+    end: usize,
+    seen: usize,
+    out: Envelope,
+}
+
+impl EnvelopeBuilder {
+    /// For a window of `n` samples in at most `buckets` buckets (see [`envelope`]).
+    pub fn new(n: usize, buckets: usize) -> EnvelopeBuilder {
+        let count = buckets.max(1).min(n);
+        let mut out = Envelope {
+            starts: Vec::with_capacity(count),
+            min: Vec::with_capacity(count),
+            max: Vec::with_capacity(count),
+        };
+        if count > 0 {
+            out.starts.push(0);
+            out.min.push(f64::NAN);
+            out.max.push(f64::NAN);
+        }
+        EnvelopeBuilder {
+            n,
+            count,
+            bucket: 0,
+            end: bucket_start(1, n, count),
+            seen: 0,
+            out,
+        }
+    }
+
+    /// The next sample of the window (samples beyond the `n` announced are ignored).
+    pub fn push(&mut self, v: f64) {
+        if self.seen >= self.n {
+            return;
+        }
+        while self.seen >= self.end {
+            self.bucket += 1;
+            self.end = bucket_start(self.bucket + 1, self.n, self.count);
+            self.out.starts.push(self.seen);
+            self.out.min.push(f64::NAN);
+            self.out.max.push(f64::NAN);
+        }
+        let b = self.bucket;
+        self.out.min[b] = self.out.min[b].min(v);
+        self.out.max[b] = self.out.max[b].max(v);
+        self.seen += 1;
+    }
+
+    /// Buckets begun so far.
+    pub fn buckets(&self) -> usize {
+        self.out.starts.len()
+    }
+
+    /// The envelope of the samples pushed.
+    pub fn finish(self) -> Envelope {
+        self.out
+    }
+}
+
 /// The min/max envelope of `values` in at most `buckets` buckets (fewer when there are fewer
 /// samples than buckets: then every bucket holds one sample). NaN samples are skipped; a
 /// bucket of NaN only gives NaN. `buckets` of 0 is taken as 1; empty `values` give an empty
 /// envelope.
 pub fn envelope(values: &[f64], buckets: usize) -> Envelope {
-    let n = values.len();
-    let count = buckets.max(1).min(n);
-    let mut out = Envelope {
-        starts: Vec::with_capacity(count),
-        min: Vec::with_capacity(count),
-        max: Vec::with_capacity(count),
-    };
-    for b in 0..count {
-        let (s, e) = (bucket_start(b, n, count), bucket_start(b + 1, n, count));
-        let (lo, hi) = values[s..e]
-            .iter()
-            .fold((f64::NAN, f64::NAN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        out.starts.push(s);
-        out.min.push(lo);
-        out.max.push(hi);
-    }
-    out
+    let mut builder = EnvelopeBuilder::new(values.len(), buckets);
+    values.iter().for_each(|&v| builder.push(v));
+    builder.finish()
 }
 
 #[cfg(test)]

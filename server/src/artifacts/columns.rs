@@ -227,16 +227,33 @@ impl TableFile {
         column: &str,
         rows: Range<usize>,
     ) -> Result<ColumnWindow, ColumnsError> {
+        let mut out = ColumnWindow {
+            first: rows.start.min(self.rows()),
+            axis: Vec::new(),
+            values: Vec::new(),
+        };
+        self.for_each_in_window(axis, column, rows, |a, v| {
+            out.axis.extend_from_slice(a);
+            out.values.extend_from_slice(v);
+        })?;
+        Ok(out)
+    }
+
+    /// Calls `each` with consecutive batches of the rows `rows` (clamped to the table) of
+    /// `axis` and `column`, decoding only the row groups they touch: memory stays that of a
+    /// batch however long the window.
+    pub fn for_each_in_window(
+        &self,
+        axis: &str,
+        column: &str,
+        rows: Range<usize>,
+        mut each: impl FnMut(&[f64], &[f64]),
+    ) -> Result<(), ColumnsError> {
         let total = self.rows();
         let (lo, hi) = (rows.start.min(total), rows.end.min(total));
         let (ia, ic) = (self.index_of(axis)?, self.index_of(column)?);
-        let mut out = ColumnWindow {
-            first: lo,
-            axis: Vec::with_capacity(hi.saturating_sub(lo)),
-            values: Vec::with_capacity(hi.saturating_sub(lo)),
-        };
         if lo >= hi {
-            return Ok(out);
+            return Ok(());
         }
         // The row groups holding [lo, hi), and the rows wanted inside them.
         let mut groups = Vec::new();
@@ -269,10 +286,12 @@ impl TableFile {
         };
         for batch in reader {
             let batch = batch?;
-            out.axis.extend(floats(batch.column(pa))?.values().iter());
-            out.values.extend(floats(batch.column(pc))?.values().iter());
+            each(
+                floats(batch.column(pa))?.values(),
+                floats(batch.column(pc))?.values(),
+            );
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Calls `each` with consecutive batches (about [`ROWS_PER_GROUP`] rows) of the columns

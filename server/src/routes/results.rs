@@ -22,7 +22,7 @@ use axum::extract::{Path, Query, Request, State};
 use axum::http::{HeaderMap, HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use model::FieldError;
-use model::envelope::{bucket_start, envelope};
+use model::envelope::EnvelopeBuilder;
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::collections::HashMap;
@@ -462,12 +462,37 @@ fn read_channel(
     } else {
         0..axis.count
     };
-    let window = table
-        .read_window(r.axis, &r.column, rows.clone())
-        .map_err(columns_error)?;
-    let n = window.values.len();
+    let n = rows.len();
+    let first = rows.start;
     let buckets = q.points.map(|p| p as usize).filter(|&p| n > 2 * p);
     let unit = table.unit(&r.column).unwrap_or_default();
+    // An envelope is built batch by batch: memory stays that of the answer.
+    let mut envelope_rows = buckets.map(|b| (EnvelopeBuilder::new(n, b), Vec::new()));
+    let mut window = columns::ColumnWindow {
+        first,
+        axis: Vec::new(),
+        values: Vec::new(),
+    };
+    table
+        .for_each_in_window(r.axis, &r.column, rows, |a, v| match &mut envelope_rows {
+            Some((builder, starts)) => {
+                for (x, y) in a.iter().zip(v) {
+                    builder.push(*y);
+                    if builder.buckets() > starts.len() {
+                        starts.push(*x);
+                    }
+                }
+            }
+            None => {
+                window.axis.extend_from_slice(a);
+                window.values.extend_from_slice(v);
+            }
+        })
+        .map_err(columns_error)?;
+    let axis_start = match &envelope_rows {
+        Some((_, starts)) => starts.first().copied(),
+        None => window.axis.first().copied(),
+    };
     let headers = |layout: &str, count: usize, dtype: &str| {
         let mut h = HeaderMap::new();
         let mut put = |k: &'static str, v: String| {
@@ -478,12 +503,9 @@ fn read_channel(
         put("x-rattle-dtype", dtype.to_string());
         put("x-rattle-layout", layout.to_string());
         put("x-rattle-values", count.to_string());
-        put("x-rattle-first-index", window.first.to_string());
+        put("x-rattle-first-index", first.to_string());
         put("x-rattle-window-samples", n.to_string());
-        put(
-            "x-rattle-axis-start",
-            window.axis.first().copied().unwrap_or(lo).to_string(),
-        );
+        put("x-rattle-axis-start", axis_start.unwrap_or(lo).to_string());
         put("x-rattle-axis-step", step.to_string());
         put("x-rattle-unit", unit.clone());
         h
@@ -492,18 +514,16 @@ fn read_channel(
         "channel": name,
         "unit": unit,
         "axis": r.axis,
-        "first_index": window.first,
+        "first_index": first,
         "sample_count": n,
         "total_count": axis.count,
     });
-    let values: Vec<f64> = match buckets {
-        Some(b) => {
-            let e = envelope(&window.values, b);
-            let starts: Vec<f64> = e.starts.iter().map(|&s| window.axis[s]).collect();
+    let values: Vec<f64> = match envelope_rows {
+        Some((builder, starts)) => {
+            let e = builder.finish();
             body["envelope"] = json!(true);
             body["buckets"] = json!(e.starts.len());
             body[r.axis] = json!(starts);
-            debug_assert_eq!(e.starts.last().copied(), Some(bucket_start(b - 1, n, b)));
             if q.format == Format::Json {
                 body["min"] = json!(e.min);
                 body["max"] = json!(e.max);
@@ -522,7 +542,7 @@ fn read_channel(
                 body["values"] = json!(window.values);
                 return Ok(json_response(&body));
             }
-            window.values.clone()
+            window.values
         }
     };
     let layout = if buckets.is_some() {
