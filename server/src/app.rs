@@ -232,6 +232,11 @@ pub fn serve(settings: Settings) -> Result<(), String> {
         .enable_all()
         // Simulations run on blocking threads, bounded by the workers; HTTP needs few.
         .worker_threads(settings.worker_count().clamp(2, 4))
+        // File reads, channel windows and CSV writers run on blocking threads; a bound keeps
+        // 40 downloads from spreading over hundreds of threads, each with its own allocator
+        // arena (356 MB instead of 474 MB at the peak of docs/performance.md's load test).
+        // Simulations have threads of their own (`jobs::worker`), so they never wait here.
+        .max_blocking_threads(16)
         .build()
         .map_err(|e| format!("cannot start the async runtime: {e}"))?;
     runtime.block_on(async {

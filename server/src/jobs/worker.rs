@@ -197,6 +197,24 @@ enum Outcome {
     Requeue,
 }
 
+/// Runs `f` on a thread of its own and awaits its value. Simulations and the writing of
+/// their files run this way, not on tokio's blocking pool: that pool (bounded, see
+/// `app::serve`) serves downloads, and a slow reader holding one of its threads must never
+/// delay a simulation. Their number is bounded by the workers.
+async fn on_own_thread<T: Send + 'static>(
+    f: impl FnOnce() -> T + Send + 'static,
+) -> Result<T, String> {
+    let (tx, rx) = tokio::sync::oneshot::channel();
+    std::thread::Builder::new()
+        .name("rattle-run".into())
+        .spawn(move || {
+            let _ = tx.send(f());
+        })
+        .map_err(|e| e.to_string())?;
+    rx.await
+        .map_err(|_| "the thread ended without an answer".to_string())
+}
+
 /// Writes the artifacts of a finished run off the async threads; a failure (or a panic)
 /// fails the job.
 async fn store_artifacts(
@@ -205,15 +223,14 @@ async fn store_artifacts(
     result: Box<model::SimulationResult>,
 ) -> Result<Written, String> {
     let (artifacts, id) = (artifacts.clone(), id.to_string());
-    tokio::task::spawn_blocking(move || {
+    on_own_thread(move || {
         std::panic::catch_unwind(AssertUnwindSafe(|| {
             let data = RunData::from_result(*result).map_err(|e| e.to_string())?;
             artifacts.write(&id, &data).map_err(|e| e.to_string())
         }))
         .map_err(|p| format!("panicked: {}", panic_message(p.as_ref())))?
     })
-    .await
-    .map_err(|e| e.to_string())?
+    .await?
     .map_err(|e| format!("the result could not be stored: {e}"))
 }
 
@@ -300,7 +317,7 @@ where
         + 'static,
 {
     let thread_control = control.clone();
-    let task = tokio::task::spawn_blocking(move || {
+    let task = on_own_thread(move || {
         let deadline = Instant::now() + timeout;
         std::panic::catch_unwind(AssertUnwindSafe(|| {
             run(&gearbox, &mut |fraction| {
