@@ -6,16 +6,14 @@
 //!
 //! `cargo bench -p rattle-model --bench reference`
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::config::IntegratorKind;
-use model::integrate::adaptive::{self, AdaptiveSettings};
 use model::integrate::batch::simulate_batch;
-use model::integrate::{Step, StepObserver};
-use model::system::{Dynamics, Evaluation, GEARBOX_DOF, System};
+use model::system::{Dynamics, Evaluation, System};
 use model::{Gearbox, reference_config, reference_gearbox, simulate};
-use nalgebra::SVector;
 use std::hint::black_box;
-use std::ops::ControlFlow;
 use std::time::Instant;
 
 /// Simulated time of one benchmark iteration, s.
@@ -80,44 +78,19 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-/// The (t, q, v) at the end of every accepted step.
-struct States(Vec<(f64, SVector<f64, GEARBOX_DOF>, SVector<f64, GEARBOX_DOF>)>);
-
-impl StepObserver<GEARBOX_DOF> for States {
-    fn accepted_step(
-        &mut self,
-        step: &Step<'_, GEARBOX_DOF>,
-        _: &Evaluation<GEARBOX_DOF>,
-    ) -> ControlFlow<()> {
-        self.0.push((step.next.t, step.next.q, step.next.v));
-        ControlFlow::Continue(())
-    }
-}
-
 /// One force evaluation (no tangents) per state of the first 50 ms of the reference gearbox,
 /// reported per evaluation; and one with tangents (the linear acceleration method's).
 fn force_evaluation(c: &mut Criterion) {
     let gearbox = reference_gearbox();
     let system = System::gearbox(&gearbox);
-    let (q0, v0) = system.initial_state();
-    let mut states = States(Vec::new());
-    adaptive::integrate(
-        &system,
-        0.0,
-        SIMULATED,
-        q0,
-        v0,
-        &AdaptiveSettings::new(1e-6),
-        &mut states,
-    )
-    .unwrap();
+    let states = common::accepted_states(&system, SIMULATED);
     let mut group = c.benchmark_group("force_evaluation");
-    group.throughput(criterion::Throughput::Elements(states.0.len() as u64));
+    group.throughput(criterion::Throughput::Elements(states.len() as u64));
     let mut out = Evaluation::default();
     for (name, jacobian) in [("forces", false), ("forces_and_tangents", true)] {
         group.bench_function(name, |b| {
             b.iter(|| {
-                for (t, q, v) in &states.0 {
+                for (t, q, v) in &states {
                     system.evaluate(*t, q, v, jacobian, &mut out);
                     black_box(&out);
                 }

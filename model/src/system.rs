@@ -761,8 +761,8 @@ impl<const N: usize> System<N> {
             return (load, 0.0, 0.0);
         }
         let f = m.friction_factor;
-        let tw = film::friction_torque(eta, f, s.f_wp, s.f_ww, omega_p, omega_w, h).0;
-        let tp = film::friction_torque(eta, f, s.f_pp, s.f_pw, omega_p, omega_w, h).0;
+        let tw = film::friction_reaction(eta, f, s.f_wp, s.f_ww, omega_p, omega_w, h).torque;
+        let tp = film::friction_reaction(eta, f, s.f_pp, s.f_pw, omega_p, omega_w, h).torque;
         (load, tw, tp)
     }
 
@@ -857,31 +857,30 @@ impl<const N: usize> Dynamics<N> for System<N> {
                 }
                 if self.physics.flank_friction {
                     let f = m.friction_factor;
-                    let (tw, tw_h, tw_p, tw_w) =
-                        film::friction_torque(eta, f, s.f_wp, s.f_ww, omega_p, omega_w, he);
-                    out.force[m.wheel] += tw;
+                    let tw = film::friction_reaction(eta, f, s.f_wp, s.f_ww, omega_p, omega_w, he);
+                    out.force[m.wheel] += tw.torque;
                     if jacobian {
-                        let dh = if h > self.film_floor { tw_h } else { 0.0 };
+                        let dh = if h > self.film_floor { tw.d_h } else { 0.0 };
                         for i in 0..N {
                             out.stiffness[(m.wheel, i)] -= dh * g[i];
                         }
-                        out.damping[(m.wheel, m.wheel)] -= tw_w;
+                        out.damping[(m.wheel, m.wheel)] -= tw.d_omega_w;
                         if let Pinion::Dof(p) = m.pinion {
-                            out.damping[(m.wheel, p)] -= tw_p;
+                            out.damping[(m.wheel, p)] -= tw.d_omega_p;
                         }
                     }
                     if let Pinion::Dof(p) = m.pinion {
                         // The pinion's surface is dragged the opposite way (eq 15).
-                        let (tp, tp_h, tp_p, tp_w) =
-                            film::friction_torque(eta, f, s.f_pp, s.f_pw, omega_p, omega_w, he);
-                        out.force[p] -= tp;
+                        let tp =
+                            film::friction_reaction(eta, f, s.f_pp, s.f_pw, omega_p, omega_w, he);
+                        out.force[p] -= tp.torque;
                         if jacobian {
-                            let dh = if h > self.film_floor { tp_h } else { 0.0 };
+                            let dh = if h > self.film_floor { tp.d_h } else { 0.0 };
                             for i in 0..N {
                                 out.stiffness[(p, i)] += dh * g[i];
                             }
-                            out.damping[(p, p)] += tp_p;
-                            out.damping[(p, m.wheel)] += tp_w;
+                            out.damping[(p, p)] += tp.d_omega_p;
+                            out.damping[(p, m.wheel)] += tp.d_omega_w;
                         }
                     }
                 }
@@ -970,11 +969,12 @@ impl<const N: usize> System<N> {
     }
 
     /// The forces alone (no tangents), as the explicit integrator and the output sampling
-    /// need them: the same laws as [`Dynamics::evaluate`] with the tangents, arranged to do
-    /// the least work per flank. The flank sums come from the tables; the gap and the force
-    /// use only the non-zero entries of the film gradient; 1/h and 1/sqrt(2h) are shared by
-    /// the rolling, squeeze and friction terms. Agreement with the term-by-term evaluation of
-    /// `film.rs` over the exact contact sums is tested in `model/tests/contact_table.rs`.
+    /// need them: the same `film.rs` laws as [`Dynamics::evaluate`] with the tangents,
+    /// arranged to do the least work per flank. The flank sums come from the tables; the gap
+    /// and the force use only the non-zero entries of the film gradient; 1/h and 1/sqrt(2h)
+    /// ([`film::GapPowers`]) are computed once per film and shared by the rolling, squeeze and
+    /// friction terms. Agreement with the term-by-term evaluation over the exact contact sums
+    /// is tested in `model/tests/contact_table.rs`.
     fn evaluate_forces(
         &self,
         t: f64,
@@ -988,7 +988,6 @@ impl<const N: usize> System<N> {
         let eta = self.eta0;
         let squeeze = self.physics.squeeze_film;
         let friction = self.physics.flank_friction;
-        let squeeze_factor = 3.0 * std::f64::consts::PI * eta;
         // The table look-ups first: fourteen independent chains the processor overlaps.
         let mut sums = [crate::gear::FlankSums::default(); MAX_FLANKS];
         for (m, pair) in self.meshes.iter().zip(sums.chunks_exact_mut(2)) {
@@ -1000,7 +999,6 @@ impl<const N: usize> System<N> {
         for m in &self.meshes {
             let (_, omega_p) = Self::pinion_state(m, &input, q, v);
             let omega_w = v[m.wheel];
-            let friction_factor = m.friction_factor * std::f64::consts::PI * eta;
             for k in 0..2 {
                 let entries = &m.sparse[k][..m.sparse_len[k]];
                 let ig = m.input_gradient[k];
@@ -1009,38 +1007,32 @@ impl<const N: usize> System<N> {
                     h += g * q[i];
                     h_dot += g * v[i];
                 }
-                let he = h.max(self.film_floor);
                 let s = &sums[film_index];
-                let inv_h = 1.0 / he;
-                // eq 12, rolling: W = 2 eta0 sum(L r_eq u) / h.
-                let rolling = 2.0 * eta * (omega_p * s.s_up + omega_w * s.s_uw) * inv_h;
+                let gap = film::GapPowers::new(h.max(self.film_floor));
+                let rolling =
+                    film::rolling_load(eta, omega_p * s.s_up + omega_w * s.s_uw, gap.inv_h);
                 let mut load = rolling;
-                let needs_root = friction || (squeeze && h_dot < 0.0);
-                let inv_root = if needs_root {
-                    (0.5 * inv_h).sqrt()
-                } else {
-                    0.0
-                };
-                if squeeze && h_dot < 0.0 {
-                    // eq 12, squeeze: W = -3 pi eta0 sum(L r_eq^1.5) h_dot / (h sqrt(2h)).
-                    load -= squeeze_factor * s.s_sq * h_dot * inv_h * inv_root;
+                if squeeze {
+                    load += film::squeeze_load(eta, s.s_sq, h_dot, gap);
                 }
                 for &(i, g) in entries {
                     out.force[i] += load * g;
                 }
                 if friction {
-                    // eqs 14-15: T = factor pi eta0 sum(L sqrt(r_eq) r_c u_s) / sqrt(2h).
-                    let c = friction_factor * inv_root;
-                    out.force[m.wheel] += c * (omega_p * s.f_wp - omega_w * s.f_ww);
+                    let (f, root) = (m.friction_factor, gap.inv_root_2h);
+                    let wheel = omega_p * s.f_wp - omega_w * s.f_ww;
+                    out.force[m.wheel] += film::friction_torque(eta, f, wheel, root);
                     if let Pinion::Dof(p) = m.pinion {
-                        out.force[p] -= c * (omega_p * s.f_pp - omega_w * s.f_pw);
+                        // The pinion's surface is dragged the opposite way (eq 15).
+                        let pinion = omega_p * s.f_pp - omega_w * s.f_pw;
+                        out.force[p] -= film::friction_torque(eta, f, pinion, root);
                     }
                 }
                 out.films[film_index] = FilmState {
                     h,
                     h_dot,
                     load,
-                    rolling_stiffness: rolling * inv_h,
+                    rolling_stiffness: rolling * gap.inv_h,
                 };
                 film_index += 1;
             }

@@ -57,13 +57,20 @@ fn reynolds_squeeze_inlet_half(eta: f64, r: f64, h0: f64, v: f64) -> f64 {
     (0..n).map(|i| 0.5 * (p[i] + p[i + 1]) * dx).sum()
 }
 
+/// Rigid-cylinder squeeze load per unit length for a cylinder of radius `r` approaching a
+/// plane at gap `h` with speed `v` (> 0 closing), integrated over the inlet half: the closed
+/// form behind eq 12's squeeze term, (3 pi / sqrt 2) eta v (r / h)^1.5.
+fn squeeze_load_per_length(eta0: f64, r: f64, h: f64, v: f64) -> f64 {
+    3.0 * PI / 2f64.sqrt() * eta0 * v * (r / h).powf(1.5)
+}
+
 #[test]
 fn squeeze_term_of_eq12_matches_numerical_reynolds_integration() {
     // Tolerance 0.5 %: the truncated domain and the grid each cost well under 0.1 %.
     let (eta, r, v) = (0.05122, 8e-3, 0.05);
     for h0 in [50e-9, 1e-6, 10e-6] {
         let numerical = reynolds_squeeze_inlet_half(eta, r, h0, v);
-        let closed = film::squeeze_load_per_length(eta, r, h0, v);
+        let closed = squeeze_load_per_length(eta, r, h0, v);
         // eq 12 as the model evaluates it, for one pair of unit length: s_sq = L r^1.5.
         let eq12 = film::squeeze_reaction(eta, r.powf(1.5), h0, -v).load;
         let rel = |x: f64| (x - numerical).abs() / numerical;
