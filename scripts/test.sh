@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
 bash tests/browser/run.sh

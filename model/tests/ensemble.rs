@@ -3,36 +3,50 @@
 //! `model::ensemble`).
 //!
 //! One run is the reference gearbox's full run (1 s, the first 0.2 s dropped). The reference
-//! ensemble: 200 members of Dormand-Prince at tol 1e-8 (100 x tighter than the default, 30 x
+//! ensemble: 64 members of Dormand-Prince at tol 1e-8 (100 x tighter than the default, 30 x
 //! more accurate over the first 20 ms: `docs/performance.md`), each from its own start.
+//!
+//! **A release-mode check.** The test is ignored in debug builds (71 full runs cost minutes
+//! there); `scripts/test.sh` runs it with `cargo test --release -p rattle-model --test
+//! ensemble` (about half a minute on two free cores).
 //!
 //! What is asserted, and why it is not the issue's bar word for word. Issue 4 asks for every
 //! statistic of a default run inside the range of the reference ensemble. A run that is
 //! statistically identical to the members falls outside the range of n members with
-//! probability 2 / (n + 1) per statistic, so the bar is a matter of ensemble size: with 200
-//! members an exact integrator has 61 x 2 / 201 = 0.61 of the 61 statistics outside on
+//! probability 2 / (n + 1) per statistic, so the bar is a matter of ensemble size: with 64
+//! members an exact integrator has 61 x 2 / 65 = 1.9 of the 61 statistics outside on
 //! average, and it takes `ensemble::members_for(61, 0.95)` = 2439 members for all 61 to be
 //! inside with 95 % probability. Such an ensemble is measured by `rattle bench --ensemble N`
 //! (`docs/performance.md`; the tolerance decision of issue 14 in `docs/model.md`), too long
-//! for every CI run. Here, with 200 members:
-//! - over the nominal default run and 6 default runs from their own perturbed starts, at
-//!   most 5 % of the 7 x 61 statistics fall outside the reference range (an exact integrator:
-//!   1 % on average; the statistics of a run move together, x2's RMS with its peak, so the
-//!   count scatters more than a binomial one);
+//! for every CI run. Here, with 64 members:
+//! - over the nominal default run and 6 default runs from their own perturbed starts, the
+//!   (run, statistic) pairs outside the reference range are at most 2.5 times as many as an
+//!   exact integrator has on average (2 / (n + 1) of the pairs: 13 of 427; at most 32
+//!   allowed). The factor leaves room for the scatter of the count, which is wider than a
+//!   binomial one because the statistics of a run move together (x2's RMS with its peak),
+//!   and still catches a bias that puts three statistics of every run outside. (Before the
+//!   check moved to release mode it used 200 members and at most 5 % of the pairs, 5 times
+//!   the exact integrator's 1 %; that run had 3 of 427 outside.)
 //! - statistic by statistic, the mean of the default runs agrees with the reference
-//!   ensemble's mean within four standard errors (Welch).
+//!   ensemble's mean within four standard errors (Welch): the test that catches a bias of a
+//!   single statistic.
 
 use model::ensemble::{self, RunStatistics};
 use model::reference_gearbox;
 
-const REFERENCE_MEMBERS: usize = 200;
+const REFERENCE_MEMBERS: usize = 64;
 const DEFAULT_MEMBERS: usize = 6;
 const REFERENCE_TOLERANCE: f64 = 1e-8;
 const DEFAULT_TOLERANCE: f64 = 1e-6;
-/// Largest fraction of (run, statistic) pairs outside the reference range (module docs).
-const MAX_OUTSIDE_FRACTION: f64 = 0.05;
+/// Largest number of (run, statistic) pairs outside the reference range, as a multiple of an
+/// exact integrator's average 2 / (n + 1) of the pairs (module docs).
+const MAX_OUTSIDE_RATIO: f64 = 2.5;
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release-mode check: scripts/test.sh runs it with cargo test --release"
+)]
 fn full_run_statistics_of_the_default_integrator_match_the_reference_ensemble() {
     let gearbox = reference_gearbox();
     assert_eq!(gearbox.config().simulation.tolerance, DEFAULT_TOLERANCE);
@@ -83,12 +97,16 @@ fn full_run_statistics_of_the_default_integrator_match_the_reference_ensemble() 
         outside_total += outside.len();
     }
     let pairs = defaults.len() * statistics;
-    println!("{outside_total} of {pairs} (run, statistic) pairs outside the reference range");
-    assert!(
-        outside_total as f64 <= MAX_OUTSIDE_FRACTION * pairs as f64,
+    let exact = 2.0 / (REFERENCE_MEMBERS as f64 + 1.0) * pairs as f64;
+    let allowed = (MAX_OUTSIDE_RATIO * exact).floor();
+    println!(
         "{outside_total} of {pairs} (run, statistic) pairs outside the reference range \
-         (at most {:.0} allowed)",
-        MAX_OUTSIDE_FRACTION * pairs as f64
+         (an exact integrator: {exact:.1} on average; at most {allowed} allowed)"
+    );
+    assert!(
+        outside_total as f64 <= allowed,
+        "{outside_total} of {pairs} (run, statistic) pairs outside the reference range \
+         (at most {allowed} allowed)"
     );
 
     // 2. Means of the default runs against the reference ensemble's.
