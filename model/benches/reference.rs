@@ -9,8 +9,8 @@
 mod common;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use model::batch::simulate_batch;
 use model::config::IntegratorKind;
-use model::integrate::batch::simulate_batch;
 use model::system::{Dynamics, Evaluation, System};
 use model::{Gearbox, reference_config, reference_gearbox, simulate};
 use std::hint::black_box;

@@ -12,10 +12,23 @@
 //!   FFT of the shaft accelerations and of the first bearing of each shaft, up to
 //!   [`MAX_MAP_FREQUENCY_HZ`], pooled to at most 128 x 128 cells.
 
-use crate::simulate::TimeHistories;
 use crate::spectrum::{Peak, PeakOptions, Spectra, SpectrumSettings, spectra};
 use crate::timefreq::{StftSettings, TimeFrequencyMap, stft};
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+
+/// Sampled time histories after the transient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeHistories {
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Sample times, s (from the end of the transient).
+    pub time_s: Vec<f64>,
+    /// Channels by name, each as long as `time_s`.
+    pub channels: BTreeMap<String, Vec<f64>>,
+    /// Unit of each channel.
+    pub units: BTreeMap<String, String>,
+}
 
 /// Largest number of points per spectrum channel in the result.
 pub const MAX_SPECTRUM_POINTS: usize = 8192;

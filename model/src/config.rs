@@ -327,6 +327,22 @@ pub struct ViscosityTemperatureConfig {
     pub oil_temperature_c: f64,
 }
 
+impl ViscosityTemperatureConfig {
+    /// Dynamic viscosity (Pa s) at the oil temperature from the ASTM D341 (Walther) line
+    /// log10(log10(nu + 0.7)) = A - B log10(T) through the two points (nu in cSt, T in K).
+    pub fn dynamic_viscosity_pa_s(&self) -> f64 {
+        let ll = |nu: f64| (nu + 0.7).log10().log10();
+        let lt = |t_c: f64| (t_c + 273.15).log10();
+        let [p1, p2] = &self.points;
+        let (x1, y1) = (lt(p1.temperature_c), ll(p1.kinematic_viscosity_cst));
+        let (x2, y2) = (lt(p2.temperature_c), ll(p2.kinematic_viscosity_cst));
+        let slope = (y2 - y1) / (x2 - x1);
+        let y = y1 + slope * (lt(self.oil_temperature_c) - x1);
+        let nu_cst = 10f64.powf(10f64.powf(y)) - 0.7;
+        nu_cst * 1e-6 * self.density_kg_m3
+    }
+}
+
 /// One point of the viscosity-temperature line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -507,9 +523,10 @@ pub enum IntegratorKind {
     /// The default: error-controlled explicit Dormand-Prince 5(4) with its continuous
     /// extension for the output samples; `tolerance` is its relative tolerance (errors of
     /// displacements measured against tolerance x 50 um, `model::integrate::adaptive`).
-    /// At the default 1e-6 the first 20 ms of the reference gearbox are within 0.53 nm of a
-    /// converged reference along every line of action and 0.02 nm laterally, at 1/26 of the
-    /// linear acceleration method's cost for the same accuracy (`docs/performance.md`).
+    /// At the default 1e-6 the first 20 ms of the reference gearbox are within the accuracy
+    /// targets (1 nm along every line of action, 0.1 nm laterally) of a converged reference,
+    /// at a small fraction of the linear acceleration method's cost for the same accuracy
+    /// (the measured figures: `docs/performance.md`).
     #[default]
     Dopri5,
 }
@@ -564,6 +581,17 @@ fn display_errors(errors: &[FieldError]) -> String {
 #[serde(transparent)]
 pub struct Gearbox {
     config: GearboxConfig,
+    /// What validation derived from `config.lubricant`.
+    #[serde(skip)]
+    lubricant: Lubricant,
+}
+
+/// A validated lubricant: its dynamic viscosity at the run's oil temperature, given or from
+/// the viscosity-temperature line (evaluated once, in validation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lubricant {
+    /// Dynamic viscosity eta0, Pa s.
+    pub eta0: f64,
 }
 
 impl Gearbox {
@@ -575,6 +603,11 @@ impl Gearbox {
     /// The validated configuration.
     pub fn config(&self) -> &GearboxConfig {
         &self.config
+    }
+
+    /// The validated lubricant.
+    pub fn lubricant(&self) -> Lubricant {
+        self.lubricant
     }
 
     /// Gives back the configuration (for editing and validating again).
@@ -662,7 +695,7 @@ impl GearboxConfig {
         ] {
             check_shaft(&mut c, &format!("output_shafts.{key}"), shaft);
         }
-        check_lubricant(&mut c, &self.lubricant);
+        let eta0 = check_lubricant(&mut c, &self.lubricant);
         check_excitation(&mut c, &self.excitation);
         check_physics(&mut c, &self.physics);
         check_simulation(&mut c, &self.simulation);
@@ -680,10 +713,12 @@ impl GearboxConfig {
                 }
             }
         }
-        if c.errors.is_empty() {
-            Ok(Gearbox { config: self })
-        } else {
-            Err(ValidationErrors(c.errors))
+        match eta0 {
+            Some(eta0) if c.errors.is_empty() => Ok(Gearbox {
+                config: self,
+                lubricant: Lubricant { eta0 },
+            }),
+            _ => Err(ValidationErrors(c.errors)),
         }
     }
 }
@@ -928,11 +963,12 @@ fn check_shaft(c: &mut Checker, path: &str, s: &OutputShaftConfig) {
     }
 }
 
-fn check_lubricant(c: &mut Checker, l: &LubricantConfig) {
+/// Checks the lubricant; its dynamic viscosity, Pa s, if it is valid.
+fn check_lubricant(c: &mut Checker, l: &LubricantConfig) -> Option<f64> {
     match (&l.viscosity_pa_s, &l.viscosity_temperature) {
-        (Some(eta), None) => {
-            c.range("lubricant.viscosity_pa_s", *eta, 1e-4, 10.0, " Pa s");
-        }
+        (Some(eta), None) => c
+            .range("lubricant.viscosity_pa_s", *eta, 1e-4, 10.0, " Pa s")
+            .then_some(*eta),
         (None, Some(vt)) => {
             let mut ok = true;
             for (i, p) in vt.points.iter().enumerate() {
@@ -966,37 +1002,43 @@ fn check_lubricant(c: &mut Checker, l: &LubricantConfig) {
                 250.0,
                 " C",
             );
-            if ok {
-                let [a, b] = &vt.points;
-                if (a.temperature_c - b.temperature_c).abs() < 5.0 {
-                    c.push(
-                        "lubricant.viscosity_temperature.points",
-                        "the two temperatures must differ by at least 5 C",
-                    );
-                } else if (a.kinematic_viscosity_cst > b.kinematic_viscosity_cst)
-                    != (a.temperature_c < b.temperature_c)
-                {
-                    c.push(
-                        "lubricant.viscosity_temperature.points",
-                        "viscosity must fall as temperature rises",
-                    );
-                } else {
-                    let eta = crate::film::walther_viscosity(vt);
-                    if !(1e-4..=10.0).contains(&eta) {
-                        c.push(
-                            "lubricant.viscosity_temperature.oil_temperature_c",
-                            format!(
-                                "gives a dynamic viscosity of {eta:.3e} Pa s, outside 1e-4 to 10 Pa s"
-                            ),
-                        );
-                    }
-                }
+            if !ok {
+                return None;
             }
+            let [a, b] = &vt.points;
+            if (a.temperature_c - b.temperature_c).abs() < 5.0 {
+                c.push(
+                    "lubricant.viscosity_temperature.points",
+                    "the two temperatures must differ by at least 5 C",
+                );
+                return None;
+            }
+            if (a.kinematic_viscosity_cst > b.kinematic_viscosity_cst)
+                != (a.temperature_c < b.temperature_c)
+            {
+                c.push(
+                    "lubricant.viscosity_temperature.points",
+                    "viscosity must fall as temperature rises",
+                );
+                return None;
+            }
+            let eta = vt.dynamic_viscosity_pa_s();
+            if !(1e-4..=10.0).contains(&eta) {
+                c.push(
+                    "lubricant.viscosity_temperature.oil_temperature_c",
+                    format!("gives a dynamic viscosity of {eta:.3e} Pa s, outside 1e-4 to 10 Pa s"),
+                );
+                return None;
+            }
+            Some(eta)
         }
-        _ => c.push(
-            "lubricant",
-            "give exactly one of viscosity_pa_s or viscosity_temperature",
-        ),
+        _ => {
+            c.push(
+                "lubricant",
+                "give exactly one of viscosity_pa_s or viscosity_temperature",
+            );
+            None
+        }
     }
 }
 

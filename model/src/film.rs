@@ -1,11 +1,11 @@
-//! The lubricant film between the teeth (paper eqs 12-15) and the lubricant's viscosity.
+//! The lubricant film between the teeth (paper eqs 12-15) and the needle-bearing drag
+//! (eqs 16-17).
 //!
 //! Each function is one force law for one flank, summed over its tooth pairs through the
 //! geometric sums of [`crate::gear::FlankSums`]. Sign conventions: `h` is the gap (m),
 //! `h_dot` its rate (m/s, negative while the film closes); loads are positive when they push
 //! the teeth apart.
 
-use crate::config::ViscosityTemperatureConfig;
 use std::f64::consts::PI;
 
 /// The reciprocal powers of one film's gap that its laws share, computed once per film and
@@ -160,18 +160,4 @@ pub fn friction_torque_factor(alpha_n: f64, beta: f64, beta_b: f64) -> f64 {
 /// (The paper has pi where textbook Petrov has 2 pi; the paper's value is kept.)
 pub fn petrov_drag_coefficient(eta0: f64, shaft_radius: f64, length: f64, clearance: f64) -> f64 {
     PI * eta0 * length * shaft_radius.powi(3) / clearance
-}
-
-/// Dynamic viscosity (Pa s) at the oil temperature from the ASTM D341 (Walther) line
-/// log10(log10(nu + 0.7)) = A - B log10(T) through the two points (nu in cSt, T in K).
-pub fn walther_viscosity(vt: &ViscosityTemperatureConfig) -> f64 {
-    let ll = |nu: f64| (nu + 0.7).log10().log10();
-    let lt = |t_c: f64| (t_c + 273.15).log10();
-    let [p1, p2] = &vt.points;
-    let (x1, y1) = (lt(p1.temperature_c), ll(p1.kinematic_viscosity_cst));
-    let (x2, y2) = (lt(p2.temperature_c), ll(p2.kinematic_viscosity_cst));
-    let slope = (y2 - y1) / (x2 - x1);
-    let y = y1 + slope * (lt(vt.oil_temperature_c) - x1);
-    let nu_cst = 10f64.powf(10f64.powf(y)) - 0.7;
-    nu_cst * 1e-6 * vt.density_kg_m3
 }

@@ -25,6 +25,7 @@
 //!   shaft as -A.
 
 pub mod analysis;
+pub mod batch;
 pub mod bearing;
 pub mod config;
 pub mod eigen;

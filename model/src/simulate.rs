@@ -20,18 +20,7 @@ use std::ops::ControlFlow;
 /// Version of the model: results of the same configuration under the same version are equal.
 pub const MODEL_VERSION: &str = concat!("rattle-model ", env!("CARGO_PKG_VERSION"));
 
-/// Sampled time histories after the transient.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TimeHistories {
-    /// Sample rate, Hz.
-    pub sample_rate_hz: f64,
-    /// Sample times, s (from the end of the transient).
-    pub time_s: Vec<f64>,
-    /// Channels by name, each as long as `time_s`.
-    pub channels: BTreeMap<String, Vec<f64>>,
-    /// Unit of each channel.
-    pub units: BTreeMap<String, String>,
-}
+pub use crate::analysis::TimeHistories;
 
 /// Fixed geometry of one pair, reported with the result.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -310,7 +299,49 @@ pub fn simulate_with(
         units.insert(name.clone(), unit.to_string());
         channels.insert(name, values);
     }
-    let geometry = system
+    let geometry = mesh_summaries(&system);
+    let time_histories = TimeHistories {
+        sample_rate_hz: sim.sample_rate_hz,
+        time_s: recorder.time,
+        channels,
+        units,
+    };
+    let analysis = analyse(&time_histories, &map_channels(cfg));
+    let mut warnings = analysis.warnings;
+    if solver.film_floor_steps > 0 {
+        warnings.push(format!(
+            "{} accepted steps ended with a film below the floor of {} nm: the loads there were \
+             evaluated at the floor (physics.film_floor_nm)",
+            solver.film_floor_steps, cfg.physics.film_floor_nm
+        ));
+    }
+    let modal_result = modal(gearbox)
+        .map_err(|e| warnings.push(format!("no linearised modes: {e}")))
+        .ok();
+    let modal_run_mean = modal_with(
+        gearbox,
+        &FilmSource::Stiffness(run_mean_stiffness(&metrics)),
+    )
+    .map_err(|e| warnings.push(format!("no run-mean linearised modes: {e}")))
+    .ok();
+    Ok(SimulationResult {
+        model_version: MODEL_VERSION.to_string(),
+        metrics,
+        time_histories,
+        solver,
+        geometry,
+        spectra: analysis.spectra,
+        peaks: analysis.peaks,
+        time_frequency: analysis.time_frequency,
+        modal: modal_result,
+        modal_run_mean,
+        warnings,
+    })
+}
+
+/// The fixed geometry of every pair, reported with the result.
+fn mesh_summaries(system: &System<GEARBOX_DOF>) -> BTreeMap<MeshId, MeshSummary> {
+    system
         .meshes()
         .iter()
         .zip(system.nominal_speeds())
@@ -328,14 +359,12 @@ pub fn simulate_with(
                 },
             )
         })
-        .collect();
-    let time_histories = TimeHistories {
-        sample_rate_hz: sim.sample_rate_hz,
-        time_s: recorder.time,
-        channels,
-        units,
-    };
-    let map_channels: Vec<String> = [&cfg.output_shafts.shaft_1, &cfg.output_shafts.shaft_2]
+        .collect()
+}
+
+/// The channels of the time-frequency maps: x and y of the first bearing of each shaft.
+fn map_channels(cfg: &crate::config::GearboxConfig) -> Vec<String> {
+    [&cfg.output_shafts.shaft_1, &cfg.output_shafts.shaft_2]
         .iter()
         .filter_map(|s| s.bearings.first())
         .flat_map(|b| {
@@ -344,20 +373,13 @@ pub fn simulate_with(
                 format!("bearing_{}_y", b.name),
             ]
         })
-        .collect();
-    let analysis = analyse(&time_histories, &map_channels);
-    let mut warnings = analysis.warnings;
-    if solver.film_floor_steps > 0 {
-        warnings.push(format!(
-            "{} accepted steps ended with a film below the floor of {} nm: the loads there were \
-             evaluated at the floor (physics.film_floor_nm)",
-            solver.film_floor_steps, cfg.physics.film_floor_nm
-        ));
-    }
-    let modal_result = modal(gearbox)
-        .map_err(|e| warnings.push(format!("no linearised modes: {e}")))
-        .ok();
-    let run_mean = metrics
+        .collect()
+}
+
+/// Each pair's time-mean film stiffness of the run (drive, coast), N/m: the run-mean
+/// linearisation's films.
+fn run_mean_stiffness(metrics: &Metrics) -> BTreeMap<MeshId, [f64; 2]> {
+    metrics
         .gears
         .iter()
         .map(|(id, g)| {
@@ -369,23 +391,7 @@ pub fn simulate_with(
                 ],
             )
         })
-        .collect();
-    let modal_run_mean = modal_with(gearbox, &FilmSource::Stiffness(run_mean))
-        .map_err(|e| warnings.push(format!("no run-mean linearised modes: {e}")))
-        .ok();
-    Ok(SimulationResult {
-        model_version: MODEL_VERSION.to_string(),
-        metrics,
-        time_histories,
-        solver,
-        geometry,
-        spectra: analysis.spectra,
-        peaks: analysis.peaks,
-        time_frequency: analysis.time_frequency,
-        modal: modal_result,
-        modal_run_mean,
-        warnings,
-    })
+        .collect()
 }
 
 /// [`simulate_with`] without progress reports.

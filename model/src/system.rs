@@ -281,16 +281,6 @@ fn frame(angle: f64) -> Frame {
     (Vector2::new(c, s), Vector2::new(-s, c))
 }
 
-/// Viscosity of the configured lubricant, Pa s.
-pub fn viscosity(gearbox: &Gearbox) -> f64 {
-    let l = &gearbox.config().lubricant;
-    match (&l.viscosity_pa_s, &l.viscosity_temperature) {
-        (Some(eta), _) => *eta,
-        (None, Some(vt)) => film::walther_viscosity(vt),
-        (None, None) => unreachable!("validated lubricant"),
-    }
-}
-
 /// Angle of output shaft 2 from output shaft 1 about the input axis, rad (law of cosines on
 /// the three centre distances).
 pub fn shaft_2_angle(gearbox: &Gearbox) -> f64 {
@@ -429,7 +419,7 @@ impl System<GEARBOX_DOF> {
     /// Assembles the 11-DOF gearbox of the paper from a validated configuration.
     pub fn gearbox(gearbox: &Gearbox) -> System<GEARBOX_DOF> {
         let cfg = gearbox.config();
-        let eta0 = viscosity(gearbox);
+        let eta0 = gearbox.lubricant().eta0;
         let gamma = shaft_2_angle(gearbox);
         let shaft = [
             Lateral {

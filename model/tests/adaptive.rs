@@ -4,9 +4,9 @@
 //! laterally at the default tolerance), the linear acceleration method's agreement with the
 //! same reference, and the parallel batch.
 
+use model::batch::simulate_batch;
 use model::config::IntegratorKind;
 use model::integrate::adaptive::{self, AdaptiveSettings};
-use model::integrate::batch::simulate_batch;
 use model::integrate::{Step, StepObserver};
 use model::system::{Dynamics, Evaluation};
 use model::{Gearbox, SimulationResult, reference_config, simulate};

@@ -125,12 +125,12 @@ fn viscosity_temperature_line_reproduces_its_points() {
         density_kg_m3: 870.0,
         oil_temperature_c: 40.0,
     };
-    assert!((film::walther_viscosity(&vt) - 60e-6 * 870.0).abs() < 1e-9);
+    assert!((vt.dynamic_viscosity_pa_s() - 60e-6 * 870.0).abs() < 1e-9);
     vt.oil_temperature_c = 100.0;
-    assert!((film::walther_viscosity(&vt) - 10e-6 * 870.0).abs() < 1e-9);
+    assert!((vt.dynamic_viscosity_pa_s() - 10e-6 * 870.0).abs() < 1e-9);
     vt.oil_temperature_c = 0.0;
     assert!(
-        film::walther_viscosity(&vt) > 60e-6 * 870.0 * 5.0,
+        vt.dynamic_viscosity_pa_s() > 60e-6 * 870.0 * 5.0,
         "cold oil is much thicker"
     );
 }

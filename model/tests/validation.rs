@@ -172,10 +172,54 @@ fn run_briefly(gearbox: Gearbox) {
     if let Ok(g) = c.validate() {
         // Either a result or a SimulationError: both are fine, a panic is not.
         if let Ok(r) = simulate(&g) {
-            let json = serde_json::to_string(&r).unwrap();
-            assert!(!json.contains("NaN") && !json.contains("inf"));
+            for (id, gear) in &r.metrics.gears {
+                assert!(
+                    gear.rattle_ratio.is_none_or(f64::is_finite),
+                    "{id:?} rattle ratio"
+                );
+            }
+            // serde_json writes a non-finite number as null: every null of the document must
+            // be an absent optional field (and the rattle ratio's is checked above).
+            assert_no_null(&serde_json::to_value(&r).unwrap(), "result");
         }
     }
+}
+
+/// The optional fields of a result, whose absence serde_json writes as null.
+const OPTIONAL_FIELDS: [&str; 3] = ["modal", "modal_run_mean", "rattle_ratio"];
+
+/// Panics naming the path of a null in `v` other than an absent optional field.
+fn assert_no_null(v: &Value, path: &str) {
+    match v {
+        Value::Null => panic!("{path} is null: a non-finite number"),
+        Value::Array(items) => {
+            for (i, x) in items.iter().enumerate() {
+                assert_no_null(x, &format!("{path}[{i}]"));
+            }
+        }
+        Value::Object(fields) => {
+            for (k, x) in fields {
+                if !(x.is_null() && OPTIONAL_FIELDS.contains(&k.as_str())) {
+                    assert_no_null(x, &format!("{path}.{k}"));
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn a_non_finite_number_in_a_result_is_caught() {
+    // The check above must be able to fail: serde_json writes NaN as null.
+    let mut c = reference_config();
+    c.simulation.duration_s = 0.003;
+    c.simulation.discard_s = 0.001;
+    let mut r = simulate(&c.validate().unwrap()).unwrap();
+    r.metrics.total_rattle_power_w = f64::NAN;
+    let caught = std::panic::catch_unwind(|| {
+        assert_no_null(&serde_json::to_value(&r).unwrap(), "result");
+    });
+    assert!(caught.is_err());
 }
 
 proptest! {

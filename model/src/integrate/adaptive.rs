@@ -145,8 +145,10 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
     state.check_finite("the initial acceleration")?;
     let film_count = eval.film_count;
     let mut dt = settings.initial_step.min(settings.max_step);
-    let mut fac_old: f64 = 1e-4;
-    let mut last_rejected = false;
+    let mut controller = Controller {
+        fac_old: 1e-4,
+        last_rejected: false,
+    };
     let mut end_eval = Evaluation::<N>::default();
     let mut scratch = Evaluation::<N>::default();
     let mut reason = String::new();
@@ -181,26 +183,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         let k6 = (y6.1, accel(t1, &y6, &mut scratch, &mut stats));
         let y1 = stage(&[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
         let k7 = (y1.1, accel(t1, &y1, &mut end_eval, &mut stats));
-        // Error estimate: difference of the 5th- and embedded 4th-order solutions.
-        let mut e = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros());
-        for (c, k) in [
-            (E1, &k1),
-            (E3, &k3),
-            (E4, &k4),
-            (E5, &k5),
-            (E6, &k6),
-            (E7, &k7),
-        ] {
-            e.0.axpy(dt * c, &k.0, 1.0);
-            e.1.axpy(dt * c, &k.1, 1.0);
-        }
-        let mut err: f64 = 0.0;
-        for i in 0..N {
-            err = err
-                .max((e.0[i] * scale[i]).abs())
-                .max((tau * e.1[i] * scale[i]).abs());
-        }
-        err *= inv_tol;
+        let err = scaled_error(&[&k1, &k3, &k4, &k5, &k6, &k7], dt, &scale, tau) * inv_tol;
         let negative_film = end_eval.films[..film_count].iter().position(|f| f.h <= 0.0);
         if let Some(i) = negative_film {
             reason = format!(
@@ -212,7 +195,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         }
         if negative_film.is_some() || !err.is_finite() {
             stats.rejected_steps += 1;
-            last_rejected = true;
+            controller.last_rejected = true;
             dt *= 0.25;
             if dt < settings.min_step {
                 return Err(SimulationError::StepSizeTooSmall {
@@ -224,17 +207,9 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             }
             continue;
         }
-        // PI step-size controller of DOPRI5.
-        const BETA: f64 = 0.04;
-        const EXPO: f64 = 0.2 - BETA * 0.75;
-        const SAFETY: f64 = 0.9;
-        let fac11 = err.powf(EXPO);
-        let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(0.1, 5.0);
         if err > 1.0 {
             stats.rejected_steps += 1;
-            last_rejected = true;
-            let shrink = (fac11 / SAFETY).min(5.0);
-            dt /= shrink;
+            dt /= controller.rejected(err);
             if dt < settings.min_step {
                 return Err(SimulationError::StepSizeTooSmall {
                     time: t,
@@ -245,45 +220,20 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             }
             continue;
         }
-        fac_old = err.max(1e-4);
-        // Stiffness estimate from the last two stages (same point in time).
-        let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..N {
-            let s = scale[i];
-            let dq = (k7.0[i] - k6.0[i]) * s;
-            let dv = (k7.1[i] - k6.1[i]) * s * tau;
-            num += dq * dq + dv * dv;
-            let yq = (y1.0[i] - y6.0[i]) * s;
-            let yv = (y1.1[i] - y6.1[i]) * s * tau;
-            den += yq * yq + yv * yv;
-        }
-        if den > 0.0 && dt * (num / den).sqrt() > 3.25 {
+        if stiffness_estimate((&k6, &k7), (&y6, &y1), &scale, tau) * dt > 3.25 {
             stats.stiff_steps += 1;
         }
-        // Dense output coefficients (Hairer's contd5).
-        let dense_of = |y0: &SVector<f64, N>,
-                        y1: &SVector<f64, N>,
-                        k: [&SVector<f64, N>; 7]|
-         -> [SVector<f64, N>; 5] {
-            let ydiff = y1 - y0;
-            let bspl = k[0] * dt - ydiff;
-            [
-                *y0,
-                ydiff,
-                bspl,
-                ydiff - k[6] * dt - bspl,
-                (k[0] * D1 + k[2] * D3 + k[3] * D4 + k[4] * D5 + k[5] * D6 + k[6] * D7) * dt,
-            ]
-        };
-        let rq = dense_of(
+        let rq = dense_coefficients(
             &y0.0,
             &y1.0,
             [&k1.0, &k2.0, &k3.0, &k4.0, &k5.0, &k6.0, &k7.0],
+            dt,
         );
-        let rv = dense_of(
+        let rv = dense_coefficients(
             &y0.1,
             &y1.1,
             [&k1.1, &k2.1, &k3.1, &k4.1, &k5.1, &k6.1, &k7.1],
+            dt,
         );
         let next = StepState {
             t: t1,
@@ -299,13 +249,109 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         accept_step(&step, dt, &end_eval, floor, &mut stats, observer)?;
         state = next;
         k1 = k7;
-        let grow = if last_rejected { fac.max(1.0) } else { fac };
-        last_rejected = false;
-        dt /= grow;
+        dt /= controller.accepted(err);
         reason.clear();
     }
     if stats.steps == 0 {
         stats.smallest_step_s = 0.0;
     }
     Ok(stats)
+}
+
+/// The PI step-size controller of DOPRI5 (exponents 0.2 - 0.75 beta and beta, safety 0.9).
+struct Controller {
+    /// The error of the last accepted step (at least 1e-4).
+    fac_old: f64,
+    /// Whether the last attempt was rejected (then the step may not grow).
+    last_rejected: bool,
+}
+
+impl Controller {
+    const BETA: f64 = 0.04;
+    const EXPO: f64 = 0.2 - Self::BETA * 0.75;
+    const SAFETY: f64 = 0.9;
+
+    /// The divisor of the step after a rejection with error `err` > 1 (at most 5).
+    fn rejected(&mut self, err: f64) -> f64 {
+        self.last_rejected = true;
+        (err.powf(Self::EXPO) / Self::SAFETY).min(5.0)
+    }
+
+    /// The divisor of the step after an accepted step with error `err` <= 1 (0.2 to 10 x
+    /// growth, no growth right after a rejection).
+    fn accepted(&mut self, err: f64) -> f64 {
+        let fac =
+            (err.powf(Self::EXPO) / self.fac_old.powf(Self::BETA) / Self::SAFETY).clamp(0.1, 5.0);
+        self.fac_old = err.max(1e-4);
+        let grow = if self.last_rejected {
+            fac.max(1.0)
+        } else {
+            fac
+        };
+        self.last_rejected = false;
+        grow
+    }
+}
+
+/// The error norm of the module docs before the division by tol L: the largest scaled
+/// component of the difference between the 5th- and embedded 4th-order solutions,
+/// dt sum_i E_i k_i over the stages `k` = k1, k3, k4, k5, k6, k7.
+fn scaled_error<const N: usize>(
+    k: &[&Pair<N>; 6],
+    dt: f64,
+    scale: &SVector<f64, N>,
+    tau: f64,
+) -> f64 {
+    let mut e = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros());
+    for (c, k) in [E1, E3, E4, E5, E6, E7].into_iter().zip(k) {
+        e.0.axpy(dt * c, &k.0, 1.0);
+        e.1.axpy(dt * c, &k.1, 1.0);
+    }
+    let mut err: f64 = 0.0;
+    for i in 0..N {
+        err = err
+            .max((e.0[i] * scale[i]).abs())
+            .max((tau * e.1[i] * scale[i]).abs());
+    }
+    err
+}
+
+/// DOPRI5's estimate of the spectral radius rho = |k7 - k6| / |y7 - y6| from the last two
+/// stages (same point in time), in the scaled norm; 0 when the two states coincide.
+fn stiffness_estimate<const N: usize>(
+    (k6, k7): (&Pair<N>, &Pair<N>),
+    (y6, y7): (&Pair<N>, &Pair<N>),
+    scale: &SVector<f64, N>,
+    tau: f64,
+) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..N {
+        let s = scale[i];
+        let dq = (k7.0[i] - k6.0[i]) * s;
+        let dv = (k7.1[i] - k6.1[i]) * s * tau;
+        num += dq * dq + dv * dv;
+        let yq = (y7.0[i] - y6.0[i]) * s;
+        let yv = (y7.1[i] - y6.1[i]) * s * tau;
+        den += yq * yq + yv * yv;
+    }
+    if den > 0.0 { (num / den).sqrt() } else { 0.0 }
+}
+
+/// Coefficients r0..r4 of Hairer's continuous extension (contd5) of one component block over
+/// a step of length `dt` from `y0` to `y1` with stage derivatives `k`.
+fn dense_coefficients<const N: usize>(
+    y0: &SVector<f64, N>,
+    y1: &SVector<f64, N>,
+    k: [&SVector<f64, N>; 7],
+    dt: f64,
+) -> [SVector<f64, N>; 5] {
+    let ydiff = y1 - y0;
+    let bspl = k[0] * dt - ydiff;
+    [
+        *y0,
+        ydiff,
+        bspl,
+        ydiff - k[6] * dt - bspl,
+        (k[0] * D1 + k[2] * D3 + k[3] * D4 + k[4] * D5 + k[5] * D6 + k[6] * D7) * dt,
+    ]
 }

@@ -3,12 +3,14 @@
 //! [`newmark`] is the paper's linear acceleration method; [`adaptive`] the error-controlled
 //! Dormand-Prince 5(4) pair with its dense output. Integrators report every accepted step to
 //! a [`StepObserver`] as a [`Step`], which carries the step's own interpolant; the observer
-//! samples the output with it, accumulates metrics and may stop the run. [`batch`] runs many
-//! configurations in parallel.
+//! samples the output with it, accumulates metrics and may stop the run.
 
 pub mod adaptive;
-pub mod batch;
 pub mod newmark;
+
+/// The old path of [`crate::batch`] (batches run whole simulations, above the integrators),
+/// kept until its callers in `server/` import `model::batch`.
+pub use crate::batch;
 
 use crate::system::Evaluation;
 use nalgebra::SVector;

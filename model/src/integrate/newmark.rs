@@ -17,7 +17,7 @@
 use super::{Dense, SolverStats, Step, StepObserver, StepState, accept_step};
 use crate::error::SimulationError;
 use crate::system::{Dynamics, Evaluation};
-use nalgebra::SMatrix;
+use nalgebra::{Const, DimMin};
 
 const BETA: f64 = 1.0 / 6.0;
 const GAMMA: f64 = 0.5;
@@ -60,7 +60,10 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
     v0: nalgebra::SVector<f64, N>,
     settings: &NewmarkSettings,
     observer: &mut O,
-) -> Result<SolverStats, SimulationError> {
+) -> Result<SolverStats, SimulationError>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
     let mass = system.mass();
     let scale = system.length_scale();
     let floor = system.film_floor();
@@ -115,7 +118,7 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             for i in 0..N {
                 jac[(i, i)] += mass[i];
             }
-            let Some(delta) = solve(jac, &residual) else {
+            let Some(delta) = jac.lu().solve(&residual) else {
                 reason = format!("singular Newton tangent at t = {t1:.6e} s");
                 break;
             };
@@ -184,45 +187,6 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         stats.smallest_step_s = 0.0;
     }
     Ok(stats)
-}
-
-/// Solves J x = r by Gaussian elimination with partial pivoting (nalgebra's LU needs
-/// type-level dimensions that a const-generic N does not provide). None if J is singular.
-pub fn solve<const N: usize>(
-    mut jac: SMatrix<f64, N, N>,
-    residual: &nalgebra::SVector<f64, N>,
-) -> Option<nalgebra::SVector<f64, N>> {
-    let mut x = *residual;
-    for col in 0..N {
-        let (pivot, max) = (col..N)
-            .map(|r| (r, jac[(r, col)].abs()))
-            .max_by(|a, b| a.1.total_cmp(&b.1))?;
-        if max.is_nan() || max <= 0.0 || !max.is_finite() {
-            return None;
-        }
-        if pivot != col {
-            jac.swap_rows(pivot, col);
-            x.swap_rows(pivot, col);
-        }
-        let d = jac[(col, col)];
-        for r in col + 1..N {
-            let f = jac[(r, col)] / d;
-            if f != 0.0 {
-                for c in col..N {
-                    jac[(r, c)] -= f * jac[(col, c)];
-                }
-                x[r] -= f * x[col];
-            }
-        }
-    }
-    for r in (0..N).rev() {
-        let mut s = x[r];
-        for c in r + 1..N {
-            s -= jac[(r, c)] * x[c];
-        }
-        x[r] = s / jac[(r, r)];
-    }
-    Some(x)
 }
 
 /// The film with the largest relative change between two states: (index, change, new h).
