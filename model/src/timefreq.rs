@@ -3,6 +3,11 @@
 //! ([`MorletTransform`]), both with rustfft, both reduced to a browser-sized
 //! [`TimeFrequencyMap`].
 //!
+//! The result carries STFT maps only; the Morlet transform is reached by its test
+//! (`model/tests/spectral.rs`) and kept on purpose: the paper's measured maps (Fig. 7) are
+//! wavelet maps, and offering a Morlet map beside the STFT in the result and the page (issue
+//! 16) needs it. If that is decided against, it goes.
+//!
 //! ## Conventions
 //! - Time is measured from the first sample of the signal (`t = i / fs`); add the signal's
 //!   start time to place the map on the simulation clock.
