@@ -42,6 +42,7 @@ pub mod simulate;
 pub mod spectrum;
 pub mod system;
 pub mod timefreq;
+pub mod validate;
 
 pub use config::{FieldError, Gearbox, GearboxConfig, MeshId, ValidationErrors};
 pub use error::SimulationError;

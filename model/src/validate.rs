@@ -1,0 +1,618 @@
+//! Validation of a [`GearboxConfig`] into a [`Gearbox`] (`GearboxConfig::validate`): every
+//! field's range and the relations between fields, each problem reported with its field path
+//! (for example `gear_pairs.3rd.backlash_um`), the value and the allowed range. It sits above
+//! both the configuration types (`config`) and the physics it consults (`gear`'s involute
+//! geometry), so that neither of those depends on the other.
+
+use crate::config::{
+    ExcitationConfig, FieldError, GearPairConfig, GearPairs, Gearbox, GearboxConfig, Lubricant,
+    LubricantConfig, MAX_OUTPUT_SAMPLES, MeshId, OutputShaftConfig, PhysicsOptions, ReferenceFilm,
+    SimulationConfig, ValidationErrors,
+};
+
+struct Checker {
+    errors: Vec<FieldError>,
+}
+
+impl Checker {
+    fn push(&mut self, field: impl Into<String>, message: impl Into<String>) {
+        self.errors.push(FieldError {
+            field: field.into(),
+            message: message.into(),
+        });
+    }
+
+    /// Checks `min <= value <= max` (and finiteness); returns whether it holds.
+    fn range(&mut self, field: &str, value: f64, min: f64, max: f64, unit: &str) -> bool {
+        let ok = value.is_finite() && value >= min && value <= max;
+        if !ok {
+            self.push(
+                field,
+                format!("must be a finite number from {min} to {max}{unit}, got {value}"),
+            );
+        }
+        ok
+    }
+
+    /// Checks `min < value <= max`.
+    fn positive_range(&mut self, field: &str, value: f64, min: f64, max: f64, unit: &str) {
+        if !(value.is_finite() && value > min && value <= max) {
+            self.push(
+                field,
+                format!("must be a finite number above {min} and at most {max}{unit}, got {value}"),
+            );
+        }
+    }
+}
+
+impl GearboxConfig {
+    /// Checks every field and the relations between them; returns all problems at once.
+    pub fn validate(self) -> Result<Gearbox, ValidationErrors> {
+        let mut c = Checker { errors: Vec::new() };
+        for id in MeshId::ALL {
+            check_pair(&mut c, id, self.gear_pairs.get(id));
+        }
+        check_layout(&mut c, &self.gear_pairs);
+        c.positive_range(
+            "input_shaft.inertia_kg_m2",
+            self.input_shaft.inertia_kg_m2,
+            0.0,
+            10.0,
+            " kg m^2",
+        );
+        for (key, shaft) in [
+            ("shaft_1", &self.output_shafts.shaft_1),
+            ("shaft_2", &self.output_shafts.shaft_2),
+        ] {
+            check_shaft(&mut c, &format!("output_shafts.{key}"), shaft);
+        }
+        let eta0 = check_lubricant(&mut c, &self.lubricant);
+        check_excitation(&mut c, &self.excitation);
+        check_physics(&mut c, &self.physics);
+        check_simulation(&mut c, &self.simulation);
+        if self.modal.reference_film == ReferenceFilm::PerMesh {
+            for id in MeshId::ALL {
+                let field = format!("gear_pairs.{id}.reference_film_um");
+                if self.gear_pairs.get(id).reference_film_um.is_none()
+                    && !c.errors.iter().any(|e| e.field == field)
+                {
+                    c.push(
+                        field,
+                        "is required when modal.reference_film is \"per_mesh\" (a film \
+                         thickness from 0.01 to 1000 um)",
+                    );
+                }
+            }
+        }
+        match eta0 {
+            Some(eta0) if c.errors.is_empty() => Ok(Gearbox::checked(self, Lubricant { eta0 })),
+            _ => Err(ValidationErrors(c.errors)),
+        }
+    }
+}
+
+fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
+    let f = |name: &str| format!("gear_pairs.{id}.{name}");
+    c.range(&f("normal_module_mm"), p.normal_module_mm, 0.5, 10.0, " mm");
+    for (name, z) in [
+        ("pinion_teeth", p.pinion_teeth),
+        ("wheel_teeth", p.wheel_teeth),
+    ] {
+        if !(8..=200).contains(&z) {
+            c.push(
+                f(name),
+                format!("must be a whole number from 8 to 200, got {z}"),
+            );
+        }
+    }
+    c.range(
+        &f("normal_pressure_angle_deg"),
+        p.normal_pressure_angle_deg,
+        10.0,
+        30.0,
+        " deg",
+    );
+    c.range(&f("helix_angle_deg"), p.helix_angle_deg, 0.0, 45.0, " deg");
+    c.range(&f("face_width_mm"), p.face_width_mm, 2.0, 100.0, " mm");
+    c.range(
+        &f("pinion_profile_shift"),
+        p.pinion_profile_shift,
+        -1.0,
+        1.5,
+        "",
+    );
+    c.range(
+        &f("wheel_profile_shift"),
+        p.wheel_profile_shift,
+        -1.0,
+        1.5,
+        "",
+    );
+    c.range(
+        &f("addendum_coefficient"),
+        p.addendum_coefficient,
+        0.5,
+        1.5,
+        "",
+    );
+    c.range(
+        &f("centre_distance_mm"),
+        p.centre_distance_mm,
+        10.0,
+        1000.0,
+        " mm",
+    );
+    c.positive_range(&f("backlash_um"), p.backlash_um, 0.0, 2000.0, " um");
+    c.positive_range(
+        &f("wheel_inertia_kg_m2"),
+        p.wheel_inertia_kg_m2,
+        0.0,
+        1.0,
+        " kg m^2",
+    );
+    match (id, p.pinion_inertia_kg_m2) {
+        (MeshId::Reverse, None) => c.push(
+            f("pinion_inertia_kg_m2"),
+            "is required for the reverse pair (the reverse pinion turns with wheel 1), \
+             above 0 and at most 1 kg m^2",
+        ),
+        (_, Some(i)) => c.positive_range(&f("pinion_inertia_kg_m2"), i, 0.0, 1.0, " kg m^2"),
+        _ => {}
+    }
+    let n = &p.needle_bearing;
+    c.positive_range(
+        &f("needle_bearing.shaft_radius_mm"),
+        n.shaft_radius_mm,
+        0.0,
+        200.0,
+        " mm",
+    );
+    c.positive_range(
+        &f("needle_bearing.length_mm"),
+        n.length_mm,
+        0.0,
+        200.0,
+        " mm",
+    );
+    c.positive_range(
+        &f("needle_bearing.radial_clearance_um"),
+        n.radial_clearance_um,
+        0.0,
+        1000.0,
+        " um",
+    );
+    for (name, film) in [
+        ("reference_film_um", p.reference_film_um),
+        ("reference_coast_film_um", p.reference_coast_film_um),
+    ] {
+        let Some(h) = film else { continue };
+        c.range(&f(name), h, 0.01, 1000.0, " um");
+        if h.is_finite() && p.backlash_um.is_finite() && h >= p.backlash_um {
+            c.push(
+                f(name),
+                format!(
+                    "must be less than the backlash ({} um), got {h}",
+                    p.backlash_um
+                ),
+            );
+        }
+    }
+    if p.reference_coast_film_um.is_some() && p.reference_film_um.is_none() {
+        c.push(
+            f("reference_film_um"),
+            "is required with reference_coast_film_um (the drive-flank film, a film thickness \
+             from 0.01 to 1000 um)",
+        );
+    }
+    match (id, p.pinion_clocking_deg) {
+        (MeshId::Sixth, Some(x)) => c.push(
+            f("pinion_clocking_deg"),
+            format!(
+                "is not a setting of the 6th pair, whose wheel meshes with the 4th pair's \
+                 pinion: its tooth phase follows from the angle between the output shafts (set \
+                 gear_pairs.4th.pinion_clocking_deg to clock that pinion), got {x}"
+            ),
+        ),
+        (_, Some(x)) => {
+            c.range(&f("pinion_clocking_deg"), x, -360.0, 360.0, " deg");
+        }
+        _ => {}
+    }
+    if c.errors
+        .iter()
+        .any(|e| e.field.starts_with(&format!("gear_pairs.{id}.")))
+    {
+        return; // geometry checks need sane numbers
+    }
+    if let Err(message) = crate::gear::MeshGeometry::new(p) {
+        c.push(f("centre_distance_mm"), message);
+    }
+}
+
+fn check_layout(c: &mut Checker, pairs: &GearPairs) {
+    let tol = 1e-3; // mm
+    let a1 = pairs.first.centre_distance_mm;
+    for id in [MeshId::Second, MeshId::Third, MeshId::Fourth] {
+        let a = pairs.get(id).centre_distance_mm;
+        if (a - a1).abs() > tol {
+            c.push(
+                format!("gear_pairs.{id}.centre_distance_mm"),
+                format!(
+                    "pairs on output shaft 1 share one centre distance: must equal that of the \
+                     1st pair ({a1} mm) within {tol} mm, got {a}"
+                ),
+            );
+        }
+    }
+    let a2 = pairs.fifth.centre_distance_mm;
+    let a6 = pairs.sixth.centre_distance_mm;
+    if (a6 - a2).abs() > tol {
+        c.push(
+            "gear_pairs.6th.centre_distance_mm",
+            format!(
+                "pairs on output shaft 2 share one centre distance: must equal that of the 5th \
+                 pair ({a2} mm) within {tol} mm, got {a6}"
+            ),
+        );
+    }
+    // The 4th and 6th wheels mesh with one input pinion.
+    let (p4, p6) = (&pairs.fourth, &pairs.sixth);
+    for (name, v4, v6) in [
+        (
+            "pinion_teeth",
+            f64::from(p4.pinion_teeth),
+            f64::from(p6.pinion_teeth),
+        ),
+        ("normal_module_mm", p4.normal_module_mm, p6.normal_module_mm),
+        ("helix_angle_deg", p4.helix_angle_deg, p6.helix_angle_deg),
+        (
+            "normal_pressure_angle_deg",
+            p4.normal_pressure_angle_deg,
+            p6.normal_pressure_angle_deg,
+        ),
+        (
+            "pinion_profile_shift",
+            p4.pinion_profile_shift,
+            p6.pinion_profile_shift,
+        ),
+    ] {
+        if v4.is_finite() && v6.is_finite() && v4 != v6 {
+            c.push(
+                format!("gear_pairs.6th.{name}"),
+                format!(
+                    "the 6th wheel meshes with the 4th pair's input pinion: must equal the 4th \
+                     pair's {name} ({v4}), got {v6}"
+                ),
+            );
+        }
+    }
+    let ar = pairs.reverse.centre_distance_mm;
+    if a1.is_finite() && a2.is_finite() && ar.is_finite() && !(ar > (a1 - a2).abs() && ar < a1 + a2)
+    {
+        c.push(
+            "gear_pairs.reverse.centre_distance_mm",
+            format!(
+                "is the distance between the output shafts and must close the triangle with the \
+                 input-shaft centre distances: from {} to {} mm (exclusive), got {ar}",
+                (a1 - a2).abs(),
+                a1 + a2
+            ),
+        );
+    }
+}
+
+fn check_shaft(c: &mut Checker, path: &str, s: &OutputShaftConfig) {
+    c.positive_range(&format!("{path}.mass_kg"), s.mass_kg, 0.0, 1000.0, " kg");
+    if s.bearings.is_empty() || s.bearings.len() > 4 {
+        c.push(
+            format!("{path}.bearings"),
+            format!("must list 1 to 4 bearings, got {}", s.bearings.len()),
+        );
+    }
+    for (i, b) in s.bearings.iter().enumerate() {
+        if b.name.is_empty() || b.name.len() > 16 {
+            c.push(
+                format!("{path}.bearings[{i}].name"),
+                "must be 1 to 16 characters",
+            );
+        }
+        for (axis, a) in [("x", &b.x), ("y", &b.y)] {
+            let p = format!("{path}.bearings[{i}].{axis}");
+            c.positive_range(&format!("{p}.stiffness"), a.stiffness, 0.0, 1e13, " N/m^n");
+            c.range(&format!("{p}.exponent"), a.exponent, 1.0, 2.0, "");
+            c.range(
+                &format!("{p}.clearance_um"),
+                a.clearance_um,
+                -500.0,
+                500.0,
+                " um",
+            );
+        }
+    }
+}
+
+/// Checks the lubricant; its dynamic viscosity, Pa s, if it is valid.
+fn check_lubricant(c: &mut Checker, l: &LubricantConfig) -> Option<f64> {
+    match (&l.viscosity_pa_s, &l.viscosity_temperature) {
+        (Some(eta), None) => c
+            .range("lubricant.viscosity_pa_s", *eta, 1e-4, 10.0, " Pa s")
+            .then_some(*eta),
+        (None, Some(vt)) => {
+            let mut ok = true;
+            for (i, p) in vt.points.iter().enumerate() {
+                let f = format!("lubricant.viscosity_temperature.points[{i}]");
+                ok &= c.range(
+                    &format!("{f}.temperature_c"),
+                    p.temperature_c,
+                    -60.0,
+                    250.0,
+                    " C",
+                );
+                ok &= c.range(
+                    &format!("{f}.kinematic_viscosity_cst"),
+                    p.kinematic_viscosity_cst,
+                    1.0,
+                    1e5,
+                    " cSt",
+                );
+            }
+            c.range(
+                "lubricant.viscosity_temperature.density_kg_m3",
+                vt.density_kg_m3,
+                500.0,
+                1500.0,
+                " kg/m^3",
+            );
+            ok &= c.range(
+                "lubricant.viscosity_temperature.oil_temperature_c",
+                vt.oil_temperature_c,
+                -60.0,
+                250.0,
+                " C",
+            );
+            if !ok {
+                return None;
+            }
+            let [a, b] = &vt.points;
+            if (a.temperature_c - b.temperature_c).abs() < 5.0 {
+                c.push(
+                    "lubricant.viscosity_temperature.points",
+                    "the two temperatures must differ by at least 5 C",
+                );
+                return None;
+            }
+            if (a.kinematic_viscosity_cst > b.kinematic_viscosity_cst)
+                != (a.temperature_c < b.temperature_c)
+            {
+                c.push(
+                    "lubricant.viscosity_temperature.points",
+                    "viscosity must fall as temperature rises",
+                );
+                return None;
+            }
+            let eta = vt.dynamic_viscosity_pa_s();
+            if !(1e-4..=10.0).contains(&eta) {
+                c.push(
+                    "lubricant.viscosity_temperature.oil_temperature_c",
+                    format!("gives a dynamic viscosity of {eta:.3e} Pa s, outside 1e-4 to 10 Pa s"),
+                );
+                return None;
+            }
+            Some(eta)
+        }
+        _ => {
+            c.push(
+                "lubricant",
+                "give exactly one of viscosity_pa_s or viscosity_temperature",
+            );
+            None
+        }
+    }
+}
+
+fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
+    match e {
+        ExcitationConfig::Fourier {
+            mean_speed_rpm,
+            orders,
+        } => {
+            c.range(
+                "excitation.mean_speed_rpm",
+                *mean_speed_rpm,
+                100.0,
+                10_000.0,
+                " rpm",
+            );
+            if orders.len() > 32 {
+                c.push(
+                    "excitation.orders",
+                    format!("at most 32 orders, got {}", orders.len()),
+                );
+            }
+            let mut total = 0.0;
+            for (i, o) in orders.iter().enumerate() {
+                c.range(
+                    &format!("excitation.orders[{i}].order"),
+                    o.order,
+                    0.5,
+                    24.0,
+                    "",
+                );
+                c.range(
+                    &format!("excitation.orders[{i}].amplitude_rpm"),
+                    o.amplitude_rpm,
+                    0.0,
+                    5000.0,
+                    " rpm",
+                );
+                c.range(
+                    &format!("excitation.orders[{i}].phase_deg"),
+                    o.phase_deg,
+                    -3600.0,
+                    3600.0,
+                    " deg",
+                );
+                total += o.amplitude_rpm.abs();
+            }
+            if total.is_finite() && mean_speed_rpm.is_finite() && total >= *mean_speed_rpm {
+                c.push(
+                    "excitation.orders",
+                    format!(
+                        "the sum of the amplitudes ({total} rpm) must stay below the mean speed \
+                         ({mean_speed_rpm} rpm) so the input never turns backwards"
+                    ),
+                );
+            }
+        }
+        ExcitationConfig::Measured {
+            time_s,
+            speed_rpm,
+            angle_rad,
+        } => {
+            let n = time_s.len();
+            if !(4..=1_000_000).contains(&n) {
+                c.push(
+                    "excitation.time_s",
+                    format!("needs 4 to 1000000 samples, got {n}"),
+                );
+            }
+            for (i, w) in time_s.windows(2).enumerate() {
+                if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)
+                    || !w[1].is_finite()
+                    || !w[0].is_finite()
+                {
+                    c.push(
+                        format!("excitation.time_s[{}]", i + 1),
+                        format!(
+                            "times must be finite and strictly increasing, got {} after {}",
+                            w[1], w[0]
+                        ),
+                    );
+                    break;
+                }
+            }
+            let values = match (speed_rpm, angle_rad) {
+                (Some(v), None) => Some(("speed_rpm", v)),
+                (None, Some(v)) => Some(("angle_rad", v)),
+                _ => {
+                    c.push("excitation", "give exactly one of speed_rpm or angle_rad");
+                    None
+                }
+            };
+            if let Some((name, v)) = values {
+                if v.len() != n {
+                    c.push(
+                        format!("excitation.{name}"),
+                        format!("must have as many samples as time_s ({n}), got {}", v.len()),
+                    );
+                }
+                if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                    c.push(format!("excitation.{name}[{i}]"), "must be a finite number");
+                }
+                if name == "speed_rpm" {
+                    if let Some(i) = v.iter().position(|&x| !(x > 0.0 && x <= 10_000.0)) {
+                        c.push(
+                            format!("excitation.speed_rpm[{i}]"),
+                            format!("must be above 0 and at most 10000 rpm, got {}", v[i]),
+                        );
+                    } else if let (Some(first), Some(last)) = (v.first(), v.last()) {
+                        // The record repeats: its last sample is the next period's first.
+                        let (lo, hi) = v
+                            .iter()
+                            .fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+                        let allowed = 0.02 * (hi - lo) + 0.01;
+                        if (last - first).abs() > allowed {
+                            c.push(
+                                format!("excitation.speed_rpm[{}]", v.len() - 1),
+                                format!(
+                                    "the record is repeated, so its last sample starts the next \
+                                     period and must equal the first ({first} rpm) within \
+                                     {allowed:.3} rpm (2 % of the record's fluctuation + \
+                                     0.01 rpm), got {last}: give a whole number of periods"
+                                ),
+                            );
+                        }
+                    }
+                } else if let Some(i) = v
+                    .windows(2)
+                    .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+                {
+                    c.push(
+                        format!("excitation.angle_rad[{}]", i + 1),
+                        "the angle must increase (the input shaft turns forwards)",
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn check_physics(c: &mut Checker, p: &PhysicsOptions) {
+    c.range("physics.film_floor_nm", p.film_floor_nm, 0.01, 100.0, " nm");
+    let a = c.range(
+        "physics.impact_level_um",
+        p.impact_level_um,
+        0.01,
+        1000.0,
+        " um",
+    );
+    let b = c.range(
+        "physics.rearm_level_um",
+        p.rearm_level_um,
+        0.01,
+        1000.0,
+        " um",
+    );
+    if a && b && p.rearm_level_um <= p.impact_level_um {
+        c.push(
+            "physics.rearm_level_um",
+            format!(
+                "must be above the impact level ({} um), got {}",
+                p.impact_level_um, p.rearm_level_um
+            ),
+        );
+    }
+}
+
+fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
+    let d = c.range("simulation.duration_s", s.duration_s, 1e-3, 60.0, " s");
+    let r = c.range(
+        "simulation.sample_rate_hz",
+        s.sample_rate_hz,
+        100.0,
+        1e6,
+        " Hz",
+    );
+    if d && c.range("simulation.discard_s", s.discard_s, 0.0, 60.0, " s")
+        && s.discard_s >= s.duration_s
+    {
+        c.push(
+            "simulation.discard_s",
+            format!(
+                "must be less than duration_s ({} s), got {}",
+                s.duration_s, s.discard_s
+            ),
+        );
+    }
+    if d && r {
+        let samples = (s.duration_s - s.discard_s.clamp(0.0, s.duration_s)) * s.sample_rate_hz;
+        if samples > MAX_OUTPUT_SAMPLES {
+            c.push(
+                "simulation.sample_rate_hz",
+                format!(
+                    "(duration_s - discard_s) x sample_rate_hz gives {samples:.0} samples per \
+                     channel, at most {MAX_OUTPUT_SAMPLES:.0} are allowed"
+                ),
+            );
+        }
+    }
+    c.range("simulation.step_s", s.step_s, 1e-9, 1e-4, " s");
+    c.range("simulation.tolerance", s.tolerance, 1e-12, 1e-2, "");
+    c.range(
+        "simulation.max_film_change",
+        s.max_film_change,
+        1e-3,
+        0.9,
+        "",
+    );
+}
