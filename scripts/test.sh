@@ -16,4 +16,5 @@ fi
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
 bash tests/browser/run.sh

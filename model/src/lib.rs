@@ -27,6 +27,7 @@
 //!   shaft as -A.
 
 pub mod analysis;
+pub mod batch;
 pub mod bearing;
 pub mod config;
 pub mod eigen;
@@ -45,6 +46,7 @@ pub mod spectrum;
 pub mod study;
 pub mod system;
 pub mod timefreq;
+pub mod validate;
 
 pub use config::{FieldError, Gearbox, GearboxConfig, MeshId, ValidationErrors};
 pub use error::SimulationError;
