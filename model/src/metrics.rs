@@ -303,9 +303,8 @@ impl MetricsAccumulator {
 mod tests {
     use super::*;
 
-    /// Drive-flank impacts counted over a sequence of drive films (um), coast film held at
-    /// 50 um, closing where the film falls and opening where it rises.
-    fn drive_impacts(films_um: &[f64]) -> u64 {
+    /// An accumulator for one gear (the 3rd), impact level 5 um, re-arm level 10 um.
+    fn one_gear() -> MetricsAccumulator {
         let gear = GearData {
             id: MeshId::Third,
             wheel: 0,
@@ -315,7 +314,13 @@ mod tests {
             drag_torque: 0.0,
             rattle_ratio: None,
         };
-        let mut acc = MetricsAccumulator::new(vec![gear], 5e-6, 10e-6);
+        MetricsAccumulator::new(vec![gear], 5e-6, 10e-6)
+    }
+
+    /// Drive-flank impacts counted over a sequence of drive films (um), coast film held at
+    /// 50 um, closing where the film falls and opening where it rises.
+    fn drive_impacts(films_um: &[f64]) -> u64 {
+        let mut acc = one_gear();
         let film = |i: usize| {
             let h = films_um[i] * 1e-6;
             let next = films_um.get(i + 1).copied().unwrap_or(films_um[i]) * 1e-6;
@@ -354,16 +359,7 @@ mod tests {
         // adaptive integrator takes them towards an impact: the mean is 1.5e6 N/m. The
         // right-end rectangle rule used before gives 1.527e6 here, 1.8 % high (each step
         // counts its end value for its whole length; the long steps weigh that most).
-        let gear = GearData {
-            id: MeshId::Third,
-            wheel: 0,
-            inertia: 1e-3,
-            base_radius_wheel: 0.05,
-            cos_beta_b: 1.0,
-            drag_torque: 0.0,
-            rattle_ratio: None,
-        };
-        let mut acc = MetricsAccumulator::new(vec![gear], 5e-6, 10e-6);
+        let mut acc = one_gear();
         let film = |t: f64| FilmState {
             h: 50e-6,
             rolling_stiffness: 1e6 * (1.0 + t / 1e-3),

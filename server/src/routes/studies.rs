@@ -250,12 +250,20 @@ async fn member_metrics(
     Ok(Some(metrics))
 }
 
-async fn view(state: &AppState, id: &str, fail_if: Option<&str>) -> Result<Study, ApiError> {
+/// The stored study with this id, or a 404 naming it.
+async fn find_study(
+    state: &AppState,
+    id: &str,
+) -> Result<crate::jobs::studies::StoredStudy, ApiError> {
     let not_found = || ApiError::NotFound(format!("no study with id {id:?}"));
     if !crate::jobs::is_valid_id(id) {
         return Err(not_found());
     }
-    let study = state.store.study(id).await?.ok_or_else(not_found)?;
+    state.store.study(id).await?.ok_or_else(not_found)
+}
+
+async fn view(state: &AppState, id: &str, fail_if: Option<&str>) -> Result<Study, ApiError> {
+    let study = find_study(state, id).await?;
     let criteria: Vec<Criterion> = match fail_if {
         None => Vec::new(),
         Some(text) => text
@@ -411,7 +419,7 @@ async fn cancel(
     _auth: Authorized,
     Path(id): Path<String>,
 ) -> Result<Json<Study>, ApiError> {
-    let _exists = view(&state, &id, None).await?;
+    find_study(&state, &id).await?;
     let cancelled = state.store.cancel_study(&id).await?;
     tracing::info!(study = %id, cancelled, "study cancelled");
     Ok(Json(view(&state, &id, None).await?))
