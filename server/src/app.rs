@@ -228,6 +228,7 @@ async fn retention(app: Arc<App>, keep: Duration) {
 /// `rattle listening on http://HOST:PORT` on standard output once it accepts connections.
 pub fn serve(settings: Settings) -> Result<(), String> {
     init_logging();
+    crate::alloc::return_large_blocks_to_the_system();
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         // Simulations run on blocking threads, bounded by the workers; HTTP needs few.

@@ -5,6 +5,7 @@
 //! blocking threads, results reachable by permanent, unguessable links.
 //!
 //! - [`settings`]: typed settings from flags and environment.
+//! - [`alloc`]: the allocator setting that keeps the resident memory near what is in use.
 //! - [`app`]: shared state, start-up and graceful shutdown.
 //! - [`routes`]: one module per resource.
 //! - [`jobs`]: the store, the queue and the workers.
@@ -12,6 +13,7 @@
 //! - [`openapi`]: the OpenAPI document.
 //! - [`artifacts`]: the stored form of a run (summary, Parquet files) and reading it.
 
+pub mod alloc;
 pub mod app;
 pub mod artifacts;
 pub mod auth;
