@@ -24,8 +24,40 @@ export class ApiError extends Error {
   }
 }
 
+// ---- the access token -------------------------------------------------------------------
+//
+// A server started with API tokens (`RATTLE_API_TOKENS`, server/src/auth.rs) wants
+// `Authorization: Bearer <token>` for submitting and cancelling (and may want it for the list
+// of runs). The page keeps the token the user gives in sessionStorage: this tab only, gone when
+// the tab is closed, never in the URL or in localStorage. It is sent with every API request
+// once given (reads ignore it), so any endpoint the server puts behind a token works.
+
+const TOKEN_KEY = 'rattle.apiToken';
+
+/** The access token of this tab's session, or ''. */
+export function token() {
+  try {
+    return sessionStorage.getItem(TOKEN_KEY) ?? '';
+  } catch {
+    return '';
+  }
+}
+
+/** Keeps (or, with '', forgets) the access token for this tab's session. */
+export function setToken(value) {
+  const t = String(value ?? '').trim();
+  try {
+    if (t) sessionStorage.setItem(TOKEN_KEY, t);
+    else sessionStorage.removeItem(TOKEN_KEY);
+  } catch {
+    // storage refused (private mode): the token lasts as long as the page
+  }
+}
+
 async function request(method, path, { body, signal, accept = 'application/json', headers: extra = {}, binary = false } = {}) {
   const headers = { Accept: `${accept}, application/problem+json`, ...extra };
+  const bearer = token();
+  if (bearer) headers.Authorization = `Bearer ${bearer}`;
   let payload;
   if (body !== undefined) {
     headers['Content-Type'] = 'application/json';

@@ -6,6 +6,7 @@ import { h, fmt, download, announce } from './dom.js';
 import { ConfigForm } from './form.js';
 import { ResultView, modesTable } from './results.js';
 import { renderShareBar } from './share.js';
+import { estimateRun, formatBytes, formatSeconds, plainMessage } from './explain.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -15,7 +16,49 @@ const state = {
   jsonDirty: false,
   watching: null, // {id, abort}
   shownId: null,
+  submitting: false,
 };
+
+// ---- what this browser remembers ----------------------------------------------------------
+//
+// sessionStorage (this tab, survives a reload): the form's configuration as edited, so a
+// reload during a run keeps the edits. localStorage (this browser): the ids of the runs it
+// submitted, so that it, and only it (or whoever holds a token), is offered to cancel them.
+
+const DRAFT_KEY = 'rattle.draft';
+const MINE_KEY = 'rattle.submitted';
+
+function store(kind, key, value) {
+  try {
+    if (value == null) kind.removeItem(key);
+    else kind.setItem(key, JSON.stringify(value));
+  } catch {
+    // storage full or refused: the page works without it
+  }
+}
+
+function stored(kind, key) {
+  try {
+    return JSON.parse(kind.getItem(key) ?? 'null');
+  } catch {
+    return null;
+  }
+}
+
+const saveDraft = () => store(sessionStorage, DRAFT_KEY, state.config);
+
+function submittedHere(id) {
+  return (stored(localStorage, MINE_KEY) ?? []).includes(id);
+}
+
+function rememberSubmitted(id) {
+  const ids = (stored(localStorage, MINE_KEY) ?? []).filter((x) => x !== id);
+  ids.unshift(id);
+  store(localStorage, MINE_KEY, ids.slice(0, 200));
+}
+
+/** Whether this page may offer to cancel a run: it submitted it, or it holds a token. */
+const mayCancel = (id) => submittedHere(id) || !!api.token();
 
 let form, resultView;
 
@@ -58,8 +101,24 @@ function setupTabs() {
 // ---- configuration ----------------------------------------------------------------------
 
 function updateJson() {
+  saveDraft();
+  showEstimate();
   if (state.jsonDirty) return;
   $('json-editor').value = JSON.stringify(state.config, null, 2);
+}
+
+/** The estimate of run time and result size for the configuration in the form. */
+function showEstimate() {
+  const out = $('run-estimate');
+  const e = estimateRun(state.config);
+  if (!e) {
+    out.textContent = 'Estimate: give the run length, the discarded start-up and the sample rate.';
+    return;
+  }
+  out.dataset.seconds = String(e.seconds);
+  out.dataset.bytes = String(e.fileBytes);
+  out.textContent = `Estimate: about ${formatSeconds(e.seconds)} of computing (up to ${formatSeconds(e.secondsBusy)} on a busy server, plus any queue), `
+    + `${e.samples.toLocaleString('en')} samples per channel, ${formatBytes(e.fileBytes)} of result files and a ${formatBytes(e.summaryBytes)} summary.`;
 }
 
 function setConfig(config) {
@@ -94,13 +153,28 @@ function clearProblems() {
   box.replaceChildren();
 }
 
-/** Shows the API's validation problems: next to their fields, the rest in a list on top. */
+/**
+ * Shows validation problems (the API's, or the page's own for fields that do not hold a
+ * number): each at its field, and all of them in the summary on top, each named by its
+ * field's label and linked to it; a problem of a field that is not on the form says what the
+ * field is and, when it follows from another problem, which.
+ */
 function showProblems(errors, title) {
-  const { unplaced, first } = form.showErrors(errors);
+  const { list, first } = form.showErrors(errors);
   const box = $('general-errors');
+  const item = (e) => {
+    if (e.label) {
+      return h('li', {}, h('a', {
+        href: `#${CSS.escape(form.fields.get(e.field).input.id)}`,
+        onclick: (ev) => { ev.preventDefault(); form.fields.get(e.field)?.input.focus(); },
+      }, e.label), `: ${e.message}`);
+    }
+    return h('li', {}, e.field ? h('code', {}, e.field) : 'The configuration', `: ${e.message}`, e.note ? h('span', { class: 'note-inline' }, ` (${e.note})`) : null);
+  };
+  const n = list.length;
   box.replaceChildren(
-    h('p', {}, title ?? `The configuration has ${errors.length} problem${errors.length === 1 ? '' : 's'}${unplaced.length < errors.length ? ', shown next to the fields' : ''}.`),
-    unplaced.length ? h('ul', {}, unplaced.map((e) => h('li', {}, e.field ? h('code', {}, e.field) : null, e.field ? ': ' : '', e.message))) : null,
+    h('p', {}, title ?? `The configuration has ${n} problem${n === 1 ? '' : 's'}; nothing was sent to run.`),
+    n ? h('ul', {}, list.map(item)) : null,
   );
   box.hidden = false;
   (first ?? box).scrollIntoView({ block: 'center' });
@@ -147,7 +221,9 @@ function setupConfigure() {
 async function loadReference() {
   try {
     state.reference = await api.referenceConfig();
-    setConfig(structuredClone(state.reference));
+    // the edits of this tab survive a reload
+    const draft = stored(sessionStorage, DRAFT_KEY);
+    setConfig(draft && typeof draft === 'object' ? draft : structuredClone(state.reference));
   } catch (err) {
     $('config-form').replaceChildren(h('p', { class: 'error' }, `Cannot load the reference gearbox: ${err.message}`));
   }
@@ -155,27 +231,78 @@ async function loadReference() {
 
 // ---- running ----------------------------------------------------------------------------
 
+/** Submits the configuration in the form: one job per click (the button waits for the answer). */
 async function runSimulation() {
+  if (state.submitting) return;
   if (state.jsonDirty && !applyJson()) {
     showProblems([], 'The JSON editor does not hold valid JSON; fix it or reset to the reference.');
     return;
   }
   clearProblems();
+  const local = form.localProblems();
+  if (local.length) {
+    showProblems(local);
+    return;
+  }
   const status = $('submit-status');
+  const button = $('run-button');
+  state.submitting = true;
+  button.disabled = true;
   status.textContent = 'Submitting…';
   let job;
   try {
     job = await api.submit(state.config);
   } catch (err) {
     status.textContent = '';
-    if (err.fieldErrors.length) showProblems(err.fieldErrors);
+    if (err.status === 401) askForToken('The server asks for an access token to run simulations: enter it below and press Run again.');
+    else if (err.fieldErrors.length) showProblems(err.fieldErrors);
     else if (err.status === 429) showProblems([], `Not submitted: the queue is full; try again ${err.retryAfter ? `in ${err.retryAfter} s` : 'shortly'}.`);
-    else showProblems([], `Not submitted: ${err.message}`);
+    else showProblems([], `Not submitted: ${plainMessage(err.message)}`);
     return;
+  } finally {
+    state.submitting = false;
+    button.disabled = false;
   }
+  rememberSubmitted(job.id);
   status.textContent = `Submitted as ${job.id}${job.reused ? ' (an identical configuration was already computed: its stored result is reused)' : ''}.`;
   announce('Simulation submitted');
-  watchJob(job.id, job);
+  // the run's address from now on: a reload follows it, and it opens when it is done
+  await openResult(job.id, { push: true, job });
+}
+
+// ---- the access token ------------------------------------------------------------------
+
+/** Opens the token field with a reason (after a 401) and focuses it. */
+function askForToken(reason) {
+  const bar = $('token-bar');
+  bar.hidden = false;
+  $('token-reason').textContent = reason;
+  $('api-token').focus();
+}
+
+function setupToken() {
+  const bar = $('token-bar');
+  bar.hidden = !api.token();
+  $('api-token').value = api.token();
+  $('token-form').addEventListener('submit', (e) => {
+    e.preventDefault();
+    api.setToken($('api-token').value);
+    $('token-reason').textContent = api.token() ? 'Token kept for this tab; it is sent when you run or cancel.' : 'No token kept.';
+    if (state.watching) showCancel(state.watching.id);
+  });
+  $('forget-token').addEventListener('click', () => {
+    api.setToken('');
+    $('api-token').value = '';
+    $('token-reason').textContent = 'Token forgotten.';
+    if (state.watching) showCancel(state.watching.id);
+  });
+  $('show-token').addEventListener('click', () => askForToken('For a server that needs one to run and cancel simulations.'));
+}
+
+function showCancel(id) {
+  const may = mayCancel(id);
+  $('cancel-run').hidden = !may;
+  $('cancel-run').disabled = !may;
 }
 
 /** Shows a job's progress in the status bar until it ends, then opens its result. */
@@ -187,8 +314,8 @@ async function watchJob(id, first) {
   bar.hidden = false;
   bar.dataset.state = 'active';
   $('run-id').textContent = id;
-  $('cancel-run').disabled = false;
-  $('cancel-run').hidden = false;
+  // cancel only for whoever may: the browser that submitted the run, or one with a token
+  showCancel(id);
   const show = (job) => {
     const p = Math.max(0, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
     $('run-progress').value = p;
@@ -234,8 +361,13 @@ async function cancelRun() {
     await api.cancel(w.id);
     $('run-percent').textContent = 'cancelling…';
   } catch (err) {
-    $('run-percent').textContent = `cannot cancel: ${err.message}`;
     $('cancel-run').disabled = false;
+    if (err.status === 401) {
+      $('run-percent').textContent = 'cannot cancel: the server asks for an access token';
+      askForToken('The server asks for an access token to cancel this run: enter it and press Cancel again.');
+    } else {
+      $('run-percent').textContent = `cannot cancel: ${plainMessage(err.message)}`;
+    }
   }
 }
 
@@ -316,7 +448,9 @@ async function openResult(id, { push, job: known = null }) {
   }
   if (job.status === 'queued' || job.status === 'running') {
     $('result-state').textContent = `This run is ${job.status}; the result opens when it finishes.`;
+    $('result-loading')?.remove();
     view.replaceChildren();
+    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
     if (state.watching?.id !== id) watchJob(id, job);
     return;
   }
@@ -368,7 +502,7 @@ async function openResult(id, { push, job: known = null }) {
   resultView.onHistoriesDrawn = () => {
     viewBox.dataset.firstViewMs ??= String(Math.round(performance.now() - t0));
   };
-  resultView.show(result, { id, name });
+  resultView.show(result, { id, name, config });
   document.body.dataset.resultId = id;
   viewBox.dataset.renderMs = String(Math.round(performance.now() - t0));
 }
@@ -384,6 +518,7 @@ function route() {
 async function main() {
   setupTabs();
   setupConfigure();
+  setupToken();
   resultView = new ResultView($('result-view'));
   $('cancel-run').addEventListener('click', cancelRun);
   $('refresh-runs').addEventListener('click', refreshRuns);

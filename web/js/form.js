@@ -2,8 +2,9 @@
 // units, bound by field path to one configuration object (the same JSON the API takes),
 // and the API's validation problems shown next to the field they name.
 
-import { h } from './dom.js';
+import { h, fmt } from './dom.js';
 import { getPath, setPath, normalisePath, parentPath, parsePath, formatPath, pathId } from './paths.js';
+import { waltherViscosity, plainMessage } from './explain.js';
 
 export const GEARS = ['1st', '2nd', '3rd', '4th', '5th', '6th', 'reverse'];
 
@@ -33,6 +34,35 @@ const BEARING_COLUMNS = [
   { key: 'y.stiffness', label: 'y stiffness', unit: 'N/mⁿ', min: 0 },
 ];
 
+/**
+ * Reads a number as typed. Accepted: `12`, `-5`, `0.05`, `.5`, `1e-6`, a leading `+`, the
+ * minus sign `−`. Refused, with the reason: an empty field, and a decimal comma: "1,5" could be
+ * 1.5 (a decimal comma) or 15 (a thousands separator, "1,500"), so the page does not guess and
+ * asks for a point. Returns {value} or {error}.
+ */
+export function parseNumber(text) {
+  const t = String(text ?? '').trim().replace(/\u2212/g, '-');
+  if (t === '') return { error: 'enter a number: the field is empty' };
+  if (/^[+-]?\d*,\d+$/.test(t) || /^[+-]?\d{1,3}(,\d{3})+(\.\d*)?$/.test(t)) {
+    return { error: `“${text.trim()}” has a comma: write decimals with a point (${t.replace(',', '.')}) and no thousands separators` };
+  }
+  if (!/^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/.test(t)) return { error: `“${text.trim()}” is not a number` };
+  const value = Number(t);
+  if (!Number.isFinite(value)) return { error: `“${text.trim()}” is out of range` };
+  return { value };
+}
+
+/** Plain names of fields the form has no input for, by their last key. */
+const FIELD_NAMES = {
+  reference_film_um: 'the reference film thickness of this pair for the linearised modes',
+  reference_coast_film_um: 'the coast-flank reference film of this pair for the linearised modes',
+  centre_distance_mm: 'the centre distance of this pair',
+  pinion_clocking_deg: 'the clocking of this pair\'s pinion teeth',
+};
+
+/** "backlash_um" -> "backlash": a field's key as a message would mention it. */
+const spokenKey = (key) => String(key).replace(/_(um|mm|m|s|hz|deg|rpm|pa_s|cst|c|kg_m2|kg_m3|n_m)$/, '').replace(/_/g, ' ');
+
 export class ConfigForm {
   /**
    * @param {HTMLElement} root where the form is drawn
@@ -46,6 +76,8 @@ export class ConfigForm {
     this.fields = new Map();
     /** normalised path -> error element of a group (fieldset or table) */
     this.groups = new Map();
+    /** normalised path -> the problem of what is typed there (not a number) */
+    this.local = new Map();
     this.stash = {};
   }
 
@@ -59,6 +91,7 @@ export class ConfigForm {
     const focusedPath = document.activeElement?.dataset?.path;
     this.fields.clear();
     this.groups.clear();
+    this.local.clear();
     const c = this.config;
     this.root.replaceChildren(
       h('div', { class: 'form-grid' },
@@ -106,13 +139,32 @@ export class ConfigForm {
         this.numberField('lubricant.viscosity_temperature.points[1].temperature_c', 'Point 2 temperature', '°C'),
         this.numberField('lubricant.viscosity_temperature.points[1].kinematic_viscosity_cst', 'Point 2 kinematic viscosity', 'cSt', { min: 0 }),
         this.numberField('lubricant.viscosity_temperature.density_kg_m3', 'Density', 'kg/m³', { min: 0 }),
+        (this.viscosityOut = h('p', { class: 'derived', id: 'oil-viscosity', 'aria-live': 'polite' })),
       ]
       : [this.numberField('lubricant.viscosity_pa_s', 'Dynamic viscosity η₀', 'Pa·s', { min: 0 })];
+    if (!vt) this.viscosityOut = null;
+    this.showViscosity();
     return this.group('lubricant', 'Lubricant', [
       h('div', { class: 'radios', role: 'radiogroup', 'aria-label': 'Viscosity given as' },
         mode('direct', 'Viscosity'), mode('vt', 'Oil temperature + viscosity line')),
       ...fields,
     ]);
+  }
+
+  /** The viscosity the oil temperature gives, by the model's Walther line, next to it. */
+  showViscosity() {
+    const out = this.viscosityOut;
+    if (!out) return;
+    const vt = this.config.lubricant?.viscosity_temperature;
+    const v = waltherViscosity(vt);
+    if (!v) {
+      out.textContent = 'Viscosity at the oil temperature: give every number above to see it.';
+      delete out.dataset.etaPaS;
+      return;
+    }
+    out.dataset.etaPaS = String(v.eta_pa_s);
+    out.replaceChildren('At ', fmt(vt.oil_temperature_c), ' °C the oil has ',
+      h('strong', {}, 'η₀ = ', fmt(v.eta_pa_s), ' Pa·s'), ` (ν = ${fmt(v.nu_cst)} cSt): the Walther (ASTM D341) line through the two points, as the model computes it.`);
   }
 
   setLubricantMode(mode) {
@@ -226,27 +278,59 @@ export class ConfigForm {
 
   numberInput(path, label, opts = {}) {
     const id = pathId(path);
+    const key = normalisePath(path);
     const value = getPath(this.config, path);
     const error = h('p', { class: 'field-error', id: `${id}-err`, role: 'alert', hidden: true });
+    // a text input: a number input hides what was typed when it is not a number ("1,5"
+    // reads as ''), so the page could not say what is wrong with it
     const input = h('input', {
-      id, type: 'number', step: opts.step ?? 'any', inputmode: 'decimal',
+      id, type: 'text', inputmode: 'decimal', autocomplete: 'off', spellcheck: false,
       value: value == null ? '' : String(value),
-      dataset: { path: normalisePath(path) },
+      dataset: { path: key },
       'aria-describedby': `${id}-err`,
       'aria-label': opts.ariaLabel ?? null,
       oninput: (e) => {
-        const text = e.target.value.trim();
-        setPath(this.config, path, text === '' ? null : Number(text));
+        const read = parseNumber(e.target.value);
         this.clearFieldError(path);
+        if (read.error) {
+          // the configuration keeps its last number: nothing that is not a number is sent
+          this.local.set(key, read.error);
+          return;
+        }
+        this.local.delete(key);
+        setPath(this.config, path, read.value);
+        this.showViscosity();
         this.changed();
       },
+      onchange: () => {
+        const problem = this.local.get(key);
+        if (problem) this.markField(key, problem);
+      },
     });
-    this.fields.set(normalisePath(path), { input, error, label });
+    this.fields.set(key, { input, error, label: opts.ariaLabel ?? label });
     return { input, error };
+  }
+
+  /**
+   * The fields whose text is not a number, as problems {field, message} named by their label;
+   * each is shown at its field. Empty when every field holds a number.
+   */
+  localProblems() {
+    return [...this.local].map(([field, message]) => ({ field, message, label: this.fields.get(field)?.label ?? field }));
+  }
+
+  markField(key, message) {
+    const f = this.fields.get(key);
+    if (!f) return null;
+    f.error.hidden = false;
+    f.error.textContent = f.error.textContent ? `${f.error.textContent}; ${message}` : message;
+    f.input.setAttribute('aria-invalid', 'true');
+    return f.input;
   }
 
   numberField(path, label, unit, opts = {}) {
     const { input, error } = this.numberInput(path, label, opts);
+    this.fields.get(normalisePath(path)).label = unit ? `${label} (${unit})` : label;
     return h('div', { class: 'field' },
       h('label', { for: input.id }, label, unit ? h('span', { class: 'unit' }, ` (${unit})`) : null),
       input,
@@ -287,35 +371,54 @@ export class ConfigForm {
 
   /**
    * Shows each problem next to the input of its field, or else in the smallest enclosing
-   * group that is on the form. Returns the problems that have no place on the form and the
-   * first element shown, to focus.
+   * group that is on the form, in plain words. Returns every problem as {field, message,
+   * label, placed, note}: `label` the field's label when it has an input, `note` why a field
+   * that is not on the form has a problem; and the first element shown, to focus.
    */
   showErrors(errors) {
     this.clearErrors();
-    const unplaced = [];
+    const list = [];
     let first = null;
+    const withInput = new Set(errors.map((e) => normalisePath(e.field)).filter((p) => this.fields.has(p)));
     for (const e of errors) {
       const path = normalisePath(e.field);
+      const message = plainMessage(e.message);
       const f = path ? this.fields.get(path) : null;
       if (f) {
-        f.error.hidden = false;
-        f.error.textContent = f.error.textContent ? `${f.error.textContent}; ${e.message}` : e.message;
-        f.input.setAttribute('aria-invalid', 'true');
-        first ??= f.input;
+        first ??= this.markField(path, message);
+        list.push({ field: path, message, label: f.label, placed: 'input' });
         continue;
       }
+      const note = this.noteFor(path, message, withInput);
       let p = path;
       let g = null;
       while (p && !(g = this.groups.get(p))) p = parentPath(p);
       if (g) {
         const rest = formatPath(parsePath(path).slice(parsePath(p).length));
         g.hidden = false;
-        g.append(h('p', {}, rest ? h('code', {}, rest) : null, rest ? ': ' : null, e.message));
+        g.append(h('p', {}, rest ? h('code', {}, rest) : null, rest ? ': ' : null, message, note ? ` (${note})` : null));
         first ??= g;
-      } else {
-        unplaced.push(e);
       }
+      list.push({ field: path, message, label: null, placed: g ? 'group' : null, note });
     }
-    return { unplaced, first };
+    return { list, first };
+  }
+
+  /**
+   * Why a field that has no input has a problem: what it is, that it is set in the JSON
+   * editor, and, when its message names a field of the same group that has a problem too
+   * (a reference film "must be less than the backlash" when the backlash is negative), that
+   * correcting that field clears it.
+   */
+  noteFor(path, message, withInput) {
+    const parts = parsePath(path);
+    const key = parts[parts.length - 1];
+    const what = FIELD_NAMES[key];
+    const parent = parentPath(path);
+    const cause = [...withInput].find((p) => parentPath(p) === parent && p !== path && message.includes(spokenKey(parsePath(p).pop())));
+    const bits = [];
+    if (path) bits.push(`${what ?? 'a setting'} not on the form: it is set in the JSON editor below`);
+    if (cause) bits.push(`it follows from the problem of “${this.fields.get(cause).label}”: correcting that clears it`);
+    return bits.join('; ');
   }
 }

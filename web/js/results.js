@@ -12,6 +12,7 @@ import { LinePlot, PALETTE } from './plots.js';
 import { HeatMap } from './heatmap.js';
 import * as api from './api.js';
 import { GEARS } from './form.js';
+import { unitsText } from './explain.js';
 
 const SPECTRUM_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
@@ -27,7 +28,9 @@ const HISTORY_GROUPS = [
   { key: 'shaft-accel', label: 'Shaft accelerations', unit: 'm/s²', match: (n) => /^accel_[xy][12]$/.test(n) },
   { key: 'load', label: 'Mesh loads per flank', unit: 'N', match: (n) => n.startsWith('load_'), firstShown: 2 },
   { key: 'bearing', label: 'Bearing forces', unit: 'N', match: (n) => n.startsWith('bearing_') },
-  { key: 'angle', label: 'Wheel angles and input speed', unit: '', match: (n) => n.startsWith('phi_') || n === 'speed_in' },
+  { key: 'angle', label: 'Wheel angles', unit: 'rad', match: (n) => n.startsWith('phi_') },
+  // the model records the input speed in rad/s; engineers read shaft speeds in rpm
+  { key: 'speed', label: 'Input-shaft speed', unit: 'rpm', match: (n) => n === 'speed_in', scale: 60 / (2 * Math.PI) },
 ];
 
 const ORDER = ['x1', 'y1', 'x2', 'y2'];
@@ -148,17 +151,19 @@ export class ResultView {
     if (!m?.gears) return notAvailable('Metrics');
     const mesh = meshFrequencies(r);
     const um = (v) => (Number.isFinite(v) ? fmt(v * 1e6) : '–');
+    // [header, value, definition]: every column is defined under the table (docs/model.md,
+    // "Metrics"; model/src/metrics.rs)
     const cols = [
-      ['Rattles', (g) => (g.rattles ? 'yes' : 'no')],
-      ['Impacts / cycle, drive', (g) => fmt(g.impacts_per_cycle_drive)],
-      ['Impacts / cycle, coast', (g) => fmt(g.impacts_per_cycle_coast)],
-      ['Mean impact velocity (m/s)', (g) => fmt(g.mean_impact_velocity_m_s)],
-      ['Rattle power (W)', (g) => fmt(g.rattle_power_w)],
-      ['RMS acceleration (rad/s²)', (g) => fmt(g.rms_acceleration_rad_s2)],
-      ['Peak acceleration (rad/s²)', (g) => fmt(g.peak_acceleration_rad_s2)],
-      ['Min film, drive (µm)', (g) => um(g.min_film_drive_m)],
-      ['Min film, coast (µm)', (g) => um(g.min_film_coast_m)],
-      ['Rattle ratio', (g) => fmt(g.rattle_ratio)],
+      ['Rattles', (g) => (g.rattles ? 'yes' : 'no'), 'rattles'],
+      ['Impacts / cycle, drive', (g) => fmt(g.impacts_per_cycle_drive), 'impacts'],
+      ['Impacts / cycle, coast', (g) => fmt(g.impacts_per_cycle_coast), 'impacts'],
+      ['Mean impact velocity (m/s)', (g) => fmt(g.mean_impact_velocity_m_s), 'velocity'],
+      ['Rattle power (W)', (g) => fmt(g.rattle_power_w), 'power'],
+      ['RMS acceleration (rad/s²)', (g) => fmt(g.rms_acceleration_rad_s2), 'acceleration'],
+      ['Peak acceleration (rad/s²)', (g) => fmt(g.peak_acceleration_rad_s2), 'acceleration'],
+      ['Min film, drive (µm)', (g) => um(g.min_film_drive_m), 'film'],
+      ['Min film, coast (µm)', (g) => um(g.min_film_coast_m), 'film'],
+      ['Rattle ratio', (g) => fmt(g.rattle_ratio), 'ratio'],
     ];
     const rattling = new Set(m.rattling_gears ?? GEARS.filter((g) => m.gears[g]?.rattles));
     const rows = GEARS.filter((g) => m.gears[g]).map((gear) => {
@@ -183,9 +188,10 @@ export class ResultView {
         h('table', { id: 'metrics-table', class: 'data-table' },
           h('caption', { class: 'sr-only' }, 'Rattle metrics per gear; rattling gears are marked'),
           h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Gear'),
-            cols.map(([t]) => h('th', { scope: 'col' }, t)),
-            h('th', { scope: 'col' }, 'Mesh frequency (Hz)'))),
-          h('tbody', {}, rows))));
+            cols.map(([t, , def]) => h('th', { scope: 'col', 'aria-describedby': `def-${def}` }, h('a', { href: `#def-${def}`, class: 'def-link' }, t))),
+            h('th', { scope: 'col', 'aria-describedby': 'def-mesh' }, h('a', { href: '#def-mesh', class: 'def-link' }, 'Mesh frequency (Hz)')))),
+          h('tbody', {}, rows))),
+      metricDefinitions(this.meta?.config));
   }
 
   // ---- spectra ------------------------------------------------------------------------
@@ -330,7 +336,7 @@ export class ResultView {
       st.hidden[group.key] = new Set(group.firstShown ? names.slice(group.firstShown) : []);
     }
     const hidden = st.hidden[group.key];
-    const unitOf = (n) => (index.find((c) => c.name === n)?.unit || group.unit).replace('^2', '²');
+    const unitOf = (n) => unitsText(index.find((c) => c.name === n)?.unit || group.unit);
     const unit = group.unit || [...new Set(names.map(unitOf))].join(', ');
     const colourOf = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
     let logY = !!group.logY;
@@ -360,7 +366,7 @@ export class ResultView {
       h('p', { class: 'hint' }, `${Number(th.sample_count).toLocaleString('en')} samples per channel at ${fmt(th.sample_rate_hz)} Hz, after the discarded start-up; fetched for the visible window at the plot's width (each pixel column's minimum and maximum, so no spike is lost).`),
       this.historyLoading, plotBox, zoomButtons(() => this.historyPlot));
     this.historyPlot?.destroy();
-    this.history = { names, hidden, colourOf, group };
+    this.history = { names, hidden, colourOf, group, scale: group.scale ?? 1 };
     const domain = { min: th.start_s, max: th.end_s };
     this.historyPlot = new LinePlot(plotBox, {
       xLabel: 'time (s)', yLabel: unit ? `${group.label.toLowerCase()} (${unit})` : group.label, logY,
@@ -385,7 +391,7 @@ export class ResultView {
 
   async loadHistories(view, abort) {
     const plot = this.historyPlot;
-    const { names, hidden, colourOf } = this.history;
+    const { names, hidden, colourOf, scale } = this.history;
     const shown = names.filter((n) => !hidden.has(n));
     const th = this.result.time_histories;
     const from = Math.max(th.start_s, view.min), to = Math.min(th.end_s, view.max);
@@ -408,7 +414,7 @@ export class ResultView {
     if (abort.signal.aborted || plot !== this.historyPlot) return;
     status.textContent = '';
     const byName = new Map(shown.map((n, i) => [n, answers[i]]));
-    plot.setTables([historyTable(names, byName, colourOf, hidden)], { keepView: true });
+    plot.setTables([historyTable(names, byName, colourOf, hidden, scale)], { keepView: true });
     plot.container.dataset.loaded = String(Number(plot.container.dataset.loaded ?? 0) + 1);
     plot.container.dataset.envelope = String(answers.some((a) => a.envelope));
     plot.container.dataset.fetchMs = String(Math.round(performance.now() - started));
@@ -457,7 +463,7 @@ export class ResultView {
  * at its start and its maximum half-way, samples as they are; channels not fetched (hidden)
  * have no values.
  */
-function historyTable(names, byName, colourOf, hidden) {
+function historyTable(names, byName, colourOf, hidden, scale = 1) {
   const first = byName.values().next().value;
   let x = [];
   if (first?.envelope) {
@@ -470,17 +476,41 @@ function historyTable(names, byName, colourOf, hidden) {
   } else if (first) {
     x = first.time_s;
   }
+  // (scale > 0: a unit conversion keeps each bucket's minimum below its maximum)
   const valuesOf = (a) => {
     if (!a) return new Array(x.length).fill(null);
-    if (!a.envelope) return a.values;
+    if (!a.envelope) return scale === 1 ? a.values : a.values.map((v) => v * scale);
     const out = new Array(2 * a.min.length);
-    for (let b = 0; b < a.min.length; b++) { out[2 * b] = a.min[b]; out[2 * b + 1] = a.max[b]; }
+    for (let b = 0; b < a.min.length; b++) { out[2 * b] = a.min[b] * scale; out[2 * b + 1] = a.max[b] * scale; }
     return out;
   };
   return {
     x,
     series: names.map((n) => ({ label: n, values: valuesOf(byName.get(n)), stroke: colourOf(n), show: !hidden.has(n) })),
   };
+}
+
+/**
+ * What each metric is, as the model computes it (docs/model.md "Metrics", model/src/metrics.rs),
+ * with the impact and re-arm levels of the run's configuration (the model's defaults, 5 and
+ * 10 µm, when the job does not say).
+ */
+function metricDefinitions(config) {
+  const physics = config?.physics ?? {};
+  const impact = Number.isFinite(physics.impact_level_um) ? physics.impact_level_um : 5;
+  const rearm = Number.isFinite(physics.rearm_level_um) ? physics.rearm_level_um : 10;
+  const def = (id, term, ...text) => [h('dt', { id: `def-${id}` }, term), h('dd', {}, ...text)];
+  return h('details', { class: 'definitions', open: true },
+    h('summary', {}, 'What the metrics are'),
+    h('dl', { id: 'metric-definitions' },
+      def('rattles', 'Rattles', `“yes” when the gear has at least one impact per engine cycle, drive and coast flanks together (impacts / cycle, drive + coast ≥ 1). An engine cycle is two crankshaft revolutions at the mean input speed (four-stroke). This is what the simulation counted; the rattle ratio below is the prediction from the input.`),
+      def('impacts', 'Impacts / cycle', `An impact is counted when a flank's oil film falls below ${fmt(impact)} µm after having risen above ${fmt(rearm)} µm since the last impact on that flank (so the mesh ripple of sustained contact is not counted); divided by the engine cycles recorded. Drive: the flank that carries the driving load; coast: the other one.`),
+      def('velocity', 'Mean impact velocity', 'Per impact, the largest closing speed of the film along the transverse line of action, |dh/dt| / cos βb, from the moment it crosses the impact level until it stops closing; the mean over the impacts of both flanks.'),
+      def('power', 'Rattle power', 'The impact energies ½ (I_w / r_bw²) v² of all the gear\'s impacts (I_w the wheel\'s inertia, r_bw its base radius, v the impact velocity), summed and divided by the recorded time. The total rattle power is the sum over the gears.'),
+      def('acceleration', 'RMS and peak acceleration', 'Of the idle wheel\'s angular acceleration over the recorded time (after the discarded start-up), computed at every solver step.'),
+      def('film', 'Min film', 'The smallest oil-film thickness reached on each flank (the model never goes below its film floor).'),
+      def('ratio', 'Rattle ratio', 'R = I_w (r_bp / r_bw) max|pinion acceleration| / T_drag: the torque the idle wheel would need to follow the largest acceleration of its pinion, compared with the needle-bearing drag torque T_drag it carries at its nominal speed (its own; for the 1st wheel also the reverse wheel\'s, reflected through the reverse mesh). R > 1: the drag cannot hold the wheel on its flank, so it is expected to rattle. Absent without drag.'),
+      def('mesh', 'Mesh frequency', 'Tooth-meshing frequency of the pair at the mean input speed: the pinion\'s tooth count times its rotation frequency (the reverse pinion turns with the 1st wheel).')));
 }
 
 /** The modes of a modal result (`{modes: [...]}`) as a table with each shape drawn. */
@@ -497,31 +527,57 @@ export function modesTable(modal, id = 'modes-table') {
     h('table', { class: 'data-table', id },
       h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Mode'), h('th', { scope: 'col' }, 'Frequency (Hz)'),
         h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Its energy share'),
-        h('th', { scope: 'col' }, 'Shape (normalised to the largest component)'))),
+        h('th', { scope: 'col' }, 'Shape (angles and displacements each relative to their largest component)'))),
       h('tbody', {}, rows)));
 }
 
-/** A mode shape as a bar per coordinate, normalised to the largest magnitude. */
+/**
+ * A mode shape as a bar per coordinate. The coordinates have two units, the angles of the
+ * shafts and wheels (rad) and the displacements of the output shafts (m), which one scale
+ * cannot compare, so each group is drawn relative to its own largest component and labelled
+ * with its unit and that largest value.
+ */
 const SHAPE_ORDER = ['phi_in', 'phi_1', 'phi_2', 'phi_3', 'phi_4', 'phi_5', 'phi_6', 'phi_rev', 'x1', 'y1', 'x2', 'y2'];
+const SHAPE_GROUPS = [
+  { key: 'angle', label: 'angles', unit: 'rad', match: (k) => k.startsWith('phi') },
+  { key: 'displacement', label: 'displacements', unit: 'm', match: (k) => !k.startsWith('phi') },
+];
 
 function shapeDrawing(shape, index) {
   const rank = (k) => (SHAPE_ORDER.includes(k) ? SHAPE_ORDER.indexOf(k) : 99);
   const entries = Object.entries(shape).filter(([, v]) => Number.isFinite(v)).sort(([a], [b]) => rank(a) - rank(b) || a.localeCompare(b));
-  const max = Math.max(...entries.map(([, v]) => Math.abs(v)), 1e-300);
-  const bw = 22, H = 70, mid = 34;
-  const width = entries.length * bw + 4;
-  const el = svg('svg', { viewBox: `0 0 ${width} ${H + 14}`, width, height: H + 14, role: 'img', class: 'shape',
-    'aria-label': `Mode ${index} shape: ` + entries.map(([k, v]) => `${k} ${(v / max).toFixed(2)}`).join(', ') });
-  el.append(svg('line', { x1: 0, x2: width, y1: mid, y2: mid, stroke: 'currentColor', 'stroke-width': 0.5 }));
-  entries.forEach(([k, v], i) => {
-    const a = v / max;
-    const hgt = Math.abs(a) * (mid - 4);
-    el.append(svg('rect', {
-      x: 2 + i * bw + 3, width: bw - 6, y: a >= 0 ? mid - hgt : mid, height: Math.max(0.5, hgt),
-      fill: a >= 0 ? '#0072B2' : '#D55E00',
-    }, svg('title', {}, `${k}: ${a.toFixed(3)}`)));
-    el.append(svg('text', { x: 2 + i * bw + bw / 2, y: H + 10, 'text-anchor': 'middle', 'font-size': 8, fill: 'currentColor' }, k.replace('phi_', 'φ')));
-  });
+  const groups = SHAPE_GROUPS.map((g) => {
+    const list = entries.filter(([k]) => g.match(k));
+    return { ...g, list, max: Math.max(...list.map(([, v]) => Math.abs(v)), 0) };
+  }).filter((g) => g.list.length);
+  const bw = 22, top = 14, H = 70, mid = top + 34, gap = 14;
+  let x = 2;
+  const parts = [];
+  for (const g of groups) {
+    parts.push({ g, x0: x });
+    x += g.list.length * bw + gap;
+  }
+  const width = x - gap + 2;
+  const described = groups.map((g) => `${g.label} (${g.unit}, relative to the largest, ${fmt(g.max)} ${g.unit}): `
+    + g.list.map(([k, v]) => `${k} ${(g.max > 0 ? v / g.max : 0).toFixed(2)}`).join(', ')).join('; ');
+  // drawn at its own size and shrunk, never cut, when the cell is narrower
+  const el = svg('svg', { viewBox: `0 0 ${width} ${top + H + 14}`, width, height: top + H + 14, role: 'img', class: 'shape',
+    style: `max-width: 100%; height: auto; min-width: ${Math.round(width * 0.6)}px`,
+    'aria-label': `Mode ${index} shape: ${described}` });
+  for (const { g, x0 } of parts) {
+    const w = g.list.length * bw;
+    el.append(svg('text', { x: x0 + w / 2, y: 10, 'text-anchor': 'middle', 'font-size': 8, fill: 'currentColor' }, `${g.label}, ${g.unit} (max ${fmt(g.max, 2)})`));
+    el.append(svg('line', { x1: x0, x2: x0 + w, y1: mid, y2: mid, stroke: 'currentColor', 'stroke-width': 0.5 }));
+    g.list.forEach(([k, v], i) => {
+      const a = g.max > 0 ? v / g.max : 0;
+      const hgt = Math.abs(a) * (mid - top - 4);
+      el.append(svg('rect', {
+        x: x0 + i * bw + 3, width: bw - 6, y: a >= 0 ? mid - hgt : mid, height: Math.max(0.5, hgt),
+        fill: a >= 0 ? '#0072B2' : '#D55E00',
+      }, svg('title', {}, `${k}: ${fmt(v, 3)} ${g.unit} (${a.toFixed(3)} of the largest ${g.label})`)));
+      el.append(svg('text', { x: x0 + i * bw + bw / 2, y: top + H + 10, 'text-anchor': 'middle', 'font-size': 8, fill: 'currentColor' }, k.replace('phi_', 'φ')));
+    });
+  }
   return el;
 }
 

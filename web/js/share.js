@@ -70,10 +70,11 @@ export function renderShareBar(root, { id, job, result, onOverlay }) {
   root.replaceChildren(
     h('div', { class: 'share-row' },
       h('label', { for: 'share-link' }, 'Share'), link, copy, status),
-    h('div', { class: 'share-row' },
+    // downloads only when there is a result: a cancelled, failed, running or expired run has none
+    result ? h('div', { class: 'share-row', id: 'downloads' },
       h('span', { class: 'label' }, 'Download'),
       h('a', { class: 'button', id: 'download-json', href: api.resultUrl(id), download: `rattle-${id}.json` }, 'Summary JSON'),
-      result ? files.map((l) => h('a', { class: `button ${l.kind}`, href: l.href, download: '' }, l.label)) : null),
-    overlayForm,
+      files.map((l) => h('a', { class: `button ${l.kind}`, href: l.href, download: '' }, l.label))) : null,
+    result ? overlayForm : null,
   );
 }

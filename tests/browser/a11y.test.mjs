@@ -1,0 +1,75 @@
+// Accessibility (issue 13): axe-core (pinned in package.json and its lockfile) on every tab of
+// the page, in the states a person meets: the configuration (by viscosity and by oil
+// temperature, with the token field and with validation problems shown), the recent runs,
+// and a result. No serious or critical finding is allowed; the others are printed.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createRequire } from 'node:module';
+import { startServer, launchBrowser, openPage, field, ready, nextSubmission } from './harness.mjs';
+
+const axePath = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
+let server, browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+/** Runs axe on the page; returns the serious and critical violations, prints the others. */
+async function audit(page, what) {
+  if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.addScriptTag({ path: axePath });
+  const { violations } = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  for (const v of violations.filter((x) => !['serious', 'critical'].includes(x.impact))) {
+    console.log(`axe (${what}), ${v.impact}: ${v.id} on ${v.nodes.length} element(s)`);
+  }
+  return violations.filter((v) => ['serious', 'critical'].includes(v.impact))
+    .map((v) => `${what}: ${v.impact} ${v.id} (${v.help}) at ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+}
+
+test('axe finds nothing serious or critical on any tab', { timeout: 240_000 }, async () => {
+  const { context, page, problems } = await openPage(browser, { expectedStatus: [422] });
+  await ready(page, `${server.base}/`);
+  const found = [];
+  found.push(...await audit(page, 'Configure'));
+
+  await page.check('input[name="lub-mode"][value="vt"]');
+  await page.click('#show-token');
+  await page.click('#modal-button');
+  await page.waitForFunction(() => !/Computing/.test(document.getElementById('modal-body').innerText));
+  found.push(...await audit(page, 'Configure, oil temperature, token field, modes'));
+
+  await field(page, 'gear_pairs.3rd.backlash_um').fill('-5');
+  await field(page, 'simulation.discard_s').fill('1,5');
+  await page.click('#run-button');
+  await page.locator('#general-errors').waitFor({ state: 'visible' });
+  found.push(...await audit(page, 'Configure, problems found in the page'));
+  await field(page, 'simulation.discard_s').fill('0.01');
+  const refused = nextSubmission(page);
+  await page.click('#run-button');
+  assert.equal((await refused).status(), 422);
+  await page.locator('#f-gear_pairs_3rd_backlash_um-err').waitFor({ state: 'visible' });
+  found.push(...await audit(page, 'Configure, problems found by the server'));
+
+  await field(page, 'gear_pairs.3rd.backlash_um').fill('110');
+  await field(page, 'simulation.duration_s').fill('0.05');
+  const submitted = nextSubmission(page);
+  await page.click('#run-button');
+  const job = await (await submitted).json();
+  await page.waitForSelector('#metrics-table tbody tr', { timeout: 120_000 });
+  await page.waitForSelector('#history-plot[data-loaded]');
+  found.push(...await audit(page, 'Result'));
+
+  await page.click('#tab-runs');
+  await page.waitForSelector(`#runs-body a[href="/r/${job.id}"]`);
+  found.push(...await audit(page, 'Recent runs'));
+
+  assert.deepEqual(found, []);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
