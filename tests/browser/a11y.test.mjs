@@ -24,9 +24,10 @@ after(async () => {
 /** Runs axe on the page; returns the serious and critical violations, prints the others. */
 async function audit(page, what) {
   if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.addScriptTag({ path: axePath });
-  const { violations } = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  const { violations, passes } = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  assert.ok(passes.length > 20, `axe ran its rules (${passes.length} passed)`);
   for (const v of violations.filter((x) => !['serious', 'critical'].includes(x.impact))) {
-    console.log(`axe (${what}), ${v.impact}: ${v.id} on ${v.nodes.length} element(s)`);
+    console.log(`axe (${what}), ${v.impact}: ${v.id} at ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
   }
   return violations.filter((v) => ['serious', 'critical'].includes(v.impact))
     .map((v) => `${what}: ${v.impact} ${v.id} (${v.help}) at ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);

@@ -138,11 +138,20 @@ test('an estimate before Run; metric definitions at the table; mode shapes per u
   assert.ok(Math.abs(mean / rpm - 1) < 0.1, `input speed ${mean} rpm about ${rpm} rpm`);
   assert.match(await page.$eval('#history-plot', (el) => el.__plot.axes[1].label), /rpm/);
 
-  // recent runs: the name, the dates
+  // recent runs: the name, key parameters (from each job's configuration), the total rattle
+  // power of a run this browser has opened, the dates
+  const total = (await (await context.request.get(`${server.base}/api/v1/simulations/${job.id}/result`)).json()).metrics.total_rattle_power_w;
   await page.click('#tab-runs');
-  const row = page.locator(`#runs-body tr:has(a[href="/r/${job.id}"])`);
+  const row = page.locator(`#runs-body tr[data-id="${job.id}"]`);
   await row.waitFor();
-  assert.match(await row.innerText(), /explain test/);
+  await page.waitForFunction((id) => /rpm/.test(document.querySelector(`#runs-body tr[data-id="${id}"] .params`)?.textContent ?? ''), job.id);
+  const text = await row.innerText();
+  assert.match(text, /explain test/);
+  assert.match(text, new RegExp(`${rpm} rpm, η₀ [\\d.]+ Pa·s, 0\\.05 s`));
+  const shownPower = await row.locator('.power').innerText();
+  assert.ok(Math.abs(Number(shownPower.replace(/ W$/, '').replace('e', 'e')) / total - 1) < 1e-3 || (total === 0 && shownPower === '0 W'), `power ${shownPower} against ${total}`);
+  assert.match(text, /\d{4}.*\d{4}/, 'submitted and finished dates');
+  await page.screenshot({ path: join(artifacts, 'recent-runs.png') });
   assert.deepEqual(problems, []);
   await context.close();
 });

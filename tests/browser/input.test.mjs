@@ -101,7 +101,7 @@ test('server problems are listed under their fields in plain words, with µm, an
   if (film) {
     // off the form: what the field is, where it is set, and that it follows from the backlash
     const item = await page.locator('#general-errors li', { hasText: 'reference_film_um' }).innerText();
-    assert.match(item, /reference film thickness of this pair for the linearised modes not on the form: it is set in the JSON editor/);
+    assert.match(item, /reference film thickness of this pair for the linearised modes, not on the form: it is set in the JSON editor/);
     assert.match(item, /follows from the problem of “3rd Backlash \(µm\)”: correcting that clears it/);
   }
   assert.doesNotMatch(text, /\bum\b/, 'units are written µm');

@@ -316,8 +316,12 @@ async function watchJob(id, first) {
   $('run-id').textContent = id;
   // cancel only for whoever may: the browser that submitted the run, or one with a token
   showCancel(id);
+  // the bar never goes back: between the end of a simulation and its stored status the
+  // server may answer `running` with the stored progress (0) instead of the live one
+  let highest = 0;
   const show = (job) => {
-    const p = Math.max(0, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
+    const p = Math.max(highest, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
+    highest = p;
     $('run-progress').value = p;
     $('run-percent').textContent = `${job.status} ${Math.round(p * 100)} %`;
     bar.dataset.status = job.status;
@@ -399,6 +403,45 @@ function timeOf(t) {
   return Number.isNaN(d.getTime()) ? String(t) : d.toLocaleString();
 }
 
+/** The parameters a list of runs shows: idle speed, oil, run length. */
+function keyParameters(config) {
+  if (!config || typeof config !== 'object') return '';
+  const ex = config.excitation, lub = config.lubricant ?? {}, sim = config.simulation ?? {};
+  const vt = lub.viscosity_temperature;
+  return [
+    ex?.kind === 'fourier' && Number.isFinite(ex.mean_speed_rpm) ? `${fmt(ex.mean_speed_rpm)} rpm` : ex?.kind ? `${ex.kind} excitation` : null,
+    vt ? `oil ${fmt(vt.oil_temperature_c)} °C` : Number.isFinite(lub.viscosity_pa_s) ? `η₀ ${fmt(lub.viscosity_pa_s)} Pa·s` : null,
+    Number.isFinite(sim.duration_s) ? `${fmt(sim.duration_s)} s` : null,
+  ].filter(Boolean).join(', ');
+}
+
+// The list endpoint gives each job's id, status and dates, not its configuration nor its
+// metrics: the page asks each listed job once for its configuration (name, key parameters;
+// a job's configuration never changes), and shows the total rattle power of the runs whose
+// result this browser has opened (kept in localStorage), '–' for the others.
+const POWER_KEY = 'rattle.totalPower';
+const jobDetails = new Map();
+
+function detailsOf(j) {
+  if (j.config) return Promise.resolve(j);
+  if (!jobDetails.has(j.id)) jobDetails.set(j.id, api.job(j.id).catch(() => { jobDetails.delete(j.id); return null; }));
+  return jobDetails.get(j.id);
+}
+
+function rememberPower(id, metrics) {
+  if (!Number.isFinite(metrics?.total_rattle_power_w)) return;
+  const all = stored(localStorage, POWER_KEY) ?? {};
+  all[id] = metrics.total_rattle_power_w;
+  const ids = Object.keys(all);
+  for (const old of ids.slice(0, Math.max(0, ids.length - 500))) delete all[old];
+  store(localStorage, POWER_KEY, all);
+}
+
+function totalPowerOf(j) {
+  const v = j.total_rattle_power_w ?? j.metrics?.total_rattle_power_w ?? (stored(localStorage, POWER_KEY) ?? {})[j.id];
+  return Number.isFinite(v) ? `${fmt(v)} W` : '–';
+}
+
 async function refreshRuns() {
   const body = $('runs-body');
   const note = $('runs-note');
@@ -406,7 +449,7 @@ async function refreshRuns() {
   try {
     jobs = await api.recent(25);
   } catch (err) {
-    note.textContent = `Cannot list the runs: ${err.message}`;
+    note.textContent = err.status === 401 ? 'The server lists runs only with an access token: give it with “Access token…” on the Configure tab.' : `Cannot list the runs: ${plainMessage(err.message)}`;
     return;
   }
   note.textContent = jobs.length ? '' : 'No runs yet.';
@@ -415,15 +458,26 @@ async function refreshRuns() {
   if (!$('panel-runs').hidden && jobs.some((j) => j.status === 'queued' || j.status === 'running')) {
     state.runsTimer = setTimeout(refreshRuns, 1500);
   }
-  body.replaceChildren(...jobs.map((j) => h('tr', { class: j.id === state.shownId ? 'current' : null },
-    h('td', {}, h('a', {
-      href: `/r/${encodeURIComponent(j.id)}`,
-      onclick: (e) => { if (e.ctrlKey || e.metaKey || e.shiftKey) return; e.preventDefault(); openResult(j.id, { push: true }); },
-    }, j.id), j.name ? ` ${j.name}` : null, j.reused ? ' (reused)' : null),
-    h('td', { class: `status-${j.status}` }, j.status, j.error ? h('span', { class: 'hint' }, `: ${j.error}`) : null),
-    h('td', { class: 'num' }, j.progress != null ? `${Math.round(j.progress * 100)} %` : '–'),
-    h('td', {}, timeOf(j.created_at ?? j.submitted_at)),
-    h('td', {}, timeOf(j.finished_at)))));
+  body.replaceChildren(...jobs.map((j) => {
+    const name = h('span', { class: 'run-name' }, j.name ?? j.config?.name ?? '');
+    const params = h('td', { class: 'params' }, keyParameters(j.config));
+    detailsOf(j).then((d) => {
+      if (!d?.config) return;
+      name.textContent = d.config.name ?? '';
+      params.textContent = keyParameters(d.config);
+    });
+    return h('tr', { class: j.id === state.shownId ? 'current' : null, dataset: { id: j.id } },
+      h('td', {}, name, h('br'), h('a', {
+        href: `/r/${encodeURIComponent(j.id)}`, class: 'run-id',
+        onclick: (e) => { if (e.ctrlKey || e.metaKey || e.shiftKey) return; e.preventDefault(); openResult(j.id, { push: true }); },
+      }, j.id), j.reused ? ' (reused)' : null),
+      h('td', { class: `status-${j.status}` }, j.status, j.error ? h('span', { class: 'hint' }, `: ${plainMessage(errorText(j))}`) : null),
+      h('td', { class: 'num' }, j.progress != null ? `${Math.round(j.progress * 100)} %` : '–'),
+      params,
+      h('td', { class: 'num power' }, totalPowerOf(j)),
+      h('td', {}, timeOf(j.created_at ?? j.submitted_at)),
+      h('td', {}, timeOf(j.finished_at)));
+  }));
 }
 
 // ---- result -----------------------------------------------------------------------------
@@ -478,6 +532,7 @@ async function openResult(id, { push, job: known = null }) {
     return;
   }
   $('result-loading')?.remove();
+  rememberPower(id, result.metrics);
   if (state.shownId !== id) return;
   const name = job.name ?? job.config_name ?? result.name ?? '';
   const bits = [name && `“${name}”`, result.model_version, job.finished_at && `finished ${new Date(job.finished_at).toLocaleString()}`].filter(Boolean);

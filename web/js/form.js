@@ -204,7 +204,7 @@ export class ConfigForm {
       this.numberField('excitation.mean_speed_rpm', 'Idle speed (mean)', 'rpm', { min: 0 }),
       h('div', { class: 'table-scroll' }, h('table', { class: 'grid-table orders', 'aria-label': 'Engine orders of the speed fluctuation' },
         h('thead', {}, h('tr', {},
-          h('th', { scope: 'col' }, ''),
+          h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Row')),
           h('th', { scope: 'col' }, 'Engine order'),
           h('th', { scope: 'col' }, 'Amplitude ', h('span', { class: 'unit' }, 'rpm')),
           h('th', { scope: 'col' }, 'Phase ', h('span', { class: 'unit' }, '°')),
@@ -385,7 +385,8 @@ export class ConfigForm {
       const message = plainMessage(e.message);
       const f = path ? this.fields.get(path) : null;
       if (f) {
-        first ??= this.markField(path, message);
+        const marked = this.markField(path, message);
+        first ??= marked;
         list.push({ field: path, message, label: f.label, placed: 'input' });
         continue;
       }
@@ -417,7 +418,7 @@ export class ConfigForm {
     const parent = parentPath(path);
     const cause = [...withInput].find((p) => parentPath(p) === parent && p !== path && message.includes(spokenKey(parsePath(p).pop())));
     const bits = [];
-    if (path) bits.push(`${what ?? 'a setting'} not on the form: it is set in the JSON editor below`);
+    if (path) bits.push(`${what ?? 'a setting'}, not on the form: it is set in the JSON editor below`);
     if (cause) bits.push(`it follows from the problem of “${this.fields.get(cause).label}”: correcting that clears it`);
     return bits.join('; ');
   }

@@ -524,6 +524,7 @@ export function modesTable(modal, id = 'modes-table') {
     h('td', { class: 'num' }, Number.isFinite(m.dominant_energy_fraction) ? `${Math.round(m.dominant_energy_fraction * 100)} %` : '–'),
     h('td', {}, m.shape && typeof m.shape === 'object' ? shapeDrawing(m.shape, i + 1) : '–')));
   return h('div', { class: 'table-scroll' },
+    h('p', { class: 'hint' }, 'Shapes: the angles of the input shaft and the wheels (rad) and the displacements of the output shafts (m) are each drawn relative to their own largest component, since one scale cannot compare radians with metres; the largest values are in each bar\'s tooltip and the shape\'s description.'),
     h('table', { class: 'data-table', id },
       h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Mode'), h('th', { scope: 'col' }, 'Frequency (Hz)'),
         h('th', { scope: 'col' }, 'Dominant coordinate'), h('th', { scope: 'col' }, 'Its energy share'),
@@ -566,7 +567,8 @@ function shapeDrawing(shape, index) {
     'aria-label': `Mode ${index} shape: ${described}` });
   for (const { g, x0 } of parts) {
     const w = g.list.length * bw;
-    el.append(svg('text', { x: x0 + w / 2, y: 10, 'text-anchor': 'middle', 'font-size': 8, fill: 'currentColor' }, `${g.label}, ${g.unit} (max ${fmt(g.max, 2)})`));
+    el.append(svg('text', { x: x0 + w / 2, y: 10, 'text-anchor': 'middle', 'font-size': 9, fill: 'currentColor' }, `${g.label} (${g.unit})`,
+      svg('title', {}, `${g.label}, each relative to the largest, ${fmt(g.max, 3)} ${g.unit}`)));
     el.append(svg('line', { x1: x0, x2: x0 + w, y1: mid, y2: mid, stroke: 'currentColor', 'stroke-width': 0.5 }));
     g.list.forEach(([k, v], i) => {
       const a = g.max > 0 ? v / g.max : 0;
