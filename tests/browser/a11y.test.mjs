@@ -3,23 +3,13 @@
 // temperature, with the token field and with validation problems shown), the recent runs,
 // and a result. No serious or critical finding is allowed; the others are printed.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { startServer, launchBrowser, openPage, field, ready, nextSubmission } from './harness.mjs';
+import { withServers, openPage, field, ready, nextSubmission } from './harness.mjs';
 
 const axePath = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
-let server, browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = withServers();
 
 /** Runs axe on the page; returns the serious and critical violations, prints the others. */
 async function audit(page, what) {
@@ -34,8 +24,8 @@ async function audit(page, what) {
 }
 
 test('axe finds nothing serious or critical on any tab', { timeout: 240_000 }, async () => {
-  const { context, page, problems } = await openPage(browser, { expectedStatus: [422] });
-  await ready(page, `${server.base}/`);
+  const { context, page, problems } = await openPage(env.browser, { expectedStatus: [422] });
+  await ready(page, `${env.server.base}/`);
   const found = [];
   found.push(...await audit(page, 'Configure'));
 

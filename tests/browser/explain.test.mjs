@@ -3,33 +3,23 @@
 // the definition of every metric next to the table, mode shapes whose bars are neither cut
 // off nor mix rad and m on one scale, the input speed in rpm, and what the recent runs list.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { startServer, launchBrowser, openPage, field, ready, nextSubmission, artifacts } from './harness.mjs';
+import { withServers, openPage, field, ready, nextSubmission, artifacts } from './harness.mjs';
 
-let server, browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = withServers();
 
 /** Submits a configuration through the API and waits for its result summary. */
 async function runToEnd(context, config) {
-  const job = await (await context.request.post(`${server.base}/api/v1/simulations`, { data: config })).json();
+  const job = await (await context.request.post(`${env.server.base}/api/v1/simulations`, { data: config })).json();
   for (let i = 0; i < 1200; i++) {
-    const s = await (await context.request.get(`${server.base}/api/v1/simulations/${job.id}`)).json();
+    const s = await (await context.request.get(`${env.server.base}/api/v1/simulations/${job.id}`)).json();
     if (s.status === 'succeeded') break;
     assert.ok(['queued', 'running'].includes(s.status), `run ended ${s.status}: ${JSON.stringify(s.error)}`);
     await new Promise((r) => setTimeout(r, 100));
   }
-  return { id: job.id, result: await (await context.request.get(`${server.base}/api/v1/simulations/${job.id}/result`)).json() };
+  return { id: job.id, result: await (await context.request.get(`${env.server.base}/api/v1/simulations/${job.id}/result`)).json() };
 }
 
 const short = (config) => {
@@ -39,8 +29,8 @@ const short = (config) => {
 };
 
 test('the viscosity shown at an oil temperature is the one the server runs with', { timeout: 180_000 }, async () => {
-  const { context, page, problems } = await openPage(browser);
-  await ready(page, `${server.base}/`);
+  const { context, page, problems } = await openPage(env.browser);
+  await ready(page, `${env.server.base}/`);
   const reference = JSON.parse(await page.inputValue('#json-editor'));
   await page.check('input[name="lub-mode"][value="vt"]');
   await field(page, 'lubricant.viscosity_temperature.oil_temperature_c').fill('70');
@@ -70,8 +60,8 @@ test('the viscosity shown at an oil temperature is the one the server runs with'
 });
 
 test('an estimate before Run; metric definitions at the table; mode shapes per unit; speed in rpm; recent runs', { timeout: 240_000 }, async () => {
-  const { context, page, problems } = await openPage(browser);
-  await ready(page, `${server.base}/`);
+  const { context, page, problems } = await openPage(env.browser);
+  await ready(page, `${env.server.base}/`);
   const estimate = page.locator('#run-estimate');
   const cfg = JSON.parse(await page.inputValue('#json-editor')).simulation;
   const samples = Math.floor((cfg.duration_s - cfg.discard_s) * cfg.sample_rate_hz + 1e-9) + 1;
@@ -140,7 +130,7 @@ test('an estimate before Run; metric definitions at the table; mode shapes per u
 
   // recent runs: the name, key parameters (from each job's configuration), the total rattle
   // power of a run this browser has opened, the dates
-  const total = (await (await context.request.get(`${server.base}/api/v1/simulations/${job.id}/result`)).json()).metrics.total_rattle_power_w;
+  const total = (await (await context.request.get(`${env.server.base}/api/v1/simulations/${job.id}/result`)).json()).metrics.total_rattle_power_w;
   await page.click('#tab-runs');
   const row = page.locator(`#runs-body tr[data-id="${job.id}"]`);
   await row.waitFor();

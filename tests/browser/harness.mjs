@@ -11,6 +11,7 @@ import { mkdtempSync, mkdirSync, rmSync, existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const here = dirname(fileURLToPath(import.meta.url));
@@ -90,3 +91,23 @@ export async function ready(page, url) {
 
 /** Resolves with the answer to the next POST /api/v1/simulations. */
 export const nextSubmission = (page) => page.waitForResponse((r) => r.url().endsWith('/api/v1/simulations') && r.request().method() === 'POST');
+
+/**
+ * Registers the test file's before/after hooks: one server per argument list (default one
+ * plain server) and the browser. Returns {servers, server, browser}, filled in before the
+ * first test runs.
+ */
+export function withServers(...argLists) {
+  const lists = argLists.length ? argLists : [[]];
+  const ctx = { servers: [], server: null, browser: null };
+  before(async () => {
+    ctx.servers = await Promise.all(lists.map((args) => startServer(args)));
+    [ctx.server] = ctx.servers;
+    ctx.browser = await launchBrowser();
+  });
+  after(async () => {
+    await ctx.browser?.close();
+    await Promise.all(ctx.servers.map((s) => s.stop()));
+  });
+  return ctx;
+}

@@ -4,29 +4,19 @@
 // the summary; a problem of a field not on the form says what it is and what it follows
 // from; units are written µm.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { startServer, launchBrowser, openPage, field, ready, nextSubmission, artifacts } from './harness.mjs';
+import { withServers, openPage, field, ready, nextSubmission, artifacts } from './harness.mjs';
 
-let server, browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = withServers();
 
 /** The page's text as a person reads it (not the JSON editor's content). */
 const visibleText = (page) => page.evaluate(() => document.body.innerText);
 
 test('empty and malformed numbers are caught in the page, with the field named', { timeout: 120_000 }, async () => {
-  const { context, page, problems } = await openPage(browser);
-  await ready(page, `${server.base}/`);
+  const { context, page, problems } = await openPage(env.browser);
+  await ready(page, `${env.server.base}/`);
   const posts = [];
   page.on('request', (r) => { if (r.method() === 'POST') posts.push(r.url()); });
   const discardBefore = JSON.parse(await page.inputValue('#json-editor')).simulation.discard_s;
@@ -74,8 +64,8 @@ test('empty and malformed numbers are caught in the page, with the field named',
 });
 
 test('server problems are listed under their fields in plain words, with µm, and explained when off the form', { timeout: 120_000 }, async () => {
-  const { context, page, problems } = await openPage(browser, { expectedStatus: [422] });
-  await ready(page, `${server.base}/`);
+  const { context, page, problems } = await openPage(env.browser, { expectedStatus: [422] });
+  await ready(page, `${env.server.base}/`);
 
   // a negative backlash: the reference gearbox's reference film of that pair (not on the
   // form) is then "not less than the backlash" as well

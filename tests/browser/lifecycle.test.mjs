@@ -3,31 +3,22 @@
 // of a server that wants one, downloads only when there is a result. Against the real
 // server (two of them: one open, one started with --api-tokens).
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { startServer, launchBrowser, openPage, field, ready, nextSubmission, artifacts } from './harness.mjs';
+import { withServers, openPage as openIn, field, ready, nextSubmission, artifacts } from './harness.mjs';
 
-let open, guarded, browser;
 const TOKEN = 'team-secret-13';
-
-before(async () => {
-  [open, guarded] = await Promise.all([startServer(), startServer(['--api-tokens', TOKEN])]);
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await open?.stop();
-  await guarded?.stop();
-});
+// an open server, and one that wants a token to submit and cancel
+const env = withServers([], ['--api-tokens', TOKEN]);
+const openPage = (opts) => openIn(env.browser, opts);
 
 const jobCount = async (context, base, headers = {}) =>
   (await (await context.request.get(`${base}/api/v1/simulations?limit=100`, { headers })).json()).simulations.length;
 
 test('a double click makes one job; a reload resumes it with the edits; the share link cannot cancel; no downloads without a result', { timeout: 240_000 }, async () => {
-  const { base } = open;
-  const { context, page, problems } = await openPage(browser);
+  const { base } = env.servers[0];
+  const { context, page, problems } = await openPage();
   await ready(page, `${base}/`);
   // a run long enough to be still going after the reload (a few seconds of wall time)
   await field(page, 'simulation.duration_s').fill('60');
@@ -56,7 +47,7 @@ test('a double click makes one job; a reload resumes it with the edits; the shar
   assert.match(await page.innerText('#result-state'), /running|queued/);
 
   // the share link, opened by someone else, shows the run but offers no cancel
-  const other = await openPage(browser);
+  const other = await openPage();
   await other.page.goto(`${base}/r/${job.id}`);
   await other.page.locator('#run-status').waitFor({ state: 'visible' });
   await other.page.waitForFunction(() => /running|queued/.test(document.getElementById('run-percent').textContent));
@@ -86,8 +77,8 @@ test('a double click makes one job; a reload resumes it with the edits; the shar
 });
 
 test('with tokens on the server: a 401 asks for the token, which is sent on submit and cancel', { timeout: 240_000 }, async () => {
-  const { base } = guarded;
-  const { context, page, problems } = await openPage(browser, { expectedStatus: [401] });
+  const { base } = env.servers[1];
+  const { context, page, problems } = await openPage({ expectedStatus: [401] });
   await ready(page, `${base}/`);
   assert.equal(await page.isVisible('#token-bar'), false, 'no token field before the server asks');
   await field(page, 'simulation.duration_s').fill('60');
@@ -113,7 +104,7 @@ test('with tokens on the server: a 401 asks for the token, which is sent on subm
   await page.locator('#cancel-run').waitFor({ state: 'visible' });
 
   // someone else opening the link: no cancel without a token ...
-  const stranger = await openPage(browser);
+  const stranger = await openPage();
   await stranger.page.goto(`${base}/r/${job.id}`);
   await stranger.page.locator('#run-status').waitFor({ state: 'visible' });
   await stranger.page.waitForFunction(() => /running|queued/.test(document.getElementById('run-percent').textContent));
@@ -140,7 +131,7 @@ test('with tokens on the server: a 401 asks for the token, which is sent on subm
   await context.close();
 
   // a colleague with the token may cancel a run they did not submit
-  const colleague = await openPage(browser);
+  const colleague = await openPage();
   await ready(colleague.page, `${base}/`);
   await colleague.page.click('#show-token');
   await colleague.page.fill('#api-token', TOKEN);

@@ -7,26 +7,17 @@
 // runs tests/browser/mock-server.mjs instead (only for working on the page before the
 // service exists). Screenshots of the result view go to tests/browser/artifacts/.
 
-import { test, before, after } from 'node:test';
+import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { startServer, launchBrowser, openPage as open, field, artifacts } from './harness.mjs';
+import { withServers, openPage as open, field, artifacts } from './harness.mjs';
 
-let server, base, browser;
-
-before(async () => {
-  server = await startServer();
-  base = server.base;
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = withServers();
+let base;
+before(() => { base = env.server.base; });
 
 /** A new context and page that fail the test on any page error or failed request. */
-const openPage = (viewport) => open(browser, { viewport });
+const openPage = (viewport) => open(env.browser, { viewport });
 
 /** Number of canvas pixels close to a colour (the plot's first series is #0072B2). */
 async function pixelsOfColour(page, selector, [r, g, b]) {
