@@ -42,7 +42,7 @@ test('the viscosity shown at an oil temperature is the one the server runs with'
   await field(page, 'lubricant.viscosity_temperature.oil_temperature_c').fill('20');
   assert.ok(Number(await out.getAttribute('data-eta-pa-s')) > shown * 2, 'colder oil, thicker');
   await field(page, 'lubricant.viscosity_temperature.oil_temperature_c').fill('70');
-  await page.locator('#f-lubricant_viscosity_temperature_oil_temperature_c').screenshot({ path: join(artifacts, 'viscosity-field.png') });
+  await page.locator('fieldset[data-group="lubricant"]').screenshot({ path: join(artifacts, 'viscosity-field.png') });
 
   // what the server uses: the needle-bearing drag torque of each gear (a run's metrics) is
   // proportional to the viscosity (Petrov: T = pi eta l r^3 omega / C), so a run by the
@@ -76,7 +76,8 @@ test('an estimate before Run; metric definitions at the table; mode shapes per u
   await field(page, 'simulation.discard_s').fill('0.01');
   await field(page, 'simulation.sample_rate_hz').fill('12000');
   assert.match(await estimate.innerText(), /481 samples per channel/);
-  await page.locator('.toolbar.sticky').screenshot({ path: join(artifacts, 'estimate.png') });
+  const [bar, est] = await Promise.all([page.locator('.toolbar.sticky').boundingBox(), estimate.boundingBox()]);
+  await page.screenshot({ path: join(artifacts, 'estimate.png'), clip: { x: bar.x, y: bar.y, width: Math.max(bar.width, est.width), height: est.y + est.height - bar.y + 4 } });
   await page.fill('#f-name', 'explain test');
 
   const submitted = nextSubmission(page);

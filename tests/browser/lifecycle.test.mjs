@@ -58,13 +58,22 @@ test('a double click makes one job; a reload resumes it with the edits; the shar
   assert.equal(await field(page, 'gear_pairs.2nd.backlash_um').inputValue(), '133', 'the edits survive the reload');
   assert.equal(await field(page, 'simulation.duration_s').inputValue(), '60');
   assert.equal(JSON.parse(await page.inputValue('#json-editor')).gear_pairs['2nd'].backlash_um, 133);
+  // on the Configure view (at /) a reload still follows the run in the status bar
+  assert.equal(new URL(page.url()).pathname, '/');
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction((id) => document.getElementById('run-id').textContent === id
+    && /running|queued/.test(document.getElementById('run-percent').textContent), job.id);
+  assert.equal(await page.getAttribute('#tab-configure', 'aria-selected'), 'true');
+  assert.equal(await field(page, 'gear_pairs.2nd.backlash_um').inputValue(), '133');
 
   // cancel: the run ends cancelled and its page offers no downloads (there is no result)
   const cancelled = page.waitForResponse((r) => r.url().endsWith(`/api/v1/simulations/${job.id}/cancel`));
   await page.click('#cancel-run');
   assert.ok((await cancelled).ok());
   await page.waitForFunction(() => document.getElementById('run-status').dataset.status === 'cancelled', null, { timeout: 60_000 });
-  await page.waitForFunction(() => /cancelled/.test(document.getElementById('result-state')?.textContent ?? ''));
+  await page.goto(`${base}/r/${job.id}`);
+  await page.waitForFunction(() => /was cancelled/.test(document.getElementById('result-state')?.textContent ?? ''));
   assert.equal(await page.locator('#downloads').count(), 0, 'a cancelled run offers no downloads');
   assert.equal(await page.locator('#download-json').count(), 0);
   await other.page.waitForFunction(() => /cancelled/.test(document.getElementById('result-state')?.textContent ?? ''), null, { timeout: 60_000 });
@@ -89,7 +98,8 @@ test('with tokens on the server: a 401 asks for the token, which is sent on subm
   await page.locator('#token-bar').waitFor({ state: 'visible' });
   assert.equal(await page.evaluate(() => document.activeElement.id), 'api-token', 'the token field gets the focus');
   assert.match(await page.innerText('#token-reason'), /access token/);
-  await page.screenshot({ path: join(artifacts, 'token-asked.png') });
+  const tokenBar = await page.locator('#token-bar').boundingBox();
+  await page.screenshot({ path: join(artifacts, 'token-asked.png'), clip: { x: 0, y: 0, width: 1440, height: tokenBar.y + tokenBar.height + 90 } });
 
   await page.fill('#api-token', TOKEN);
   await page.click('#token-form button[type="submit"]');

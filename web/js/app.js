@@ -6,7 +6,7 @@ import { h, fmt, download, announce } from './dom.js';
 import { ConfigForm } from './form.js';
 import { ResultView, modesTable } from './results.js';
 import { renderShareBar } from './share.js';
-import { estimateRun, formatBytes, formatSeconds, plainMessage } from './explain.js';
+import { estimateRun, formatBytes, formatSeconds, plainMessage, unitsText } from './explain.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -26,6 +26,7 @@ const state = {
 // submitted, so that it, and only it (or whoever holds a token), is offered to cancel them.
 
 const DRAFT_KEY = 'rattle.draft';
+const WATCH_KEY = 'rattle.watching';
 const MINE_KEY = 'rattle.submitted';
 
 function store(kind, key, value) {
@@ -310,6 +311,8 @@ async function watchJob(id, first) {
   state.watching?.abort.abort();
   const abort = new AbortController();
   state.watching = { id, abort };
+  // followed again after a reload of this tab, whichever view it is on
+  store(sessionStorage, WATCH_KEY, id);
   const bar = $('run-status');
   bar.hidden = false;
   bar.dataset.state = 'active';
@@ -332,11 +335,15 @@ async function watchJob(id, first) {
     final = await api.pollUntilDone(id, { onUpdate: show, signal: abort.signal });
   } catch (err) {
     if (err.name === 'AbortError') return;
-    $('run-percent').textContent = `cannot follow the run: ${err.message}`;
+    store(sessionStorage, WATCH_KEY, null);
+    $('run-percent').textContent = `cannot follow the run: ${plainMessage(err.message)}`;
     bar.dataset.state = 'done';
     return;
   }
-  if (state.watching?.id === id) state.watching = null;
+  if (state.watching?.id === id) {
+    state.watching = null;
+    store(sessionStorage, WATCH_KEY, null);
+  }
   bar.dataset.state = 'done';
   $('cancel-run').hidden = true;
   refreshRuns();
@@ -354,7 +361,7 @@ async function watchJob(id, first) {
 function errorText(job) {
   const e = job?.error;
   if (!e) return '';
-  return typeof e === 'string' ? e : e.message ?? e.detail ?? JSON.stringify(e);
+  return unitsText(typeof e === 'string' ? e : e.message ?? e.detail ?? JSON.stringify(e));
 }
 
 async function cancelRun() {
@@ -390,7 +397,7 @@ async function computeModes() {
       body.replaceChildren(h('p', {}, 'The configuration has problems; see the fields.'));
       showProblems(err.fieldErrors);
     } else {
-      body.replaceChildren(h('p', { class: 'not-available' }, `Not available: ${err.message}`));
+      body.replaceChildren(h('p', { class: 'not-available' }, `Not available: ${plainMessage(err.message)}`));
     }
   }
 }
@@ -566,6 +573,9 @@ function route() {
   const m = location.pathname.match(/^\/r\/([^/]+)\/?$/);
   if (m) openResult(decodeURIComponent(m[1]), { push: false });
   else selectTab('configure');
+  // a run this tab was following when it was reloaded: follow it on in the status bar
+  const following = stored(sessionStorage, WATCH_KEY);
+  if (typeof following === 'string' && !state.watching && following !== m?.[1]) watchJob(following);
 }
 
 // ---- start ------------------------------------------------------------------------------

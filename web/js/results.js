@@ -183,7 +183,7 @@ export class ResultView {
     const warnings = Array.isArray(r.warnings) ? r.warnings : [];
     return h('div', {},
       h('p', { id: 'rattling-summary', class: 'summary' }, summary),
-      warnings.length ? h('ul', { class: 'warnings', 'aria-label': 'Warnings' }, warnings.map((w) => h('li', {}, w))) : null,
+      warnings.length ? h('ul', { class: 'warnings', 'aria-label': 'Warnings' }, warnings.map((w) => h('li', {}, unitsText(w)))) : null,
       h('div', { class: 'table-scroll' },
         h('table', { id: 'metrics-table', class: 'data-table' },
           h('caption', { class: 'sr-only' }, 'Rattle metrics per gear; rattling gears are marked'),
