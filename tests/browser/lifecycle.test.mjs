@@ -81,7 +81,8 @@ test('a double click makes one job; a reload resumes it with the edits; the shar
   await other.page.screenshot({ path: join(artifacts, 'cancelled-share-link.png') });
   assert.deepEqual(other.problems, []);
   await other.context.close();
-  assert.deepEqual(problems, []);
+  // (a reload or a navigation aborts the poll in flight: that is the test's doing)
+  assert.deepEqual(problems.filter((p) => !/^request failed: \S+\/api\/v1\/simulations\/[0-9a-f]+ net::ERR_ABORTED$/.test(p)), []);
   await context.close();
 });
 

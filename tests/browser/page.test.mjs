@@ -7,14 +7,12 @@
 // runs tests/browser/mock-server.mjs instead (only for working on the page before the
 // service exists). Screenshots of the result view go to tests/browser/artifacts/.
 
-import { test, before } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { withServers, openPage as open, field, artifacts } from './harness.mjs';
 
 const env = withServers();
-let base;
-before(() => { base = env.server.base; });
 
 /** A new context and page that fail the test on any page error or failed request. */
 const openPage = (viewport) => open(env.browser, { viewport });
@@ -47,6 +45,7 @@ async function seriesData(page, selector) {
 }
 
 test('configure, run a short reference run, read the spectra, share the link', { timeout: 300_000 }, async () => {
+  const { base } = env.server;
   const { context, page, problems } = await openPage();
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');
@@ -204,6 +203,7 @@ test('configure, run a short reference run, read the spectra, share the link', {
 });
 
 test('an invalid value shows the API error next to its field', { timeout: 120_000 }, async () => {
+  const { base } = env.server;
   const { context, page, problems } = await openPage();
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');
@@ -263,6 +263,7 @@ test('an invalid value shows the API error next to its field', { timeout: 120_00
 });
 
 test('a result with 100 000-sample series draws from envelopes and fetches each zoomed window', { timeout: 120_000 }, async () => {
+  const { base } = env.server;
   const { context, page, problems } = await openPage();
   // a synthetic run served in place of the API's, under an id the server does not know: its
   // summary, and a channel endpoint that answers envelopes as the server does
@@ -343,6 +344,7 @@ test('a result with 100 000-sample series draws from envelopes and fetches each 
 });
 
 test('a long run can be cancelled from the status bar', { timeout: 120_000 }, async () => {
+  const { base } = env.server;
   const { context, page, problems } = await openPage();
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');

@@ -255,7 +255,7 @@ async function runSimulation() {
     job = await api.submit(state.config);
   } catch (err) {
     status.textContent = '';
-    if (err.status === 401) askForToken('The server asks for an access token to run simulations: enter it below and press Run again.');
+    if (err.status === 401) askForToken('The server asks for an access token to run simulations: enter it here and press Run again.');
     else if (err.fieldErrors.length) showProblems(err.fieldErrors);
     else if (err.status === 429) showProblems([], `Not submitted: the queue is full; try again ${err.retryAfter ? `in ${err.retryAfter} s` : 'shortly'}.`);
     else showProblems([], `Not submitted: ${plainMessage(err.message)}`);
