@@ -386,6 +386,11 @@ async function cancelRun() {
 async function computeModes() {
   if (state.jsonDirty && !applyJson()) return;
   clearProblems();
+  const local = form.localProblems();
+  if (local.length) {
+    showProblems(local);
+    return;
+  }
   const card = $('modal-card'), body = $('modal-body');
   card.hidden = false;
   body.replaceChildren(h('p', {}, 'Computing…'));
