@@ -562,9 +562,10 @@ function shapeDrawing(shape, index) {
   const described = groups.map((g) => `${g.label} (${g.unit}, relative to the largest, ${fmt(g.max)} ${g.unit}): `
     + g.list.map(([k, v]) => `${k} ${(g.max > 0 ? v / g.max : 0).toFixed(2)}`).join(', ')).join('; ');
   // drawn at its own size and shrunk, never cut, when the cell is narrower
+  // (CSSOM, not a style attribute: a strict Content-Security-Policy allows only the former)
   const el = svg('svg', { viewBox: `0 0 ${width} ${top + H + 14}`, width, height: top + H + 14, role: 'img', class: 'shape',
-    style: `max-width: 100%; height: auto; min-width: ${Math.round(width * 0.6)}px`,
     'aria-label': `Mode ${index} shape: ${described}` });
+  el.style.minWidth = `${Math.round(width * 0.6)}px`;
   for (const { g, x0 } of parts) {
     const w = g.list.length * bw;
     el.append(svg('text', { x: x0 + w / 2, y: 10, 'text-anchor': 'middle', 'font-size': 9, fill: 'currentColor' }, `${g.label} (${g.unit})`,
