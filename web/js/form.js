@@ -134,12 +134,12 @@ export class ConfigForm {
     const fields = vt
       ? [
         this.numberField('lubricant.viscosity_temperature.oil_temperature_c', 'Oil temperature', '°C'),
+        (this.viscosityOut = h('p', { class: 'derived', id: 'oil-viscosity', 'aria-live': 'polite' })),
         this.numberField('lubricant.viscosity_temperature.points[0].temperature_c', 'Point 1 temperature', '°C'),
         this.numberField('lubricant.viscosity_temperature.points[0].kinematic_viscosity_cst', 'Point 1 kinematic viscosity', 'cSt', { min: 0 }),
         this.numberField('lubricant.viscosity_temperature.points[1].temperature_c', 'Point 2 temperature', '°C'),
         this.numberField('lubricant.viscosity_temperature.points[1].kinematic_viscosity_cst', 'Point 2 kinematic viscosity', 'cSt', { min: 0 }),
         this.numberField('lubricant.viscosity_temperature.density_kg_m3', 'Density', 'kg/m³', { min: 0 }),
-        (this.viscosityOut = h('p', { class: 'derived', id: 'oil-viscosity', 'aria-live': 'polite' })),
       ]
       : [this.numberField('lubricant.viscosity_pa_s', 'Dynamic viscosity η₀', 'Pa·s', { min: 0 })];
     if (!vt) this.viscosityOut = null;
@@ -158,13 +158,13 @@ export class ConfigForm {
     const vt = this.config.lubricant?.viscosity_temperature;
     const v = waltherViscosity(vt);
     if (!v) {
-      out.textContent = 'Viscosity at the oil temperature: give every number above to see it.';
+      out.textContent = 'Viscosity at the oil temperature: give every number of the line to see it.';
       delete out.dataset.etaPaS;
       return;
     }
     out.dataset.etaPaS = String(v.eta_pa_s);
     out.replaceChildren('At ', fmt(vt.oil_temperature_c), ' °C the oil has ',
-      h('strong', {}, 'η₀ = ', fmt(v.eta_pa_s), ' Pa·s'), ` (ν = ${fmt(v.nu_cst)} cSt): the Walther (ASTM D341) line through the two points, as the model computes it.`);
+      h('strong', {}, 'η₀ = ', fmt(v.eta_pa_s), ' Pa·s'), ` (ν = ${fmt(v.nu_cst)} cSt): the Walther (ASTM D341) line through the two points below, as the model computes it.`);
   }
 
   setLubricantMode(mode) {
