@@ -505,7 +505,8 @@ async function openResult(id, { push, job: known = null }) {
   let job;
   try {
     // the final status of a run just watched is the job already
-    job = known?.config ? known : await api.job(id);
+    // (a run just submitted is queued: its 202 is enough to start following it)
+    job = known?.config || ['queued', 'running'].includes(known?.status) ? known : await api.job(id);
   } catch (err) {
     $('result-state').textContent = err.status === 404 ? 'No result has this id.' : `Cannot load: ${err.message}`;
     view.replaceChildren();
