@@ -6,6 +6,7 @@ import { h, fmt, download, announce } from './dom.js';
 import { ConfigForm } from './form.js';
 import { ResultView, modesTable } from './results.js';
 import { renderShareBar } from './share.js';
+import { estimateRun, formatBytes, formatSeconds, plainMessage, unitsText } from './explain.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -15,7 +16,50 @@ const state = {
   jsonDirty: false,
   watching: null, // {id, abort}
   shownId: null,
+  submitting: false,
 };
+
+// ---- what this browser remembers ----------------------------------------------------------
+//
+// sessionStorage (this tab, survives a reload): the form's configuration as edited, so a
+// reload during a run keeps the edits. localStorage (this browser): the ids of the runs it
+// submitted, so that it, and only it (or whoever holds a token), is offered to cancel them.
+
+const DRAFT_KEY = 'rattle.draft';
+const WATCH_KEY = 'rattle.watching';
+const MINE_KEY = 'rattle.submitted';
+
+function store(kind, key, value) {
+  try {
+    if (value == null) kind.removeItem(key);
+    else kind.setItem(key, JSON.stringify(value));
+  } catch {
+    // storage full or refused: the page works without it
+  }
+}
+
+function stored(kind, key) {
+  try {
+    return JSON.parse(kind.getItem(key) ?? 'null');
+  } catch {
+    return null;
+  }
+}
+
+const saveDraft = () => store(sessionStorage, DRAFT_KEY, state.config);
+
+function submittedHere(id) {
+  return (stored(localStorage, MINE_KEY) ?? []).includes(id);
+}
+
+function rememberSubmitted(id) {
+  const ids = (stored(localStorage, MINE_KEY) ?? []).filter((x) => x !== id);
+  ids.unshift(id);
+  store(localStorage, MINE_KEY, ids.slice(0, 200));
+}
+
+/** Whether this page may offer to cancel a run: it submitted it, or it holds a token. */
+const mayCancel = (id) => submittedHere(id) || !!api.token();
 
 let form, resultView;
 
@@ -58,8 +102,24 @@ function setupTabs() {
 // ---- configuration ----------------------------------------------------------------------
 
 function updateJson() {
+  saveDraft();
+  showEstimate();
   if (state.jsonDirty) return;
   $('json-editor').value = JSON.stringify(state.config, null, 2);
+}
+
+/** The estimate of run time and result size for the configuration in the form. */
+function showEstimate() {
+  const out = $('run-estimate');
+  const e = estimateRun(state.config);
+  if (!e) {
+    out.textContent = 'Estimate: give the run length, the discarded start-up and the sample rate.';
+    return;
+  }
+  out.dataset.seconds = String(e.seconds);
+  out.dataset.bytes = String(e.fileBytes);
+  out.textContent = `Estimate: about ${formatSeconds(e.seconds)} of computing (up to ${formatSeconds(e.secondsBusy)} on a busy server, plus any queue), `
+    + `${e.samples.toLocaleString('en')} samples per channel, ${formatBytes(e.fileBytes)} of result files and a ${formatBytes(e.summaryBytes)} summary.`;
 }
 
 function setConfig(config) {
@@ -94,13 +154,28 @@ function clearProblems() {
   box.replaceChildren();
 }
 
-/** Shows the API's validation problems: next to their fields, the rest in a list on top. */
+/**
+ * Shows validation problems (the API's, or the page's own for fields that do not hold a
+ * number): each at its field, and all of them in the summary on top, each named by its
+ * field's label and linked to it; a problem of a field that is not on the form says what the
+ * field is and, when it follows from another problem, which.
+ */
 function showProblems(errors, title) {
-  const { unplaced, first } = form.showErrors(errors);
+  const { list, first } = form.showErrors(errors);
   const box = $('general-errors');
+  const item = (e) => {
+    if (e.label) {
+      return h('li', {}, h('a', {
+        href: `#${CSS.escape(form.fields.get(e.field).input.id)}`,
+        onclick: (ev) => { ev.preventDefault(); form.fields.get(e.field)?.input.focus(); },
+      }, e.label), `: ${e.message}`);
+    }
+    return h('li', {}, e.field ? h('code', {}, e.field) : 'The configuration', `: ${e.message}`, e.note ? h('span', { class: 'note-inline' }, ` (${e.note})`) : null);
+  };
+  const n = list.length;
   box.replaceChildren(
-    h('p', {}, title ?? `The configuration has ${errors.length} problem${errors.length === 1 ? '' : 's'}${unplaced.length < errors.length ? ', shown next to the fields' : ''}.`),
-    unplaced.length ? h('ul', {}, unplaced.map((e) => h('li', {}, e.field ? h('code', {}, e.field) : null, e.field ? ': ' : '', e.message))) : null,
+    h('p', {}, title ?? `The configuration has ${n} problem${n === 1 ? '' : 's'}; nothing was sent to run.`),
+    n ? h('ul', {}, list.map(item)) : null,
   );
   box.hidden = false;
   (first ?? box).scrollIntoView({ block: 'center' });
@@ -147,7 +222,9 @@ function setupConfigure() {
 async function loadReference() {
   try {
     state.reference = await api.referenceConfig();
-    setConfig(structuredClone(state.reference));
+    // the edits of this tab survive a reload
+    const draft = stored(sessionStorage, DRAFT_KEY);
+    setConfig(draft && typeof draft === 'object' ? draft : structuredClone(state.reference));
   } catch (err) {
     $('config-form').replaceChildren(h('p', { class: 'error' }, `Cannot load the reference gearbox: ${err.message}`));
   }
@@ -155,27 +232,78 @@ async function loadReference() {
 
 // ---- running ----------------------------------------------------------------------------
 
+/** Submits the configuration in the form: one job per click (the button waits for the answer). */
 async function runSimulation() {
+  if (state.submitting) return;
   if (state.jsonDirty && !applyJson()) {
     showProblems([], 'The JSON editor does not hold valid JSON; fix it or reset to the reference.');
     return;
   }
   clearProblems();
+  const local = form.localProblems();
+  if (local.length) {
+    showProblems(local);
+    return;
+  }
   const status = $('submit-status');
+  const button = $('run-button');
+  state.submitting = true;
+  button.disabled = true;
   status.textContent = 'Submitting…';
   let job;
   try {
     job = await api.submit(state.config);
   } catch (err) {
     status.textContent = '';
-    if (err.fieldErrors.length) showProblems(err.fieldErrors);
+    if (err.status === 401) askForToken('The server asks for an access token to run simulations: enter it here and press Run again.');
+    else if (err.fieldErrors.length) showProblems(err.fieldErrors);
     else if (err.status === 429) showProblems([], `Not submitted: the queue is full; try again ${err.retryAfter ? `in ${err.retryAfter} s` : 'shortly'}.`);
-    else showProblems([], `Not submitted: ${err.message}`);
+    else showProblems([], `Not submitted: ${plainMessage(err.message)}`);
     return;
+  } finally {
+    state.submitting = false;
+    button.disabled = false;
   }
+  rememberSubmitted(job.id);
   status.textContent = `Submitted as ${job.id}${job.reused ? ' (an identical configuration was already computed: its stored result is reused)' : ''}.`;
   announce('Simulation submitted');
-  watchJob(job.id, job);
+  // the run's address from now on: a reload follows it, and it opens when it is done
+  await openResult(job.id, { push: true, job });
+}
+
+// ---- the access token ------------------------------------------------------------------
+
+/** Opens the token field with a reason (after a 401) and focuses it. */
+function askForToken(reason) {
+  const bar = $('token-bar');
+  bar.hidden = false;
+  $('token-reason').textContent = reason;
+  $('api-token').focus();
+}
+
+function setupToken() {
+  const bar = $('token-bar');
+  bar.hidden = !api.token();
+  $('api-token').value = api.token();
+  $('token-form').addEventListener('submit', (e) => {
+    e.preventDefault();
+    api.setToken($('api-token').value);
+    $('token-reason').textContent = api.token() ? 'Token kept for this tab; it is sent when you run or cancel.' : 'No token kept.';
+    if (state.watching) showCancel(state.watching.id);
+  });
+  $('forget-token').addEventListener('click', () => {
+    api.setToken('');
+    $('api-token').value = '';
+    $('token-reason').textContent = 'Token forgotten.';
+    if (state.watching) showCancel(state.watching.id);
+  });
+  $('show-token').addEventListener('click', () => askForToken('For a server that needs one to run and cancel simulations.'));
+}
+
+function showCancel(id) {
+  const may = mayCancel(id);
+  $('cancel-run').hidden = !may;
+  $('cancel-run').disabled = !may;
 }
 
 /** Shows a job's progress in the status bar until it ends, then opens its result. */
@@ -183,14 +311,20 @@ async function watchJob(id, first) {
   state.watching?.abort.abort();
   const abort = new AbortController();
   state.watching = { id, abort };
+  // followed again after a reload of this tab, whichever view it is on
+  store(sessionStorage, WATCH_KEY, id);
   const bar = $('run-status');
   bar.hidden = false;
   bar.dataset.state = 'active';
   $('run-id').textContent = id;
-  $('cancel-run').disabled = false;
-  $('cancel-run').hidden = false;
+  // cancel only for whoever may: the browser that submitted the run, or one with a token
+  showCancel(id);
+  // the bar never goes back: between the end of a simulation and its stored status the
+  // server may answer `running` with the stored progress (0) instead of the live one
+  let highest = 0;
   const show = (job) => {
-    const p = Math.max(0, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
+    const p = Math.max(highest, Math.min(1, Number(job.progress) || (job.status === 'succeeded' ? 1 : 0)));
+    highest = p;
     $('run-progress').value = p;
     $('run-percent').textContent = `${job.status} ${Math.round(p * 100)} %`;
     bar.dataset.status = job.status;
@@ -201,11 +335,15 @@ async function watchJob(id, first) {
     final = await api.pollUntilDone(id, { onUpdate: show, signal: abort.signal });
   } catch (err) {
     if (err.name === 'AbortError') return;
-    $('run-percent').textContent = `cannot follow the run: ${err.message}`;
+    store(sessionStorage, WATCH_KEY, null);
+    $('run-percent').textContent = `cannot follow the run: ${plainMessage(err.message)}`;
     bar.dataset.state = 'done';
     return;
   }
-  if (state.watching?.id === id) state.watching = null;
+  if (state.watching?.id === id) {
+    state.watching = null;
+    store(sessionStorage, WATCH_KEY, null);
+  }
   bar.dataset.state = 'done';
   $('cancel-run').hidden = true;
   refreshRuns();
@@ -223,7 +361,7 @@ async function watchJob(id, first) {
 function errorText(job) {
   const e = job?.error;
   if (!e) return '';
-  return typeof e === 'string' ? e : e.message ?? e.detail ?? JSON.stringify(e);
+  return unitsText(typeof e === 'string' ? e : e.message ?? e.detail ?? JSON.stringify(e));
 }
 
 async function cancelRun() {
@@ -234,8 +372,13 @@ async function cancelRun() {
     await api.cancel(w.id);
     $('run-percent').textContent = 'cancelling…';
   } catch (err) {
-    $('run-percent').textContent = `cannot cancel: ${err.message}`;
     $('cancel-run').disabled = false;
+    if (err.status === 401) {
+      $('run-percent').textContent = 'cannot cancel: the server asks for an access token';
+      askForToken('The server asks for an access token to cancel this run: enter it and press Cancel again.');
+    } else {
+      $('run-percent').textContent = `cannot cancel: ${plainMessage(err.message)}`;
+    }
   }
 }
 
@@ -243,6 +386,11 @@ async function cancelRun() {
 async function computeModes() {
   if (state.jsonDirty && !applyJson()) return;
   clearProblems();
+  const local = form.localProblems();
+  if (local.length) {
+    showProblems(local);
+    return;
+  }
   const card = $('modal-card'), body = $('modal-body');
   card.hidden = false;
   body.replaceChildren(h('p', {}, 'Computing…'));
@@ -254,7 +402,7 @@ async function computeModes() {
       body.replaceChildren(h('p', {}, 'The configuration has problems; see the fields.'));
       showProblems(err.fieldErrors);
     } else {
-      body.replaceChildren(h('p', { class: 'not-available' }, `Not available: ${err.message}`));
+      body.replaceChildren(h('p', { class: 'not-available' }, `Not available: ${plainMessage(err.message)}`));
     }
   }
 }
@@ -267,6 +415,45 @@ function timeOf(t) {
   return Number.isNaN(d.getTime()) ? String(t) : d.toLocaleString();
 }
 
+/** The parameters a list of runs shows: idle speed, oil, run length. */
+function keyParameters(config) {
+  if (!config || typeof config !== 'object') return '';
+  const ex = config.excitation, lub = config.lubricant ?? {}, sim = config.simulation ?? {};
+  const vt = lub.viscosity_temperature;
+  return [
+    ex?.kind === 'fourier' && Number.isFinite(ex.mean_speed_rpm) ? `${fmt(ex.mean_speed_rpm)} rpm` : ex?.kind ? `${ex.kind} excitation` : null,
+    vt ? `oil ${fmt(vt.oil_temperature_c)} °C` : Number.isFinite(lub.viscosity_pa_s) ? `η₀ ${fmt(lub.viscosity_pa_s)} Pa·s` : null,
+    Number.isFinite(sim.duration_s) ? `${fmt(sim.duration_s)} s` : null,
+  ].filter(Boolean).join(', ');
+}
+
+// The list endpoint gives each job's id, status and dates, not its configuration nor its
+// metrics: the page asks each listed job once for its configuration (name, key parameters;
+// a job's configuration never changes), and shows the total rattle power of the runs whose
+// result this browser has opened (kept in localStorage), '–' for the others.
+const POWER_KEY = 'rattle.totalPower';
+const jobDetails = new Map();
+
+function detailsOf(j) {
+  if (j.config) return Promise.resolve(j);
+  if (!jobDetails.has(j.id)) jobDetails.set(j.id, api.job(j.id).catch(() => { jobDetails.delete(j.id); return null; }));
+  return jobDetails.get(j.id);
+}
+
+function rememberPower(id, metrics) {
+  if (!Number.isFinite(metrics?.total_rattle_power_w)) return;
+  const all = stored(localStorage, POWER_KEY) ?? {};
+  all[id] = metrics.total_rattle_power_w;
+  const ids = Object.keys(all);
+  for (const old of ids.slice(0, Math.max(0, ids.length - 500))) delete all[old];
+  store(localStorage, POWER_KEY, all);
+}
+
+function totalPowerOf(j) {
+  const v = j.total_rattle_power_w ?? j.metrics?.total_rattle_power_w ?? (stored(localStorage, POWER_KEY) ?? {})[j.id];
+  return Number.isFinite(v) ? `${fmt(v)} W` : '–';
+}
+
 async function refreshRuns() {
   const body = $('runs-body');
   const note = $('runs-note');
@@ -274,7 +461,7 @@ async function refreshRuns() {
   try {
     jobs = await api.recent(25);
   } catch (err) {
-    note.textContent = `Cannot list the runs: ${err.message}`;
+    note.textContent = err.status === 401 ? 'The server lists runs only with an access token: give it with “Access token…” on the Configure tab.' : `Cannot list the runs: ${plainMessage(err.message)}`;
     return;
   }
   note.textContent = jobs.length ? '' : 'No runs yet.';
@@ -283,15 +470,26 @@ async function refreshRuns() {
   if (!$('panel-runs').hidden && jobs.some((j) => j.status === 'queued' || j.status === 'running')) {
     state.runsTimer = setTimeout(refreshRuns, 1500);
   }
-  body.replaceChildren(...jobs.map((j) => h('tr', { class: j.id === state.shownId ? 'current' : null },
-    h('td', {}, h('a', {
-      href: `/r/${encodeURIComponent(j.id)}`,
-      onclick: (e) => { if (e.ctrlKey || e.metaKey || e.shiftKey) return; e.preventDefault(); openResult(j.id, { push: true }); },
-    }, j.id), j.name ? ` ${j.name}` : null, j.reused ? ' (reused)' : null),
-    h('td', { class: `status-${j.status}` }, j.status, j.error ? h('span', { class: 'hint' }, `: ${j.error}`) : null),
-    h('td', { class: 'num' }, j.progress != null ? `${Math.round(j.progress * 100)} %` : '–'),
-    h('td', {}, timeOf(j.created_at ?? j.submitted_at)),
-    h('td', {}, timeOf(j.finished_at)))));
+  body.replaceChildren(...jobs.map((j) => {
+    const name = h('span', { class: 'run-name' }, j.name ?? j.config?.name ?? '');
+    const params = h('td', { class: 'params' }, keyParameters(j.config));
+    detailsOf(j).then((d) => {
+      if (!d?.config) return;
+      name.textContent = d.config.name ?? '';
+      params.textContent = keyParameters(d.config);
+    });
+    return h('tr', { class: j.id === state.shownId ? 'current' : null, dataset: { id: j.id } },
+      h('td', {}, name, h('br'), h('a', {
+        href: `/r/${encodeURIComponent(j.id)}`, class: 'run-id',
+        onclick: (e) => { if (e.ctrlKey || e.metaKey || e.shiftKey) return; e.preventDefault(); openResult(j.id, { push: true }); },
+      }, j.id), j.reused ? ' (reused)' : null),
+      h('td', { class: `status-${j.status}` }, j.status, j.error ? h('span', { class: 'hint' }, `: ${plainMessage(errorText(j))}`) : null),
+      h('td', { class: 'num' }, j.progress != null ? `${Math.round(j.progress * 100)} %` : '–'),
+      params,
+      h('td', { class: 'num power' }, totalPowerOf(j)),
+      h('td', {}, timeOf(j.created_at ?? j.submitted_at)),
+      h('td', {}, timeOf(j.finished_at)));
+  }));
 }
 
 // ---- result -----------------------------------------------------------------------------
@@ -307,7 +505,8 @@ async function openResult(id, { push, job: known = null }) {
   let job;
   try {
     // the final status of a run just watched is the job already
-    job = known?.config ? known : await api.job(id);
+    // (a run just submitted is queued: its 202 is enough to start following it)
+    job = known?.config || ['queued', 'running'].includes(known?.status) ? known : await api.job(id);
   } catch (err) {
     $('result-state').textContent = err.status === 404 ? 'No result has this id.' : `Cannot load: ${err.message}`;
     view.replaceChildren();
@@ -316,7 +515,9 @@ async function openResult(id, { push, job: known = null }) {
   }
   if (job.status === 'queued' || job.status === 'running') {
     $('result-state').textContent = `This run is ${job.status}; the result opens when it finishes.`;
+    $('result-loading')?.remove();
     view.replaceChildren();
+    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
     if (state.watching?.id !== id) watchJob(id, job);
     return;
   }
@@ -344,6 +545,7 @@ async function openResult(id, { push, job: known = null }) {
     return;
   }
   $('result-loading')?.remove();
+  rememberPower(id, result.metrics);
   if (state.shownId !== id) return;
   const name = job.name ?? job.config_name ?? result.name ?? '';
   const bits = [name && `“${name}”`, result.model_version, job.finished_at && `finished ${new Date(job.finished_at).toLocaleString()}`].filter(Boolean);
@@ -368,7 +570,7 @@ async function openResult(id, { push, job: known = null }) {
   resultView.onHistoriesDrawn = () => {
     viewBox.dataset.firstViewMs ??= String(Math.round(performance.now() - t0));
   };
-  resultView.show(result, { id, name });
+  resultView.show(result, { id, name, config });
   document.body.dataset.resultId = id;
   viewBox.dataset.renderMs = String(Math.round(performance.now() - t0));
 }
@@ -377,6 +579,9 @@ function route() {
   const m = location.pathname.match(/^\/r\/([^/]+)\/?$/);
   if (m) openResult(decodeURIComponent(m[1]), { push: false });
   else selectTab('configure');
+  // a run this tab was following when it was reloaded: follow it on in the status bar
+  const following = stored(sessionStorage, WATCH_KEY);
+  if (typeof following === 'string' && !state.watching && following !== m?.[1]) watchJob(following);
 }
 
 // ---- start ------------------------------------------------------------------------------
@@ -384,6 +589,7 @@ function route() {
 async function main() {
   setupTabs();
   setupConfigure();
+  setupToken();
   resultView = new ResultView($('result-view'));
   $('cancel-run').addEventListener('click', cancelRun);
   $('refresh-runs').addEventListener('click', refreshRuns);
