@@ -127,6 +127,22 @@ pub enum ModalError {
         /// The film, um.
         film_um: f64,
     },
+    /// A flank's given (run-mean) stiffness corresponds to no film: the flank's cycle-mean
+    /// rolling sum is not positive at these speeds, or the stiffness is not.
+    #[error(
+        "the {flank} flank of the {mesh} pair has no film for its run-mean stiffness \
+         ({stiffness_n_per_m} N/m; cycle-mean rolling sum {rolling_sum_m3_s} m^3/s)"
+    )]
+    NoFilmForStiffness {
+        /// The pair.
+        mesh: MeshId,
+        /// `drive` or `coast`.
+        flank: &'static str,
+        /// The given stiffness, N/m.
+        stiffness_n_per_m: f64,
+        /// The flank's cycle-mean rolling sum, m^3/s.
+        rolling_sum_m3_s: f64,
+    },
 }
 
 /// Cycle means of the rolling sums sum(L r_eq u) of both flanks of a mesh at the given
@@ -284,7 +300,18 @@ pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult,
                     .get(&m.id)
                     .copied()
                     .unwrap_or_else(|| [k_of(0, 0.5 * j), k_of(1, 0.5 * j)]);
-                ([film_of(0, k[0]), film_of(1, k[1])], k)
+                let h = [film_of(0, k[0]), film_of(1, k[1])];
+                for (flank, name) in [(0, "drive"), (1, "coast")] {
+                    if !(h[flank].is_finite() && h[flank] > 0.0) {
+                        return Err(ModalError::NoFilmForStiffness {
+                            mesh: m.id,
+                            flank: name,
+                            stiffness_n_per_m: k[flank],
+                            rolling_sum_m3_s: sums[flank],
+                        });
+                    }
+                }
+                (h, k)
             }
         };
         films.insert(

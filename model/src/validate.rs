@@ -187,7 +187,8 @@ fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
     ] {
         let Some(h) = film else { continue };
         c.range(&f(name), h, 0.01, 1000.0, " um");
-        if h.is_finite() && p.backlash_um.is_finite() && h >= p.backlash_um {
+        // Only against a valid backlash: an invalid one is reported on its own field.
+        if h.is_finite() && p.backlash_um.is_finite() && p.backlash_um > 0.0 && h >= p.backlash_um {
             c.push(
                 f(name),
                 format!(

@@ -47,6 +47,36 @@ fn zero_backlash_is_rejected() {
 }
 
 #[test]
+fn an_invalid_backlash_is_reported_on_its_own_field_only() {
+    // The reference films must be less than the backlash; a negative backlash is its own
+    // problem, not also one of the films (issue 13: -5 also named reference_film_um).
+    let mut c = reference_config();
+    c.gear_pairs.third.backlash_um = -5.0;
+    let errors = errors_of(c);
+    let fields: Vec<&str> = errors.iter().map(|(f, _)| f.as_str()).collect();
+    assert_eq!(fields, ["gear_pairs.3rd.backlash_um"], "{errors:?}");
+    // A valid backlash below the film still names the film.
+    let mut c = reference_config();
+    c.gear_pairs.third.backlash_um = 3.0;
+    assert_rejected(
+        c,
+        "gear_pairs.3rd.reference_film_um",
+        "less than the backlash",
+    );
+}
+
+#[test]
+fn a_flank_without_a_run_mean_film_gives_no_run_mean_modes_not_nan() {
+    // Found by the proptest below: fewer teeth on the 1st wheel (and less profile shift),
+    // and the 1st coast flank's run-mean stiffness gave a non-finite film, written as null.
+    let mut c = reference_config();
+    let p = &mut c.gear_pairs.first;
+    p.wheel_teeth = (f64::from(p.wheel_teeth) * 0.9185).round() as u32;
+    p.wheel_profile_shift *= 0.9185;
+    run_briefly(c.validate().expect("a valid gearbox"));
+}
+
+#[test]
 fn three_teeth_are_rejected() {
     let mut c = reference_config();
     c.gear_pairs.first.pinion_teeth = 3;
