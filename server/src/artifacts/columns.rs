@@ -62,11 +62,13 @@ pub struct Table<'a> {
     pub axis_unit: &'a str,
 }
 
-/// Writes `table` as Parquet to `out` with the file metadata `metadata`; returns the
+/// Writes `table` as Parquet to `out` with the file metadata `metadata`, followed by what
+/// `late` gives once the rows are written (so that it can be computed meanwhile); returns the
 /// writer's sink (flushed).
 pub fn write<W: Write + Send>(
     table: Table<'_>,
     metadata: Vec<(String, String)>,
+    late: impl FnOnce() -> Vec<(String, String)>,
     out: W,
 ) -> Result<W, ColumnsError> {
     let field = |name: &str, unit: &str| {
@@ -111,6 +113,9 @@ pub fn write<W: Write + Send>(
         writer.flush()?;
         start = end;
     }
+    for (k, v) in late() {
+        writer.append_key_value_metadata(KeyValue::new(k, v));
+    }
     Ok(writer.into_inner()?)
 }
 
@@ -120,8 +125,18 @@ pub fn write_file(
     table: Table<'_>,
     metadata: Vec<(String, String)>,
 ) -> Result<u64, ColumnsError> {
+    write_file_then(path, table, metadata, Vec::new)
+}
+
+/// [`write_file`] with metadata from `late` after the rows (see [`write`]).
+pub fn write_file_then(
+    path: &Path,
+    table: Table<'_>,
+    metadata: Vec<(String, String)>,
+    late: impl FnOnce() -> Vec<(String, String)>,
+) -> Result<u64, ColumnsError> {
     let file = std::io::BufWriter::new(File::create(path)?);
-    let file = write(table, metadata, file)?
+    let file = write(table, metadata, late, file)?
         .into_inner()
         .map_err(|e| e.into_error())?;
     file.sync_all()?;

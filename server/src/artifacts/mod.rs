@@ -213,8 +213,9 @@ pub fn gunzip(bytes: &[u8]) -> Result<Vec<u8>, std::io::Error> {
     Ok(out)
 }
 
-/// The Parquet file metadata of a run's tables.
-fn file_metadata(data: &RunData, summary_json: &str) -> Vec<(String, String)> {
+/// The Parquet file metadata of a run's tables, but for the summary (`rattle.summary`, in
+/// the time histories' file only).
+fn file_metadata(data: &RunData) -> Vec<(String, String)> {
     let version = data
         .light
         .get("model_version")
@@ -226,46 +227,63 @@ fn file_metadata(data: &RunData, summary_json: &str) -> Vec<(String, String)> {
             "rattle.sample_rate_hz".into(),
             data.time_histories.sample_rate_hz.to_string(),
         ),
-        ("rattle.summary".into(), summary_json.to_string()),
     ]
 }
 
 /// Writes the two tables of `data` into `dir` (created); returns the summary JSON and the
 /// bytes written. Shared by the service and `rattle simulate --format parquet`.
+///
+/// The summary (with the SHA-256 of the data, about 40 % of the writing) is computed and the
+/// spectra written on a second thread while the time histories are written; the summary goes
+/// into the time histories' file metadata at its end.
 pub fn write_tables(
     data: &RunData,
     time_histories: &Path,
     spectra: &Path,
 ) -> Result<(String, u64), ArtifactError> {
-    let summary_json = serde_json::to_string(&summary::summary(data))?;
     let th = &data.time_histories;
-    let mut bytes = columns::write_file(
-        time_histories,
-        Table {
-            axis_name: "time_s",
-            axis: &th.time_s,
-            channels: &th.channels,
-            units: &th.units,
-            axis_unit: "s",
-        },
-        file_metadata(data, &summary_json),
-    )?;
-    bytes += columns::write_file(
-        spectra,
-        Table {
-            axis_name: "frequency_hz",
-            axis: &data.spectra.frequency_hz,
-            channels: &data.spectra.channels,
-            units: &th.units,
-            axis_unit: "Hz",
-        },
-        // The summary once is enough (in the time histories).
-        file_metadata(data, &summary_json)
-            .into_iter()
-            .filter(|(k, _)| k != "rattle.summary")
-            .collect(),
-    )?;
-    Ok((summary_json, bytes))
+    let (sender, receiver) = std::sync::mpsc::channel::<String>();
+    std::thread::scope(|scope| {
+        let other = scope.spawn(move || -> Result<(String, u64), ArtifactError> {
+            let summary_json = serde_json::to_string(&summary::summary(data))?;
+            // Nobody waits any more only when the other thread failed: its error is reported.
+            let _ = sender.send(summary_json.clone());
+            let bytes = columns::write_file(
+                spectra,
+                Table {
+                    axis_name: "frequency_hz",
+                    axis: &data.spectra.frequency_hz,
+                    channels: &data.spectra.channels,
+                    units: &th.units,
+                    axis_unit: "Hz",
+                },
+                file_metadata(data),
+            )?;
+            Ok((summary_json, bytes))
+        });
+        let histories = columns::write_file_then(
+            time_histories,
+            Table {
+                axis_name: "time_s",
+                axis: &th.time_s,
+                channels: &th.channels,
+                units: &th.units,
+                axis_unit: "s",
+            },
+            file_metadata(data),
+            // Without a summary (its thread failed) the file is not used: that error wins.
+            || {
+                receiver
+                    .recv()
+                    .map(|json| vec![("rattle.summary".to_string(), json)])
+                    .unwrap_or_default()
+            },
+        );
+        let (summary_json, spectra_bytes) = other
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p))?;
+        Ok((summary_json, histories? + spectra_bytes))
+    })
 }
 
 /// The artifacts directory: one subdirectory per run, named by its id, at most `max_bytes`
