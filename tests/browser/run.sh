@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The browser end-to-end test, from a fresh machine: installs Debian's Chromium when it is
 # missing, the page's and the test's npm packages (from their lockfiles), builds the
-# server, and runs the test against it in headless Chromium.
+# server, and runs the tests (the page, the Study tab) against it in headless Chromium.
 #
 #   bash tests/browser/run.sh
 #
@@ -35,4 +35,4 @@ if [ -z "${RATTLE_BIN:-}" ]; then
 fi
 
 cd tests/browser
-node --test --test-concurrency=1 page.test.mjs
+node --test --test-concurrency=1 page.test.mjs study.test.mjs

@@ -207,3 +207,38 @@ export async function pollUntilDone(id, { onUpdate, signal, intervalMs = 100 } =
     });
   }
 }
+
+// ---- studies (issue 11) -----------------------------------------------------------------
+
+/** GET /healthz: `{workers, queued, running, ...}`, the service's capacity right now. */
+export function health(opts) {
+  return request('GET', '/healthz', opts);
+}
+
+/** GET /api/v1/studies/presets: study templates `[{name, description, spec}]`. */
+export function studyPresets(opts) {
+  return request('GET', 'studies/presets', opts);
+}
+
+/** POST /api/v1/studies: submits a study; answers the study view (202). */
+export function submitStudy(spec, opts) {
+  return request('POST', 'studies', { ...opts, body: spec });
+}
+
+/**
+ * GET /api/v1/studies/{id}: status, progress `{done, total}`, the members (parameters,
+ * status, simulation_id, metrics) and the model's `summary` of the members done so far.
+ */
+export function study(id, opts) {
+  return request('GET', `studies/${encodeURIComponent(id)}`, opts);
+}
+
+/** POST /api/v1/studies/{id}/cancel: cancels the members not yet started. */
+export function cancelStudy(id, opts) {
+  return request('POST', `studies/${encodeURIComponent(id)}/cancel`, opts);
+}
+
+/** The permanent share link of a study (the page at /s/{id}). */
+export function studyShareUrl(id) {
+  return `${location.origin}/s/${encodeURIComponent(id)}`;
+}

@@ -1,11 +1,13 @@
-// The page: three views (Configure, Runs, Result) as keyboard-navigable tabs, the run
-// status bar, and routing (`/` configures, `/r/{id}` opens a result by its share link).
+// The page: four views (Configure, Study, Runs, Result) as keyboard-navigable tabs, the run
+// status bar, and routing (`/` configures, `/r/{id}` opens a result by its share link,
+// `/s/{id}` a study).
 
 import * as api from './api.js';
 import { h, fmt, download, announce } from './dom.js';
 import { ConfigForm } from './form.js';
 import { ResultView, modesTable } from './results.js';
 import { renderShareBar } from './share.js';
+import { StudyBuilder, StudyView } from './study.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -17,11 +19,11 @@ const state = {
   shownId: null,
 };
 
-let form, resultView;
+let form, resultView, studyBuilder, studyView;
 
 // ---- tabs -------------------------------------------------------------------------------
 
-const TABS = ['configure', 'runs', 'result'];
+const TABS = ['configure', 'study', 'runs', 'result'];
 
 function selectTab(name, { focus = false } = {}) {
   for (const t of TABS) {
@@ -41,6 +43,10 @@ function setupTabs() {
     tab.addEventListener('click', () => {
       selectTab(t);
       if (t === 'configure' && location.pathname !== '/') history.pushState({}, '', '/');
+      if (t === 'study') {
+        const path = studyView.shownId ? `/s/${encodeURIComponent(studyView.shownId)}` : '/';
+        if (location.pathname !== path) history.pushState({}, '', path);
+      }
       if (t === 'result' && state.shownId && location.pathname !== `/r/${state.shownId}`) history.pushState({}, '', `/r/${state.shownId}`);
     });
     tab.addEventListener('keydown', (e) => {
@@ -69,6 +75,7 @@ function setConfig(config) {
   form.setConfig(config);
   updateJson();
   clearProblems();
+  studyBuilder?.render();
 }
 
 /** Applies the JSON editor's text to the form; returns false when it does not parse. */
@@ -112,6 +119,7 @@ function setupConfigure() {
     onChange: () => {
       updateJson();
       if (state.jsonDirty) $('json-status').textContent = 'The JSON editor has edits not applied; the form changes are not shown in it.';
+      studyBuilder?.updateCount();
     },
   });
   $('config-form').addEventListener('submit', (e) => { e.preventDefault(); runSimulation(); });
@@ -259,6 +267,72 @@ async function computeModes() {
   }
 }
 
+// ---- studies ----------------------------------------------------------------------------
+
+/** Picking study parameters: a click on a form field (or Enter in it) sweeps that field. */
+const picking = {
+  on: false,
+  start() {
+    picking.on = true;
+    $('config-form').classList.add('picking');
+    $('pick-banner').hidden = false;
+    selectTab('configure');
+    if (location.pathname !== '/') history.pushState({}, '', '/');
+    announce('Click a field of the form, or press Enter in it, to sweep it in the study; Escape stops.');
+    $('config-form').querySelector('input[type="number"]')?.focus();
+  },
+  stop({ back = true } = {}) {
+    picking.on = false;
+    $('config-form').classList.remove('picking');
+    $('pick-banner').hidden = true;
+    if (back) $('tab-study').click();
+  },
+  take(e) {
+    if (!picking.on) return;
+    const input = e.target.closest?.('input[type="number"][data-path]');
+    if (!input) return;
+    e.preventDefault();
+    picking.stop();
+    studyBuilder.addParameter(input.dataset.path);
+  },
+};
+
+function setupStudies() {
+  const configForm = $('config-form');
+  configForm.addEventListener('click', picking.take, true);
+  configForm.addEventListener('keydown', (e) => {
+    if (!picking.on) return;
+    if (e.key === 'Enter') picking.take(e);
+    else if (e.key === 'Escape') picking.stop();
+  }, true);
+  $('pick-stop').addEventListener('click', () => picking.stop());
+  studyBuilder = new StudyBuilder($('study-builder'), {
+    getConfig: () => state.config,
+    configForSubmit: () => (state.jsonDirty && !applyJson() ? null : state.config),
+    setConfig: (c) => setConfig(c),
+    labelOf: (path) => form.fields.get(path)?.label ?? '',
+    paths: () => [...form.fields.keys()],
+    startPicking: () => picking.start(),
+    onSubmitted: (study) => openStudy(study.id, { push: true, first: study }),
+  });
+  studyView = new StudyView($('study-view'), {
+    openRun: (id) => openResult(id, { push: true }),
+    onEdit: (spec) => {
+      studyBuilder.loadSpec(spec);
+      $('study-builder').hidden = false;
+      $('study-builder').scrollIntoView({ block: 'start' });
+      $('study-name')?.focus();
+    },
+  });
+}
+
+/** Opens a study at /s/{id}: its view above, the builder below for the next one. */
+function openStudy(id, { push, first = null }) {
+  if (push && location.pathname !== `/s/${id}`) history.pushState({}, '', `/s/${encodeURIComponent(id)}`);
+  selectTab('study');
+  studyView.open(id, { first });
+}
+
 // ---- recent runs ------------------------------------------------------------------------
 
 function timeOf(t) {
@@ -375,8 +449,13 @@ async function openResult(id, { push, job: known = null }) {
 
 function route() {
   const m = location.pathname.match(/^\/r\/([^/]+)\/?$/);
+  const s = location.pathname.match(/^\/s\/([^/]+)\/?$/);
   if (m) openResult(decodeURIComponent(m[1]), { push: false });
-  else selectTab('configure');
+  else if (s) {
+    const id = decodeURIComponent(s[1]);
+    if (studyView.shownId === id) selectTab('study');
+    else openStudy(id, { push: false });
+  } else selectTab('configure');
 }
 
 // ---- start ------------------------------------------------------------------------------
@@ -384,12 +463,14 @@ function route() {
 async function main() {
   setupTabs();
   setupConfigure();
+  setupStudies();
   resultView = new ResultView($('result-view'));
   $('cancel-run').addEventListener('click', cancelRun);
   $('refresh-runs').addEventListener('click', refreshRuns);
   window.addEventListener('popstate', route);
   route();
   await loadReference();
+  await studyBuilder.load();
   refreshRuns();
   document.body.dataset.ready = 'true';
 }
@@ -397,4 +478,4 @@ async function main() {
 main();
 
 // for the console and the browser test
-window.rattle = { state, api, fmt };
+window.rattle = { state, api, fmt, studyBuilder: () => studyBuilder, studyView: () => studyView };

@@ -4,13 +4,13 @@
 
 import { fmt } from './dom.js';
 
-// Viridis at 9 stops; linear interpolation between them.
+// Viridis at 10 stops; linear interpolation between them (also the study maps' colours).
 const VIRIDIS = [
   [68, 1, 84], [72, 40, 120], [62, 74, 137], [49, 104, 142], [38, 130, 142],
   [31, 158, 137], [53, 183, 121], [110, 206, 88], [181, 222, 43], [253, 231, 37],
 ];
 
-function colour(t) {
+export function colour(t) {
   const x = Math.min(1, Math.max(0, t)) * (VIRIDIS.length - 1);
   const i = Math.min(VIRIDIS.length - 2, Math.floor(x));
   const f = x - i;

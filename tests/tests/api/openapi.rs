@@ -24,6 +24,11 @@ async fn openapi_document_is_valid_and_complete() {
         ("get", "/healthz"),
         ("get", "/api/openapi.json"),
         ("get", "/r/{id}"),
+        ("post", "/api/v1/studies"),
+        ("get", "/api/v1/studies/presets"),
+        ("get", "/api/v1/studies/{id}"),
+        ("post", "/api/v1/studies/{id}/cancel"),
+        ("get", "/s/{id}"),
     ];
     for (method, path) in expected {
         let item = paths

@@ -1,7 +1,7 @@
 //! Studies over HTTP (issue 11): submit, follow, members as runs, the gate, reuse, cancel,
 //! limits, and a restart.
 
-use crate::helpers::{JOB_WAIT, TestApp, config, spawn_app, spawn_app_with};
+use crate::helpers::{INDEX_HTML, JOB_WAIT, TestApp, config, spawn_app, spawn_app_with};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
@@ -219,4 +219,50 @@ async fn cancel_stops_the_members_not_yet_run_and_a_study_survives_a_restart() {
     let s = wait_study(&app, &id, JOB_WAIT).await;
     assert_eq!(s["status"], "succeeded", "{s}");
     assert_eq!(s["progress"]["done"], 2);
+}
+
+#[tokio::test]
+async fn a_study_share_link_serves_the_page_and_an_unknown_one_is_a_404_page() {
+    let app = spawn_app().await;
+    let spec = grid("shared study", 0.02, json!([20]), json!([700, 800]));
+    let (status, body, _) = submit_study(&app, &spec).await;
+    assert_eq!(status, StatusCode::ACCEPTED, "{body}");
+    let id = body["id"].as_str().unwrap();
+    // The page at once, while the members run: it loads the study through the API.
+    let r = app.get(&format!("/s/{id}")).await;
+    assert_eq!(r.status(), StatusCode::OK);
+    assert_eq!(
+        r.headers()["content-type"].to_str().unwrap(),
+        "text/html; charset=utf-8"
+    );
+    assert_eq!(r.text().await.unwrap(), INDEX_HTML);
+    // A study id is not a run's, nor the reverse; an unknown or malformed id is still the
+    // page (it says so itself), with a 404.
+    let sim = body["members"][0]["simulation_id"].as_str().unwrap();
+    for path in [
+        format!("/s/{sim}"),
+        format!("/r/{id}"),
+        "/s/0123456789abcdef0123456789abcdef".to_string(),
+        "/s/not-an-id".to_string(),
+    ] {
+        let r = app.get(&path).await;
+        assert_eq!(r.status(), StatusCode::NOT_FOUND, "{path}");
+        assert_eq!(r.text().await.unwrap(), INDEX_HTML, "{path}");
+    }
+    let s = wait_study(&app, id, JOB_WAIT).await;
+    assert_eq!(s["status"], "succeeded", "{s}");
+    assert_eq!(app.get(&format!("/s/{id}")).await.status(), StatusCode::OK);
+}
+
+#[tokio::test]
+async fn a_study_share_link_without_the_page_installed_is_a_clear_404() {
+    let app = spawn_app_with(|s| s.web_dir = "/nonexistent/rattle-web".into()).await;
+    let r = app.get("/s/0123456789abcdef0123456789abcdef").await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    let body: Value = r.json().await.unwrap();
+    let detail = body["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("index.html") && detail.contains("/api/v1/studies/"),
+        "{detail}"
+    );
 }
