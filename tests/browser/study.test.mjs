@@ -228,3 +228,56 @@ test('a Monte Carlo scatter shows its histogram, statistics and scatter; a point
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+test('a one-parameter grid draws lines (simulated and margin); a long study is cancelled', { timeout: 600_000 }, async () => {
+  const { context, page, problems } = await openPage();
+  await shortRuns(page, 0.07);
+  await page.click('#tab-study');
+  // typed instead of picked: the path field
+  await page.fill('#study-path', 'gear_pairs.3rd.needle_bearing.radial_clearance_um');
+  await page.click('.add-path button[type="submit"]');
+  const row = page.locator('#study-params tr[data-path="gear_pairs.3rd.needle_bearing.radial_clearance_um"]');
+  await row.locator('select').selectOption('values');
+  await row.locator('input[data-key="values"]').fill('30, 10, 20');
+  assert.match(await page.innerText('#study-count'), /^3 members$/);
+  const submitted = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
+  await page.click('#study-submit');
+  const { id } = await (await submitted).json();
+  await page.waitForSelector('#study-view[data-status="succeeded"]', { timeout: 540_000 });
+  const study = await (await context.request.get(`${base}/api/v1/studies/${id}`)).json();
+  // the points in increasing clearance, whatever the order of the values given
+  const line = await page.$eval('#study-line', (el) => [el.__plot.data[0], el.__plot.data[1]]);
+  const margin = await page.$eval('#study-margin-line', (el) => el.__plot.data[1]);
+  const order = [1, 2, 0];
+  assert.deepEqual(line[0], [10, 20, 30]);
+  assert.deepEqual(line[1], order.map((k) => study.summary.tables['3rd.rattle_ratio'][k]));
+  assert.deepEqual(margin, order.map((k) => study.summary.margins['3rd'][k]));
+  // the keyboard picks a point: Home, then Enter opens the smallest clearance's run
+  await page.focus('#study-line');
+  await page.keyboard.press('Home');
+  assert.match(await page.innerText('#study-line .plot-status'), /^Member 2: /);
+  await page.keyboard.press('Enter');
+  await page.waitForURL(`**/r/${study.members[1].simulation_id}`);
+  await page.waitForSelector('#metrics-table tbody tr');
+
+  // a study of long runs: cancelled from its view, the members not started are cancelled
+  await page.click('#tab-configure');
+  await field(page, 'simulation.duration_s').fill('8');
+  await page.click('#tab-study');
+  await row.locator('input[data-key="values"]').fill('11, 13, 15, 17, 19, 21');
+  const long = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
+  await page.click('#study-submit');
+  const { id: longId } = await (await long).json();
+  await page.waitForURL(`**/s/${longId}`);
+  await page.locator('#study-cancel').waitFor({ state: 'visible' });
+  const cancelled = page.waitForResponse((r) => r.url().endsWith(`/api/v1/studies/${longId}/cancel`));
+  await page.click('#study-cancel');
+  assert.equal((await cancelled).status(), 200);
+  await page.waitForSelector('#study-view[data-status="cancelled"]');
+  assert.equal(await page.locator('#study-cancel').isVisible(), false);
+  const after = await (await context.request.get(`${base}/api/v1/studies/${longId}`)).json();
+  assert.equal(after.status, 'cancelled');
+  assert.ok(after.members.filter((m) => m.status === 'cancelled').length >= 4, JSON.stringify(after.members.map((m) => m.status)));
+  assert.deepEqual(problems, []);
+  await context.close();
+});
