@@ -76,6 +76,13 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await field(page, 'simulation.discard_s').fill('0.05');
   await page.click('#tab-study');
 
+  // picking can be left without a parameter (Escape)
+  await page.click('#study-pick');
+  await page.locator('#pick-banner').waitFor({ state: 'visible' });
+  await page.keyboard.press('Escape');
+  assert.equal(await page.getAttribute('#tab-study', 'aria-selected'), 'true');
+  assert.equal(await page.locator('#study-params tbody tr[data-path]').count(), 0);
+
   // two parameters picked from the form: the firing order's speed fluctuation (2 values) x
   // the 3rd gear's needle-bearing clearance (3 values)
   await page.fill('#study-name', 'irregularity x clearance');
@@ -121,6 +128,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   assert.ok(filled.length >= 3, `it fills in as members finish: ${filled}`);
   for (let i = 1; i < filled.length; i++) assert.ok(filled[i] > filled[i - 1], `cells only fill: ${filled}`);
   assert.match(await page.innerText('#study-progress-text'), /^6 of 6 members done/);
+  await page.screenshot({ path: join(artifacts, 'study-view-1440.png'), fullPage: true });
 
   // the cells are the API's study view: the 3rd gear's rattle ratio, rows the amplitudes
   const study = await (await context.request.get(`${base}/api/v1/studies/${id}`)).json();

@@ -301,10 +301,11 @@ function setupStudies() {
   const configForm = $('config-form');
   configForm.addEventListener('click', picking.take, true);
   configForm.addEventListener('keydown', (e) => {
-    if (!picking.on) return;
-    if (e.key === 'Enter') picking.take(e);
-    else if (e.key === 'Escape') picking.stop();
+    if (picking.on && e.key === 'Enter') picking.take(e);
   }, true);
+  document.addEventListener('keydown', (e) => {
+    if (picking.on && e.key === 'Escape') picking.stop();
+  });
   $('pick-stop').addEventListener('click', () => picking.stop());
   studyBuilder = new StudyBuilder($('study-builder'), {
     getConfig: () => state.config,
