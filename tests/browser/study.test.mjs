@@ -37,10 +37,10 @@ function cells(page, id) {
 }
 
 /** Short runs with their own run length, so that no member is reused from another test. */
-async function shortRuns(page, discard) {
+async function shortRuns(page, discard, duration = 0.2) {
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready="true"]');
-  await field(page, 'simulation.duration_s').fill('0.2');
+  await field(page, 'simulation.duration_s').fill(String(duration));
   await field(page, 'simulation.discard_s').fill(String(discard));
 }
 
@@ -57,7 +57,9 @@ async function pick(page, path) {
 
 test('a 2-parameter grid from the form fills in its map, opens members and is shared by link', { timeout: 600_000 }, async () => {
   const { context, page, problems } = await openPage();
-  await shortRuns(page, 0.05);
+  // 0.4 s runs: a wave of members takes longer than the page's poll, so the map is seen
+  // filling in
+  await shortRuns(page, 0.05, 0.4);
   await page.click('#tab-study');
 
   // a preset fills the builder (and its base the form); then a study of our own
@@ -72,7 +74,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await page.click('#study-params button[aria-label^="Remove"]');
   await page.click('#tab-configure');
   await page.click('#reset-reference');
-  await field(page, 'simulation.duration_s').fill('0.2');
+  await field(page, 'simulation.duration_s').fill('0.4');
   await field(page, 'simulation.discard_s').fill('0.05');
   await page.click('#tab-study');
 
@@ -96,12 +98,12 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await clearance.locator('input[data-key="stop"]').fill('30');
   await clearance.locator('input[data-key="count"]').fill('3');
   assert.match(await page.innerText('#study-count'), /^6 members$/);
-  // the estimate: waves of as many members as the server has workers, each 0.2 s simulated
+  // the estimate: waves of as many members as the server has workers, each 0.4 s simulated
   // at the measured wall time per simulated second
   const estimate = Number(await page.getAttribute('#study-count-box', 'data-estimate-s'));
   const health = await (await context.request.get(`${base}/healthz`)).json();
   const perSimulatedS = await page.evaluate(() => import('/js/study.js').then((m) => m.WALL_S_PER_SIMULATED_S));
-  assert.ok(Math.abs(estimate - Math.ceil(6 / health.workers) * 0.2 * perSimulatedS) < 1e-9, `estimate ${estimate} s`);
+  assert.ok(Math.abs(estimate - Math.ceil(6 / health.workers) * 0.4 * perSimulatedS) < 1e-9, `estimate ${estimate} s`);
   assert.match(await page.innerText('#study-estimate'), new RegExp(`on ${health.workers} workers?`));
   await shoot(page, '#study-builder', 'study-builder.png');
 
@@ -120,6 +122,12 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   assert.equal(response.status(), 202, await response.text());
   const { id } = await response.json();
   await page.waitForURL(`**/s/${id}`);
+  // a screenshot while the map fills in (when a poll catches it part-way)
+  const partial = await page.waitForFunction(() => {
+    const n = document.querySelectorAll('#study-map td[data-state="filled"]').length;
+    return (n > 0 && n < 6) || document.getElementById('study-view').dataset.status === 'succeeded' ? n : false;
+  }, null, { timeout: 540_000, polling: 50 });
+  if (await partial.jsonValue() < 6) await shoot(page, '#study-plots', 'study-grid-running.png');
   await page.waitForSelector('#study-view[data-status="succeeded"]', { timeout: 540_000 });
   const filled = await page.evaluate(() => window.filledLog);
   console.log(`filled cells seen: ${filled.join(' ')}`);
@@ -171,6 +179,8 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await page.keyboard.press('Enter');
   await page.waitForURL(`**/r/${study.members[4].simulation_id}`);
   await page.waitForSelector('#metrics-table tbody tr');
+  // (the run's time histories in, or opening the next run would abort their requests)
+  await page.waitForSelector('#history-plot[data-loaded]');
   // back: the study again
   await page.goBack();
   await page.waitForSelector('#study-map td[data-state="filled"]');
@@ -237,7 +247,7 @@ test('a Monte Carlo scatter shows its histogram, statistics and scatter; a point
   await context.close();
 });
 
-test('a one-parameter grid draws lines (simulated and margin); a long study is cancelled', { timeout: 600_000 }, async () => {
+test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a long study is cancelled', { timeout: 600_000 }, async () => {
   const { context, page, problems } = await openPage();
   await shortRuns(page, 0.07);
   await page.click('#tab-study');
@@ -266,9 +276,41 @@ test('a one-parameter grid draws lines (simulated and margin); a long study is c
   assert.match(await page.innerText('#study-line .plot-status'), /^Member 2: /);
   await page.keyboard.press('Enter');
   await page.waitForURL(`**/r/${study.members[1].simulation_id}`);
-  await page.waitForSelector('#metrics-table tbody tr');
+  await page.waitForSelector('#history-plot[data-loaded]');
+
+  // three parameters: the map over the first two, at a chosen value of the third
+  await page.goBack();
+  await page.waitForSelector('#study-line canvas');
+  await page.click('#study-edit');
+  assert.equal(await page.inputValue('#study-params tr[data-path="gear_pairs.3rd.needle_bearing.radial_clearance_um"] input[data-key="values"]'), '30, 10, 20', 'Edit this study loads its parameters');
+  await row.locator('input[data-key="values"]').fill('10, 20');
+  await page.fill('#study-path', 'excitation.orders[0].amplitude_rpm');
+  await page.click('.add-path button[type="submit"]');
+  const amplitude = page.locator('#study-params tr[data-path="excitation.orders[0].amplitude_rpm"]');
+  await amplitude.locator('select').selectOption('values');
+  await amplitude.locator('input[data-key="values"]').fill('25');
+  await page.fill('#study-path', 'gear_pairs.3rd.backlash_um');
+  await page.click('.add-path button[type="submit"]');
+  const backlash = page.locator('#study-params tr[data-path="gear_pairs.3rd.backlash_um"]');
+  await backlash.locator('select').selectOption('values');
+  await backlash.locator('input[data-key="values"]').fill('100, 120');
+  assert.match(await page.innerText('#study-count'), /^4 members$/);
+  const three = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
+  await page.click('#study-submit');
+  const { id: threeId } = await (await three).json();
+  await page.waitForSelector(`#study-view[data-study-id="${threeId}"][data-status="succeeded"]`, { timeout: 540_000 });
+  const s3 = await (await context.request.get(`${base}/api/v1/studies/${threeId}`)).json();
+  // member k at the row-major index (clearance, amplitude, backlash): backlash 100 is 0, 2
+  assert.deepEqual((await cells(page, 'study-map')).map((c) => c.index), [0, 2]);
+  await page.selectOption('select[data-slice="2"]', '1');
+  const slice = await cells(page, 'study-map');
+  assert.deepEqual(slice.map((c) => c.index), [1, 3]);
+  assert.deepEqual(slice.map((c) => c.value), [1, 3].map((k) => s3.summary.tables['3rd.rattle_ratio'][k]));
+  assert.ok([1, 3].every((k) => s3.members[k].parameters['gear_pairs.3rd.backlash_um'] === 120));
 
   // a study of long runs: cancelled from its view, the members not started are cancelled
+  await page.click('#study-params tr[data-path="gear_pairs.3rd.backlash_um"] button[aria-label^="Remove"]');
+  await page.click('#study-params tr[data-path="excitation.orders[0].amplitude_rpm"] button[aria-label^="Remove"]');
   await page.click('#tab-configure');
   await field(page, 'simulation.duration_s').fill('8');
   await page.click('#tab-study');
