@@ -55,6 +55,25 @@ async function pick(page, path) {
   assert.equal(await page.locator('#pick-banner').isVisible(), false);
 }
 
+/** Adds a grid parameter by typing its path, with a list of values; returns its row. */
+async function addByPath(page, path, values) {
+  await page.fill('#study-path', path);
+  await page.click('.add-path button[type="submit"]');
+  const row = page.locator(`#study-params tr[data-path="${path}"]`);
+  await row.locator('select').selectOption('values');
+  await row.locator('input[data-key="values"]').fill(values);
+  return row;
+}
+
+/** Clicks "Run study" and answers the submission's body (a study, 202). */
+async function submitStudy(page) {
+  const submitted = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
+  await page.click('#study-submit');
+  const response = await submitted;
+  assert.equal(response.status(), 202, await response.text());
+  return response.json();
+}
+
 test('a 2-parameter grid from the form fills in its map, opens members and is shared by link', { timeout: 600_000 }, async () => {
   const { context, page, problems } = await openPage();
   // 0.4 s runs: a wave of members takes longer than the page's poll, so the map is seen
@@ -116,11 +135,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
       if (all && window.filledLog.at(-1) !== n) window.filledLog.push(n);
     }).observe(document.getElementById('study-view'), { childList: true, subtree: true });
   });
-  const submitted = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
-  await page.click('#study-submit');
-  const response = await submitted;
-  assert.equal(response.status(), 202, await response.text());
-  const { id } = await response.json();
+  const { id } = await submitStudy(page);
   await page.waitForURL(`**/s/${id}`);
   // a screenshot while the map fills in (when a poll catches it part-way)
   const partial = await page.waitForFunction(() => {
@@ -205,11 +220,7 @@ test('a Monte Carlo scatter shows its histogram, statistics and scatter; a point
   await page.fill('#study-samples', '6');
   await page.fill('#study-seed', '7');
   assert.match(await page.innerText('#study-count'), /^6 members$/);
-  const submitted = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
-  await page.click('#study-submit');
-  const response = await submitted;
-  assert.equal(response.status(), 202, await response.text());
-  const { id, spec } = await response.json();
+  const { id, spec } = await submitStudy(page);
   assert.deepEqual(spec.parameters, [{ path: 'gear_pairs.3rd.needle_bearing.radial_clearance_um', distribution: { uniform: { low: 10, high: 30 } } }]);
   assert.equal(spec.samples, 6);
   assert.equal(spec.seed, 7);
@@ -252,15 +263,9 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   await shortRuns(page, 0.07);
   await page.click('#tab-study');
   // typed instead of picked: the path field
-  await page.fill('#study-path', 'gear_pairs.3rd.needle_bearing.radial_clearance_um');
-  await page.click('.add-path button[type="submit"]');
-  const row = page.locator('#study-params tr[data-path="gear_pairs.3rd.needle_bearing.radial_clearance_um"]');
-  await row.locator('select').selectOption('values');
-  await row.locator('input[data-key="values"]').fill('30, 10, 20');
+  const row = await addByPath(page, 'gear_pairs.3rd.needle_bearing.radial_clearance_um', '30, 10, 20');
   assert.match(await page.innerText('#study-count'), /^3 members$/);
-  const submitted = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
-  await page.click('#study-submit');
-  const { id } = await (await submitted).json();
+  const { id } = await submitStudy(page);
   await page.waitForSelector('#study-view[data-status="succeeded"]', { timeout: 540_000 });
   const study = await (await context.request.get(`${base}/api/v1/studies/${id}`)).json();
   // the points in increasing clearance, whatever the order of the values given
@@ -284,20 +289,10 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   await page.click('#study-edit');
   assert.equal(await page.inputValue('#study-params tr[data-path="gear_pairs.3rd.needle_bearing.radial_clearance_um"] input[data-key="values"]'), '30, 10, 20', 'Edit this study loads its parameters');
   await row.locator('input[data-key="values"]').fill('10, 20');
-  await page.fill('#study-path', 'excitation.orders[0].amplitude_rpm');
-  await page.click('.add-path button[type="submit"]');
-  const amplitude = page.locator('#study-params tr[data-path="excitation.orders[0].amplitude_rpm"]');
-  await amplitude.locator('select').selectOption('values');
-  await amplitude.locator('input[data-key="values"]').fill('25');
-  await page.fill('#study-path', 'gear_pairs.3rd.backlash_um');
-  await page.click('.add-path button[type="submit"]');
-  const backlash = page.locator('#study-params tr[data-path="gear_pairs.3rd.backlash_um"]');
-  await backlash.locator('select').selectOption('values');
-  await backlash.locator('input[data-key="values"]').fill('100, 120');
+  await addByPath(page, 'excitation.orders[0].amplitude_rpm', '25');
+  await addByPath(page, 'gear_pairs.3rd.backlash_um', '100, 120');
   assert.match(await page.innerText('#study-count'), /^4 members$/);
-  const three = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
-  await page.click('#study-submit');
-  const { id: threeId } = await (await three).json();
+  const { id: threeId } = await submitStudy(page);
   await page.waitForSelector(`#study-view[data-study-id="${threeId}"][data-status="succeeded"]`, { timeout: 540_000 });
   const s3 = await (await context.request.get(`${base}/api/v1/studies/${threeId}`)).json();
   // member k at the row-major index (clearance, amplitude, backlash): backlash 100 is 0, 2
@@ -315,9 +310,7 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   await field(page, 'simulation.duration_s').fill('8');
   await page.click('#tab-study');
   await row.locator('input[data-key="values"]').fill('11, 13, 15, 17, 19, 21');
-  const long = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
-  await page.click('#study-submit');
-  const { id: longId } = await (await long).json();
+  const { id: longId } = await submitStudy(page);
   await page.waitForURL(`**/s/${longId}`);
   await page.locator('#study-cancel').waitFor({ state: 'visible' });
   const cancelled = page.waitForResponse((r) => r.url().endsWith(`/api/v1/studies/${longId}/cancel`));
