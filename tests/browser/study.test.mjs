@@ -262,6 +262,23 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   const { context, page, problems } = await openPage();
   await shortRuns(page, 0.07);
   await page.click('#tab-study');
+  // the API's problems: a path that leads to no field under its row, an invalid member listed
+  await addByPath(page, 'gear_pairs.3rd.no_such_field', '1, 2');
+  const bad = await addByPath(page, 'gear_pairs.3rd.backlash_um', '100, -5');
+  const refused = page.waitForResponse((r) => r.url().endsWith('/api/v1/studies') && r.request().method() === 'POST');
+  await page.click('#study-submit');
+  const problem = await (await refused).json();
+  assert.equal((await refused).status(), 422);
+  await page.locator('#study-problems').waitFor({ state: 'visible' });
+  const pathError = problem.errors.find((e) => e.field.startsWith('parameters[0]'));
+  assert.ok(pathError, JSON.stringify(problem));
+  assert.ok((await page.innerText('#study-param-0-err')).includes(pathError.message));
+  await page.click('#study-params tr[data-path="gear_pairs.3rd.no_such_field"] button[aria-label^="Remove"]');
+  await page.click('#study-submit');
+  await page.waitForFunction(() => /members\[\d+\]\.gear_pairs\.3rd\.backlash_um/.test(document.getElementById('study-problems').innerText));
+  assert.match(await page.innerText('#study-problems'), /gear_pairs\.3rd\.backlash_um = -5/);
+  await bad.locator('button[aria-label^="Remove"]').click();
+
   // typed instead of picked: the path field
   const row = await addByPath(page, 'gear_pairs.3rd.needle_bearing.radial_clearance_um', '30, 10, 20');
   assert.match(await page.innerText('#study-count'), /^3 members$/);
