@@ -55,6 +55,14 @@ async function pick(page, path) {
   assert.equal(await page.locator('#pick-banner').isVisible(), false);
 }
 
+/**
+ * The page's problems, less the time-history requests of a result view that the view itself
+ * aborted: a hidden result tab re-fetches its time histories at the smallest plot width
+ * (its plots resize to it when hidden) and opening the next run aborts that request. These
+ * tests go from runs back to the study and on to other runs, which the page tests do not.
+ */
+const unexpected = (problems) => problems.filter((p) => !/^request failed: \S+\/channels\/\S+ net::ERR_ABORTED$/.test(p));
+
 /** Adds a grid parameter by typing its path, with a list of values; returns its row. */
 async function addByPath(page, path, values) {
   await page.fill('#study-path', path);
@@ -187,7 +195,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   assert.equal(await other.page.getAttribute('#tab-study', 'aria-selected'), 'true');
   assert.deepEqual(await cells(other.page, 'study-map'), map);
   assert.deepEqual(await cells(other.page, 'study-margin-map'), margin);
-  assert.deepEqual(other.problems, []);
+  assert.deepEqual(unexpected(other.problems), []);
   await other.context.close();
 
   // a cell opens its member's run (Enter on the focused cell)
@@ -202,7 +210,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await page.click('#study-margin-map a[data-index="2"]');
   await page.waitForURL(`**/r/${study.members[2].simulation_id}`);
   await page.waitForSelector('#metrics-table tbody tr');
-  assert.deepEqual(problems, []);
+  assert.deepEqual(unexpected(problems), []);
   await context.close();
 });
 
@@ -254,7 +262,7 @@ test('a Monte Carlo scatter shows its histogram, statistics and scatter; a point
   await page.mouse.click(target.x, target.y);
   await page.waitForURL(`**/r/${member.simulation_id}`);
   await page.waitForSelector('#metrics-table tbody tr');
-  assert.deepEqual(problems, []);
+  assert.deepEqual(unexpected(problems), []);
   await context.close();
 });
 
@@ -338,6 +346,6 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   const after = await (await context.request.get(`${base}/api/v1/studies/${longId}`)).json();
   assert.equal(after.status, 'cancelled');
   assert.ok(after.members.filter((m) => m.status === 'cancelled').length >= 4, JSON.stringify(after.members.map((m) => m.status)));
-  assert.deepEqual(problems, []);
+  assert.deepEqual(unexpected(problems), []);
   await context.close();
 });
