@@ -8,15 +8,13 @@
 //
 // STUDY_SCREENSHOTS=DIR writes the maps' screenshots there as well (docs/img for the docs).
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { withServers, openPage as openIn, field, artifacts } from './harness.mjs';
 import { fmt } from '../../web/js/dom.js';
 
 const ctx = withServers();
-let base;
-before(() => { base = ctx.server.base; });
 const openPage = (viewport) => openIn(ctx.browser, viewport ? { viewport } : {});
 
 const screenshots = [artifacts, process.env.STUDY_SCREENSHOTS].filter(Boolean);
@@ -38,7 +36,7 @@ function cells(page, id) {
 
 /** Short runs with their own run length, so that no member is reused from another test. */
 async function shortRuns(page, discard, duration = 0.2) {
-  await page.goto(`${base}/`);
+  await page.goto(`${ctx.server.base}/`);
   await page.waitForSelector('body[data-ready="true"]');
   await field(page, 'simulation.duration_s').fill(String(duration));
   await field(page, 'simulation.discard_s').fill(String(discard));
@@ -90,7 +88,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await page.click('#tab-study');
 
   // a preset fills the builder (and its base the form); then a study of our own
-  const presets = await (await context.request.get(`${base}/api/v1/studies/presets`)).json();
+  const presets = await (await context.request.get(`${ctx.server.base}/api/v1/studies/presets`)).json();
   const envelope = presets.findIndex((p) => p.name === 'operating-envelope');
   await page.selectOption('#study-preset', String(envelope));
   await page.click('#study-load-preset');
@@ -128,7 +126,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   // the estimate: waves of as many members as the server has workers, each 0.4 s simulated
   // at the measured wall time per simulated second
   const estimate = Number(await page.getAttribute('#study-count-box', 'data-estimate-s'));
-  const health = await (await context.request.get(`${base}/healthz`)).json();
+  const health = await (await context.request.get(`${ctx.server.base}/healthz`)).json();
   const perSimulatedS = await page.evaluate(() => import('/js/study.js').then((m) => m.WALL_S_PER_SIMULATED_S));
   assert.ok(Math.abs(estimate - Math.ceil(6 / health.workers) * 0.4 * perSimulatedS) < 1e-9, `estimate ${estimate} s`);
   assert.match(await page.innerText('#study-estimate'), new RegExp(`on ${health.workers} workers?`));
@@ -162,7 +160,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
   await page.screenshot({ path: join(artifacts, 'study-view-1440.png'), fullPage: true });
 
   // the cells are the API's study view: the 3rd gear's rattle ratio, rows the amplitudes
-  const study = await (await context.request.get(`${base}/api/v1/studies/${id}`)).json();
+  const study = await (await context.request.get(`${ctx.server.base}/api/v1/studies/${id}`)).json();
   const map = await cells(page, 'study-map');
   assert.deepEqual(map.map((c) => c.index), [0, 1, 2, 3, 4, 5]);
   assert.deepEqual(map.map((c) => c.value), study.summary.tables['3rd.rattle_ratio']);
@@ -188,7 +186,7 @@ test('a 2-parameter grid from the form fills in its map, opens members and is sh
 
   // the share link shows the same maps to someone else
   const link = await page.inputValue('#study-share-link');
-  assert.equal(link, `${base}/s/${id}`);
+  assert.equal(link, `${ctx.server.base}/s/${id}`);
   const other = await openPage({ width: 1366, height: 768 });
   await other.page.goto(link);
   await other.page.waitForSelector('#study-view[data-status="succeeded"] #study-map td[data-state="filled"]');
@@ -233,7 +231,7 @@ test('a Monte Carlo scatter shows its histogram, statistics and scatter; a point
   assert.equal(spec.samples, 6);
   assert.equal(spec.seed, 7);
   await page.waitForSelector('#study-view[data-status="succeeded"]', { timeout: 540_000 });
-  const study = await (await context.request.get(`${base}/api/v1/studies/${id}`)).json();
+  const study = await (await context.request.get(`${ctx.server.base}/api/v1/studies/${id}`)).json();
   const stats = study.summary.statistics['3rd.rattle_ratio'];
 
   // the histogram holds every member, the statistics table the model's numbers
@@ -292,7 +290,7 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   assert.match(await page.innerText('#study-count'), /^3 members$/);
   const { id } = await submitStudy(page);
   await page.waitForSelector('#study-view[data-status="succeeded"]', { timeout: 540_000 });
-  const study = await (await context.request.get(`${base}/api/v1/studies/${id}`)).json();
+  const study = await (await context.request.get(`${ctx.server.base}/api/v1/studies/${id}`)).json();
   // the points in increasing clearance, whatever the order of the values given
   const line = await page.$eval('#study-line', (el) => [el.__plot.data[0], el.__plot.data[1]]);
   const margin = await page.$eval('#study-margin-line', (el) => el.__plot.data[1]);
@@ -319,7 +317,7 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   assert.match(await page.innerText('#study-count'), /^4 members$/);
   const { id: threeId } = await submitStudy(page);
   await page.waitForSelector(`#study-view[data-study-id="${threeId}"][data-status="succeeded"]`, { timeout: 540_000 });
-  const s3 = await (await context.request.get(`${base}/api/v1/studies/${threeId}`)).json();
+  const s3 = await (await context.request.get(`${ctx.server.base}/api/v1/studies/${threeId}`)).json();
   // member k at the row-major index (clearance, amplitude, backlash): backlash 100 is 0, 2
   assert.deepEqual((await cells(page, 'study-map')).map((c) => c.index), [0, 2]);
   await page.selectOption('select[data-slice="2"]', '1');
@@ -343,7 +341,7 @@ test('a one-parameter grid draws lines, a three-parameter grid maps a slice, a l
   assert.equal((await cancelled).status(), 200);
   await page.waitForSelector('#study-view[data-status="cancelled"]');
   assert.equal(await page.locator('#study-cancel').isVisible(), false);
-  const after = await (await context.request.get(`${base}/api/v1/studies/${longId}`)).json();
+  const after = await (await context.request.get(`${ctx.server.base}/api/v1/studies/${longId}`)).json();
   assert.equal(after.status, 'cancelled');
   assert.ok(after.members.filter((m) => m.status === 'cancelled').length >= 4, JSON.stringify(after.members.map((m) => m.status)));
   assert.deepEqual(unexpected(problems), []);
