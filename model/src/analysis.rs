@@ -12,6 +12,7 @@
 //!   FFT of the shaft accelerations and of the first bearing of each shaft, up to
 //!   [`MAX_MAP_FREQUENCY_HZ`], pooled to at most 128 x 128 cells.
 
+use crate::orders::{MAX_RESONANCES, Resonance, group_resonances};
 use crate::spectrum::{Peak, PeakOptions, Spectra, SpectrumSettings, spectra};
 use crate::timefreq::{StftSettings, TimeFrequencyMap, stft};
 use serde::{Deserialize, Serialize};
@@ -42,6 +43,9 @@ pub struct Analysis {
     pub spectra: Spectra,
     /// Peaks per spectrum channel, largest first.
     pub peaks: BTreeMap<String, Vec<Peak>>,
+    /// The firing comb of each spectrum grouped into resonances, strongest first
+    /// ([`crate::orders::group_resonances`]).
+    pub resonances: BTreeMap<String, Vec<Resonance>>,
     /// Time-frequency maps per channel.
     pub time_frequency: BTreeMap<String, TimeFrequencyMap>,
     /// What could not be computed (too short a record).
@@ -55,8 +59,13 @@ pub fn is_spectrum_channel(name: &str) -> bool {
         || (name.starts_with("accel_phi_"))
 }
 
-/// Computes spectra, peaks, and the maps of the shaft accelerations and `map_channels`.
-pub fn analyse(histories: &TimeHistories, map_channels: &[String]) -> Analysis {
+/// Computes spectra, peaks, and the maps of the shaft accelerations and `map_channels`; with
+/// `comb` (engine and firing frequency, Hz), the resonances of the firing comb too.
+pub fn analyse(
+    histories: &TimeHistories,
+    map_channels: &[String],
+    comb: Option<(f64, f64)>,
+) -> Analysis {
     let mut out = Analysis::default();
     let fs = histories.sample_rate_hz;
     let n = histories.time_s.len();
@@ -74,6 +83,22 @@ pub fn analyse(histories: &TimeHistories, map_channels: &[String]) -> Analysis {
     match spectra(fs, channels, &SpectrumSettings::default()) {
         Ok(full) => {
             out.peaks = full.peaks(&PeakOptions::default());
+            if let Some((engine_hz, firing_hz)) = comb {
+                out.resonances = full
+                    .channels
+                    .iter()
+                    .map(|(name, a)| {
+                        let r = group_resonances(
+                            &full.frequency_hz,
+                            a,
+                            engine_hz,
+                            firing_hz,
+                            MAX_RESONANCES,
+                        );
+                        (name.clone(), r)
+                    })
+                    .collect();
+            }
             out.spectra = full.decimated(MAX_SPECTRUM_POINTS, f64::INFINITY);
         }
         Err(e) => out.warnings.push(format!("no spectra: {e}")),

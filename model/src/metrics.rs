@@ -8,6 +8,14 @@
 //! line of action, |dh/dt| / cos(beta_b), from the crossing of the impact level until the
 //! film stops closing; the impact energy is 0.5 (I_w / r_bw^2) v^2. An engine cycle is two
 //! crankshaft revolutions (four-stroke), at the mean input speed.
+//!
+//! The same state machine writes the **impact log** ([`Impact`], one record per counted
+//! impact, [`MetricsAccumulator::impacts`]): so the log's count per gear and flank is the
+//! metrics' count by construction. A record runs from the crossing of the impact level until
+//! the film rises above the impact level again (or the record ends): its smallest film and
+//! its largest film load are taken over that span, its approach velocity and energy are the
+//! metrics' (the largest closing speed until the film stops closing, and
+//! 0.5 m_eq v^2 with m_eq = I_w / r_bw^2, the wheel's inertia reduced to the line of action).
 
 use crate::config::MeshId;
 use crate::integrate::StepState;
@@ -75,6 +83,51 @@ pub struct Metrics {
     pub film_floor_steps: u64,
 }
 
+/// Which flank of a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flank {
+    /// The pinion pushes the wheel forwards.
+    Drive,
+    /// The other side of the backlash.
+    Coast,
+}
+
+impl Flank {
+    /// `drive` or `coast`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Flank::Drive => "drive",
+            Flank::Coast => "coast",
+        }
+    }
+}
+
+/// One impact of the log (see the module docs for the definitions).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Impact {
+    /// When the film fell below the impact level, s from the start of the record (the time
+    /// axis of the time histories), linearly interpolated inside the step.
+    pub time_s: f64,
+    /// The pair.
+    pub gear: MeshId,
+    /// The flank.
+    pub flank: Flank,
+    /// Approach velocity: the largest closing speed along the transverse line of action,
+    /// |dh/dt| / cos(beta_b), from the crossing until the film stops closing, m/s.
+    pub approach_velocity_m_s: f64,
+    /// Impact energy 0.5 (I_w / r_bw^2) v^2, J.
+    pub energy_j: f64,
+    /// Smallest film from the crossing until the film rises above the impact level, m.
+    pub min_film_m: f64,
+    /// Largest load of the flank's film over the same span, N.
+    pub peak_load_n: f64,
+    /// Time spent below the impact level, s.
+    pub duration_s: f64,
+    /// The record ended before the impact did (its values are those reached until then).
+    pub truncated: bool,
+}
+
 /// Fixed data of one gear for the metrics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearData {
@@ -108,6 +161,10 @@ struct FlankCounter {
     stiffness_integral: f64,
     /// Rolling stiffness at the end of the last step (NaN before the first).
     last_stiffness: f64,
+    /// Film at the end of the last step (NaN before the first).
+    last_h: f64,
+    /// The log entry of the impact whose film is still below the impact level.
+    open: Option<usize>,
 }
 
 /// Accumulates the metrics step by step.
@@ -123,6 +180,8 @@ pub struct MetricsAccumulator {
     floor_steps: u64,
     /// Whether the record (after the transient) has begun.
     started: bool,
+    /// Every impact counted, in the order counted.
+    log: Vec<Impact>,
 }
 
 impl MetricsAccumulator {
@@ -135,6 +194,7 @@ impl MetricsAccumulator {
                     armed: false,
                     min_film: f64::INFINITY,
                     last_stiffness: f64::NAN,
+                    last_h: f64::NAN,
                     ..FlankCounter::default()
                 };
                 2 * n
@@ -147,6 +207,7 @@ impl MetricsAccumulator {
             recorded: 0.0,
             floor_steps: 0,
             started: false,
+            log: Vec::new(),
         }
     }
 
@@ -199,6 +260,7 @@ impl MetricsAccumulator {
         floor: f64,
     ) {
         self.recorded += dt;
+        let now = self.recorded;
         if films.iter().any(|f| f.h < floor) {
             self.floor_steps += 1;
         }
@@ -229,6 +291,24 @@ impl MetricsAccumulator {
                     c.in_impact = true;
                     c.impacts += 1;
                     c.peak_speed = closing;
+                    // The crossing of the impact level, linear inside the step.
+                    let back = if c.last_h > f.h {
+                        dt * ((self.impact_level - f.h) / (c.last_h - f.h)).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    c.open = Some(self.log.len());
+                    self.log.push(Impact {
+                        time_s: now - back,
+                        gear: gear.id,
+                        flank: if k == 0 { Flank::Drive } else { Flank::Coast },
+                        approach_velocity_m_s: closing,
+                        energy_j: energy_per_v2 * closing * closing,
+                        min_film_m: f.h,
+                        peak_load_n: f.load,
+                        duration_s: back,
+                        truncated: true,
+                    });
                 }
                 if c.in_impact {
                     c.peak_speed = c.peak_speed.max(closing);
@@ -239,11 +319,32 @@ impl MetricsAccumulator {
                         c.energy_sum += energy_per_v2 * c.peak_speed * c.peak_speed;
                     }
                 }
+                if let Some(i) = c.open {
+                    let entry = &mut self.log[i];
+                    entry.min_film_m = entry.min_film_m.min(f.h);
+                    entry.peak_load_n = entry.peak_load_n.max(f.load);
+                    entry.approach_velocity_m_s = c.peak_speed;
+                    entry.energy_j = energy_per_v2 * c.peak_speed * c.peak_speed;
+                    entry.duration_s = now - entry.time_s;
+                    if f.h >= self.impact_level && !c.in_impact {
+                        entry.truncated = false;
+                        c.open = None;
+                    }
+                }
+                c.last_h = f.h;
                 if !c.armed && !c.in_impact && f.h > self.rearm_level {
                     c.armed = true;
                 }
             }
         }
+    }
+
+    /// The impact log: every impact counted, in time order; one whose film was still below the impact level when the record ended is
+    /// marked `truncated`.
+    pub fn impacts(&self) -> Vec<Impact> {
+        let mut log = self.log.clone();
+        log.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        log
     }
 
     /// The metrics, with `engine_cycles` in the recorded window.
@@ -317,9 +418,10 @@ mod tests {
         MetricsAccumulator::new(vec![gear], 5e-6, 10e-6)
     }
 
-    /// Drive-flank impacts counted over a sequence of drive films (um), coast film held at
-    /// 50 um, closing where the film falls and opening where it rises.
-    fn drive_impacts(films_um: &[f64]) -> u64 {
+    /// The accumulator after a sequence of drive films (um, steps of 0.1 ms; load 100 N / h
+    /// in um), coast film held at 50 um, closing where the film falls and opening where it
+    /// rises.
+    fn after_drive_films(films_um: &[f64]) -> MetricsAccumulator {
         let mut acc = one_gear();
         let film = |i: usize| {
             let h = films_um[i] * 1e-6;
@@ -327,7 +429,7 @@ mod tests {
             FilmState {
                 h,
                 h_dot: (next - h) / 1e-4,
-                load: 0.0,
+                load: 100.0 / films_um[i],
                 rolling_stiffness: 0.0,
             }
         };
@@ -339,7 +441,12 @@ mod tests {
         for i in 1..films_um.len() {
             acc.step(1e-4, &[film(i), coast], &[0.0], &[0.0], 1e-9);
         }
-        acc.finish(1.0).gears[&MeshId::Third].impacts_drive
+        acc
+    }
+
+    /// Drive-flank impacts counted over a sequence of drive films (um).
+    fn drive_impacts(films_um: &[f64]) -> u64 {
+        after_drive_films(films_um).finish(1.0).gears[&MeshId::Third].impacts_drive
     }
 
     #[test]
@@ -351,6 +458,36 @@ mod tests {
         assert_eq!(drive_impacts(&[7.0, 4.0, 3.0, 8.0, 12.0, 6.0, 3.0, 4.0]), 1);
         // A flank that starts above the re-arm level is armed at once.
         assert_eq!(drive_impacts(&[12.0, 6.0, 3.0, 4.0]), 1);
+    }
+
+    #[test]
+    fn the_log_records_each_counted_impact_with_its_crossing_minimum_and_load() {
+        // Drive film (um) at steps of 0.1 ms: falls through 5 um between 8 and 4 (crossing at
+        // 3/4 of the step), reaches 2, rises; a second dip without re-arm is not logged; after
+        // rising above 10 um the next fall is logged and the record ends inside it.
+        let acc =
+            after_drive_films(&[12.0, 8.0, 4.0, 2.0, 3.0, 6.0, 4.0, 7.0, 11.0, 9.0, 3.0, 2.5]);
+        let log = acc.impacts();
+        let m = acc.finish(1.0);
+        let g = &m.gears[&MeshId::Third];
+        assert_eq!(log.len() as u64, g.impacts_drive + g.impacts_coast);
+        assert_eq!(log.len(), 2);
+        let first = log[0];
+        assert_eq!((first.gear, first.flank), (MeshId::Third, Flank::Drive));
+        assert!((first.time_s - 1.75e-4).abs() < 1e-12, "{first:?}");
+        assert!((first.min_film_m - 2e-6).abs() < 1e-15);
+        assert!((first.peak_load_n - 50.0).abs() < 1e-12);
+        // From the crossing on, the film closes at 2 um per 0.1 ms (0.02 m/s, cos(beta_b) = 1)
+        // until it opens: the same velocity as the metrics'.
+        assert!((first.approach_velocity_m_s - 0.02).abs() < 1e-12);
+        assert!((g.max_impact_velocity_m_s - 0.02).abs() < 1e-12);
+        let m_eq = 1e-3 / (0.05 * 0.05);
+        assert!((first.energy_j - 0.5 * m_eq * 0.02 * 0.02).abs() < 1e-15);
+        // Below 5 um from 1.75e-4 to the step ending at 5e-4.
+        assert!((first.duration_s - 3.25e-4).abs() < 1e-12);
+        assert!(!first.truncated);
+        assert!(log[1].truncated && (log[1].min_film_m - 2.5e-6).abs() < 1e-15);
+        assert!(log[1].time_s > first.time_s);
     }
 
     #[test]

@@ -7,8 +7,9 @@ use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::newmark::{self, NewmarkSettings};
 use crate::integrate::{SolverStats, Step, StepObserver};
-use crate::metrics::{GearData, Metrics, MetricsAccumulator};
+use crate::metrics::{GearData, Impact, Metrics, MetricsAccumulator};
 use crate::modal::{FilmSource, ModalResult, modal, modal_with};
+use crate::orders::{EngineOrders, FiringSource, Resonance, engine_orders, firing_order};
 use crate::spectrum::{Peak, Spectra};
 use crate::system::{DOF_NAMES, Dynamics, Evaluation, GEARBOX_DOF, System};
 use crate::timefreq::TimeFrequencyMap;
@@ -56,6 +57,16 @@ pub struct SimulationResult {
     pub spectra: Spectra,
     /// The largest peaks of each spectrum channel.
     pub peaks: BTreeMap<String, Vec<Peak>>,
+    /// The order axis: engine speed, firing order and harmonics, mesh orders
+    /// ([`crate::orders`]).
+    #[serde(default)]
+    pub orders: Option<EngineOrders>,
+    /// The firing comb of each spectrum grouped into resonances, strongest first.
+    #[serde(default)]
+    pub resonances: BTreeMap<String, Vec<Resonance>>,
+    /// Every impact counted by the metrics, in time order ([`crate::metrics::Impact`]).
+    #[serde(default)]
+    pub impacts: Vec<Impact>,
     /// Time-frequency maps of the shaft accelerations and the first bearing of each shaft.
     pub time_frequency: BTreeMap<String, TimeFrequencyMap>,
     /// Linearised modes with the configured reference film (`modal.reference_film`).
@@ -287,6 +298,7 @@ pub fn simulate_with(
     };
     let engine_cycles = (t_end - discard) * system.excitation().mean_speed() / (4.0 * PI);
     let metrics = recorder.metrics.finish(engine_cycles);
+    let impacts = recorder.metrics.impacts();
     let mut channels = BTreeMap::new();
     let mut units = BTreeMap::new();
     for ((name, unit), values) in names.into_iter().zip(recorder.channels) {
@@ -306,7 +318,12 @@ pub fn simulate_with(
         channels,
         units,
     };
-    let analysis = analyse(&time_histories, &map_channels(cfg));
+    let orders = run_orders(cfg, &system, &time_histories, &geometry);
+    let analysis = analyse(
+        &time_histories,
+        &map_channels(cfg),
+        Some((orders.engine_frequency_hz, orders.firing_frequency_hz)),
+    );
     let mut warnings = analysis.warnings;
     if solver.film_floor_steps > 0 {
         warnings.push(format!(
@@ -332,6 +349,9 @@ pub fn simulate_with(
         geometry,
         spectra: analysis.spectra,
         peaks: analysis.peaks,
+        orders: Some(orders),
+        resonances: analysis.resonances,
+        impacts,
         time_frequency: analysis.time_frequency,
         modal: modal_result,
         modal_run_mean,
@@ -360,6 +380,42 @@ fn mesh_summaries(system: &System<GEARBOX_DOF>) -> BTreeMap<MeshId, MeshSummary>
             )
         })
         .collect()
+}
+
+/// The order axis of a run: the mean input speed, the firing order from the configured
+/// orders (Fourier) or the recorded input speed (measured), the mesh orders.
+fn run_orders(
+    cfg: &crate::config::GearboxConfig,
+    system: &System<GEARBOX_DOF>,
+    histories: &TimeHistories,
+    geometry: &BTreeMap<MeshId, MeshSummary>,
+) -> EngineOrders {
+    let rpm = system.excitation().mean_speed() * 60.0 / (2.0 * PI);
+    let engine_hz = rpm / 60.0;
+    let configured: Vec<(f64, f64)>;
+    let source = match &cfg.excitation {
+        crate::config::ExcitationConfig::Fourier { orders, .. } => {
+            configured = orders.iter().map(|o| (o.order, o.amplitude_rpm)).collect();
+            FiringSource::Fourier(&configured)
+        }
+        crate::config::ExcitationConfig::Measured { .. } => FiringSource::Record(
+            histories
+                .channels
+                .get("speed_in")
+                .map_or(&[][..], Vec::as_slice),
+            histories.sample_rate_hz,
+        ),
+    };
+    let mesh = geometry
+        .iter()
+        .map(|(id, m)| (*id, m.mesh_frequency_hz))
+        .collect();
+    engine_orders(
+        rpm,
+        firing_order(source, engine_hz),
+        &mesh,
+        histories.sample_rate_hz / 2.0,
+    )
 }
 
 /// The channels of the time-frequency maps: x and y of the first bearing of each shaft.
