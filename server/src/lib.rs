@@ -11,9 +11,11 @@
 //! - [`error`]: the one error type, answered as `application/problem+json`.
 //! - [`openapi`]: the OpenAPI document.
 //! - [`artifacts`]: the stored form of a run (summary, Parquet files) and reading it.
+//! - [`audio`]: a channel rendered as a WAV file.
 
 pub mod app;
 pub mod artifacts;
+pub mod audio;
 pub mod auth;
 pub mod error;
 pub mod gearbox_body;

@@ -4,7 +4,9 @@
 //! again from its stored configuration and checked against the summary's `data_sha256`):
 //!
 //! - `time-histories.parquet`: `time_s` and every time-history channel;
-//! - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution.
+//! - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
+//! - `impacts.json`: the impact log (`{"count": n, "impacts": [...]}`, the model's
+//!   [`model::metrics::Impact`] records), for runs of a model that records it.
 //!
 //! Both are written once, when the run finishes, into a temporary directory that is renamed
 //! into place, so a reader never sees half a run. The channel endpoint reads one column of
@@ -17,12 +19,14 @@
 
 pub mod columns;
 pub mod csv;
+pub mod impacts;
 pub mod summary;
 
 use columns::{ColumnsError, Table};
 use flate2::Compression;
 use flate2::read::GzDecoder;
 use flate2::write::GzEncoder;
+use model::metrics::Impact;
 use model::simulate::TimeHistories;
 use model::spectrum::{Spectra, SpectrumSettings};
 use model::timefreq::TimeFrequencyMap;
@@ -37,6 +41,8 @@ use std::path::{Path, PathBuf};
 pub const TIME_HISTORIES: &str = "time-histories.parquet";
 /// File of the full-resolution spectra.
 pub const SPECTRA: &str = "spectra.parquet";
+/// File of the impact log.
+pub const IMPACTS: &str = "impacts.json";
 /// Media type of Parquet files.
 pub const PARQUET_MEDIA_TYPE: &str = "application/vnd.apache.parquet";
 
@@ -65,6 +71,8 @@ pub struct RunData {
     pub spectra: Spectra,
     /// The time-frequency maps as computed by the model.
     pub time_frequency: BTreeMap<String, TimeFrequencyMap>,
+    /// The impact log (`None` for results stored by a version that did not record it).
+    pub impacts: Option<Vec<Impact>>,
 }
 
 /// The spectra of a run at full resolution (the model's definition, see `model::analysis`):
@@ -115,6 +123,9 @@ impl RunData {
             geometry,
             spectra: _,
             peaks,
+            orders,
+            resonances,
+            impacts,
             time_frequency,
             modal,
             modal_run_mean,
@@ -126,6 +137,8 @@ impl RunData {
         light.insert("solver".into(), serde_json::to_value(solver)?);
         light.insert("geometry".into(), serde_json::to_value(geometry)?);
         light.insert("peaks".into(), serde_json::to_value(peaks)?);
+        light.insert("orders".into(), serde_json::to_value(orders)?);
+        light.insert("resonances".into(), serde_json::to_value(resonances)?);
         light.insert("modal".into(), serde_json::to_value(modal)?);
         light.insert(
             "modal_run_mean".into(),
@@ -137,6 +150,7 @@ impl RunData {
             spectra: full_spectra(&time_histories),
             time_histories,
             time_frequency,
+            impacts: Some(impacts),
         })
     }
 
@@ -166,6 +180,10 @@ impl RunData {
             mut rest,
         } = serde_json::from_str(text)?;
         rest.remove("spectra");
+        // A full result of this model carries its impact log; older ones have none.
+        let impacts = rest
+            .remove("impacts")
+            .and_then(|v| serde_json::from_value(v).ok());
         rest.entry("model_version")
             .or_insert_with(|| Value::String("unknown".into()));
         let time_histories = TimeHistories {
@@ -184,6 +202,7 @@ impl RunData {
             spectra: full_spectra(&time_histories),
             time_histories,
             time_frequency,
+            impacts,
         })
     }
 }
@@ -354,11 +373,14 @@ impl Artifacts {
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{id}-"))
             .tempdir_in(&self.dir)?;
-        let (summary_json, artifact_bytes) = write_tables(
+        let (summary_json, mut artifact_bytes) = write_tables(
             data,
             &tmp.path().join(TIME_HISTORIES),
             &tmp.path().join(SPECTRA),
         )?;
+        if let Some(log) = &data.impacts {
+            artifact_bytes += impacts::write_file(&tmp.path().join(IMPACTS), log)?;
+        }
         let target = self.dir.join(id);
         if target.exists() {
             std::fs::remove_dir_all(&target)?;

@@ -11,9 +11,18 @@
 //!   [`SPECTRUM_POINTS`] points (each point the largest bin of its group, so no peak is lost)
 //!   and rounded to [`SIGNIFICANT_DIGITS`] significant digits;
 //! - `time_frequency`: the maps max-pooled to at most [`MAP_CELLS`] x [`MAP_CELLS`] cells,
-//!   rounded likewise.
+//!   rounded likewise;
+//! - `levels` ([`levels`]): what the page needs to draw every spectrum as a level in dB: the
+//!   ISO 1683 reference of each spectrum channel, the A-weighting at each plot frequency, and
+//!   the 1/3-octave band levels (IEC 61260-1) of every spectrum, A-weighted too for
+//!   accelerations, all computed by `model::levels` from the full-resolution spectra.
+//!
+//! The model's `orders` (order axis, firing harmonics, deduplicated mesh orders) and
+//! `resonances` (the firing comb grouped per spectrum) come with the small sections.
 
 use super::RunData;
+use model::levels::{self, Amplitude, Quantity};
+use model::spectrum::Spectra;
 use model::timefreq::TimeFrequencyMap;
 use serde_json::{Map, Value, json};
 use std::ops::Range;
@@ -104,6 +113,82 @@ pub fn pooled_map(map: &TimeFrequencyMap, cells: usize) -> Value {
     })
 }
 
+/// A level for JSON: rounded to 0.01 dB, `null` when there is none (no power).
+fn db(x: Option<f64>) -> Value {
+    match x {
+        Some(v) if v.is_finite() => json!((v * 100.0).round() / 100.0),
+        _ => Value::Null,
+    }
+}
+
+/// The `levels` section: per spectrum channel its reference (ISO 1683; angular quantities:
+/// the decision of `model::levels`), the A-weighting at each plot frequency of `pooled_hz`,
+/// and the 1/3-octave band levels (RMS, dB re the channel's reference) of the full-resolution
+/// spectra `full`, A-weighted as well for accelerations.
+pub fn levels(
+    full: &Spectra,
+    units: &std::collections::BTreeMap<String, String>,
+    pooled_hz: &[f64],
+) -> Value {
+    let last = full.frequency_hz.last().copied().unwrap_or(0.0);
+    let bands = levels::third_octaves_up_to(last);
+    let mut references = Map::new();
+    let mut third = Map::new();
+    for (name, a) in &full.channels {
+        let Some(q) = units.get(name).and_then(|u| Quantity::from_unit(u)) else {
+            continue;
+        };
+        let reference = q.reference();
+        references.insert(
+            name.clone(),
+            json!({
+                "quantity": q,
+                "reference": reference,
+                "unit": q.unit(),
+                "label": q.label(),
+                "source": q.reference_source(),
+                "a_weighting": q.is_acceleration(),
+            }),
+        );
+        let band_db = |bands: &[levels::BandLevel]| -> Vec<Value> {
+            bands.iter().map(|b| db(b.level_db(reference))).collect()
+        };
+        let plain = levels::third_octave_levels(&full.frequency_hz, a, false);
+        let mut entry = Map::new();
+        entry.insert("level_db".into(), json!(band_db(&plain)));
+        if q.is_acceleration() {
+            let weighted = levels::third_octave_levels(&full.frequency_hz, a, true);
+            entry.insert("a_weighted_level_db".into(), json!(band_db(&weighted)));
+        }
+        entry.insert(
+            "bins".into(),
+            json!(plain.iter().map(|b| b.bins).collect::<Vec<_>>()),
+        );
+        third.insert(name.clone(), Value::Object(entry));
+    }
+    json!({
+        "amplitude": Amplitude::Peak,
+        "window": "hann",
+        "enbw_bins": levels::HANN_ENBW_BINS,
+        "references": references,
+        "a_weighting_db": pooled_hz
+            .iter()
+            .map(|&f| db((f > 0.0).then(|| levels::a_weighting_db(f))))
+            .collect::<Vec<_>>(),
+        "third_octave": {
+            "amplitude": Amplitude::Rms,
+            "bands": bands.iter().map(|b| json!({
+                "nominal_hz": b.nominal_hz,
+                "label": b.label(),
+                "centre_hz": round_sig(b.centre_hz, SIGNIFICANT_DIGITS),
+                "lower_hz": round_sig(b.lower_hz, SIGNIFICANT_DIGITS),
+                "upper_hz": round_sig(b.upper_hz, SIGNIFICANT_DIGITS),
+            })).collect::<Vec<_>>(),
+            "channels": third,
+        },
+    })
+}
+
 /// The summary document of a run.
 pub fn summary(data: &RunData) -> Value {
     let mut out: Map<String, Value> = data.light.clone();
@@ -162,10 +247,12 @@ pub fn summary(data: &RunData) -> Value {
     out.insert("channels".into(), Value::Array(channels));
     if bins > 0 {
         let pooled = sp.decimated(SPECTRUM_POINTS, f64::INFINITY);
+        let pooled_hz = rounded(pooled.frequency_hz.iter().copied());
+        out.insert("levels".into(), levels(sp, &th.units, &pooled_hz));
         out.insert(
             "spectra".into(),
             json!({
-                "frequency_hz": rounded(pooled.frequency_hz.iter().copied()),
+                "frequency_hz": pooled_hz,
                 "channels": pooled
                     .channels
                     .iter()

@@ -2,7 +2,9 @@
 //! collected with their OpenAPI descriptions (utoipa), so `/api/openapi.json` always lists
 //! exactly what is served (the page at `/` aside).
 
+pub mod audio;
 pub mod health;
+pub mod impacts;
 pub mod modal;
 pub mod reference;
 pub mod results;
@@ -33,6 +35,8 @@ pub fn api() -> OpenApiRouter<AppState> {
         .merge(simulations::router())
         .merge(studies::router())
         .merge(results::router())
+        .merge(impacts::router())
+        .merge(audio::router())
         .merge(health::router())
         .merge(share::router())
         .routes(utoipa_axum::routes!(openapi_json))
@@ -85,7 +89,8 @@ pub fn router(state: AppState) -> Router {
                     .and(NotForContentType::const_new(
                         crate::artifacts::PARQUET_MEDIA_TYPE,
                     ))
-                    .and(NotForContentType::const_new("application/octet-stream")),
+                    .and(NotForContentType::const_new("application/octet-stream"))
+                    .and(NotForContentType::const_new("audio/")),
             ),
         )
         .layer(TraceLayer::new_for_http())

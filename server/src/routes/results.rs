@@ -45,7 +45,7 @@ pub fn router() -> OpenApiRouter<AppState> {
 }
 
 /// Whether the request accepts a gzip-encoded answer.
-fn accepts_gzip(headers: &HeaderMap) -> bool {
+pub(crate) fn accepts_gzip(headers: &HeaderMap) -> bool {
     headers
         .get_all(header::ACCEPT_ENCODING)
         .iter()
@@ -59,7 +59,7 @@ fn accepts_gzip(headers: &HeaderMap) -> bool {
         })
 }
 
-async fn blocking<T: Send + 'static>(
+pub(crate) async fn blocking<T: Send + 'static>(
     f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
 ) -> Result<T, ApiError> {
     tokio::task::spawn_blocking(f)
@@ -116,7 +116,11 @@ async fn restore_legacy(state: &AppState, id: &str) -> Result<Option<Written>, A
 
 /// Computes a run again from its stored configuration and writes its files, if the data come
 /// out bit-identical to those the summary describes (`data_sha256`).
-async fn recompute(state: &AppState, id: &str, summary_gz: Vec<u8>) -> Result<(), ApiError> {
+pub(crate) async fn recompute(
+    state: &AppState,
+    id: &str,
+    summary_gz: Vec<u8>,
+) -> Result<(), ApiError> {
     let config = state
         .store
         .config(id)
@@ -168,7 +172,7 @@ async fn recompute(state: &AppState, id: &str, summary_gz: Vec<u8>) -> Result<()
 
 /// The path of a file of a succeeded job, restoring the run's files first when they are
 /// not (or no longer) there.
-async fn artifact(state: &AppState, id: &str, name: &str) -> Result<PathBuf, ApiError> {
+pub(crate) async fn artifact(state: &AppState, id: &str, name: &str) -> Result<PathBuf, ApiError> {
     let summary = summary_gz(state, id).await?;
     if !state.artifacts.exists(id) {
         let _one_at_a_time = state.restoring.lock().await;

@@ -3,6 +3,7 @@
 
 mod helpers;
 mod jobs;
+mod nvh;
 mod openapi;
 mod persistence;
 mod requests;
