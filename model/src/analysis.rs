@@ -6,8 +6,9 @@
 //!   angular accelerations, over the whole recorded window as one Hann-windowed segment
 //!   (resolution = 1 / recorded time). Conventions are those of [`crate::spectrum`]: mean
 //!   removed, amplitude-normalised so a sine of amplitude A reads A. Peaks are found on the
-//!   full-resolution spectra; the spectra in the result are max-pooled to at most
-//!   [`MAX_SPECTRUM_POINTS`] points.
+//!   full-resolution spectra, and so are the resonances of the firing comb
+//!   ([`crate::orders::group_resonances`]); the spectra in the result are max-pooled to at
+//!   most [`MAX_SPECTRUM_POINTS`] points.
 //! - Time-frequency maps (as the paper's wavelets of the housing response, Fig. 7): short-time
 //!   FFT of the shaft accelerations and of the first bearing of each shaft, up to
 //!   [`MAX_MAP_FREQUENCY_HZ`], pooled to at most 128 x 128 cells.

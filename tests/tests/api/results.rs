@@ -216,12 +216,20 @@ async fn evicted_files_are_computed_again_bit_for_bit() {
 async fn a_result_stored_before_summaries_still_opens() {
     let app = spawn_app().await;
     // A result as the earlier service stored it: the job row and `rattle simulate`'s JSON,
-    // here of an older model (no run-mean modes, no time-frequency maps, no spectra).
+    // here of an older model (no run-mean modes, no time-frequency maps, no spectra, no
+    // impact log, orders or resonances).
     let c = config("stored by an earlier version", 0.05);
     let gearbox = model::Gearbox::from_json(&c.to_string()).unwrap();
     let result = model::simulate(&gearbox).unwrap();
     let mut old = serde_json::to_value(&result).unwrap();
-    for key in ["modal_run_mean", "time_frequency", "spectra"] {
+    for key in [
+        "modal_run_mean",
+        "time_frequency",
+        "spectra",
+        "impacts",
+        "orders",
+        "resonances",
+    ] {
         old.as_object_mut().unwrap().remove(key);
     }
     old["model_version"] = json!("rattle-model 0.0.9");
@@ -273,6 +281,17 @@ async fn a_result_stored_before_summaries_still_opens() {
         .await
         .unwrap();
     assert_eq!(csv.lines().count(), result.time_histories.time_s.len() + 1);
+    // It has no impact log, and says so.
+    let r = app.get(&format!("/api/v1/simulations/{id}/impacts")).await;
+    assert_eq!(r.status(), StatusCode::GONE);
+    let body: Value = r.json().await.unwrap();
+    assert!(
+        body["detail"]
+            .as_str()
+            .unwrap()
+            .contains("did not record impacts"),
+        "{body}"
+    );
 }
 
 #[tokio::test]
