@@ -33,7 +33,8 @@ enum Command {
     ReferenceConfig,
     /// Run a simulation and write its result: the full JSON document, or Apache Parquet
     /// (`<out>` holds `time_s` and every time-history channel, the summary JSON in its file
-    /// metadata `rattle.summary`; `<out stem>.spectra.parquet` the full-resolution spectra).
+    /// metadata `rattle.summary`; `<out stem>.spectra.parquet` the full-resolution spectra,
+    /// `<out stem>.impacts.json` the impact log).
     /// Several `--config` files run as a parallel batch; their results go to `--out-dir` as
     /// `<config stem>.result.json` or `<config stem>.parquet`. On a terminal a progress bar
     /// shows the simulated time and an estimate of the time left.
@@ -90,7 +91,8 @@ enum Command {
 enum Format {
     /// The full result document (`model_version`, `metrics`, `time_histories`, ...).
     Json,
-    /// Apache Parquet: time histories, and the spectra beside (`*.spectra.parquet`).
+    /// Apache Parquet: time histories, and the spectra beside (`*.spectra.parquet`; the
+    /// impact log as `*.impacts.json`).
     Parquet,
 }
 
@@ -206,7 +208,14 @@ fn write_result(
             let data = RunData::from_result(result).map_err(|e| e.to_string())?;
             write_tables(&data, path, &spectra_path(path))
                 .map(|_| ())
-                .map_err(|e| format!("cannot write {}: {e}", path.display()))
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            let log = beside(path, "impacts.json");
+            rattle_server::artifacts::impacts::write_file(
+                &log,
+                data.impacts.as_deref().unwrap_or_default(),
+            )
+            .map(|_| ())
+            .map_err(|e| format!("cannot write {}: {e}", log.display()))
         }
         (Format::Parquet, None) => Err("Parquet needs an output file".into()),
     }
@@ -214,10 +223,15 @@ fn write_result(
 
 /// `run.parquet` -> `run.spectra.parquet`, beside it.
 fn spectra_path(path: &Path) -> PathBuf {
+    beside(path, "spectra.parquet")
+}
+
+/// `run.parquet` -> `run.{suffix}`, beside it.
+fn beside(path: &Path, suffix: &str) -> PathBuf {
     let stem = path
         .file_stem()
         .map_or("run".into(), |s| s.to_string_lossy());
-    path.with_file_name(format!("{stem}.spectra.parquet"))
+    path.with_file_name(format!("{stem}.{suffix}"))
 }
 
 /// A progress bar over the simulated time of one or more runs, on standard error when it is

@@ -85,6 +85,11 @@ fn simulate_one_second_of_the_reference_gearbox() {
         .unwrap();
     assert!(status.success());
     assert!(dir.join("result.spectra.parquet").is_file());
+    // The impact log beside, the JSON document's `impacts`.
+    let log: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("result.impacts.json")).unwrap()).unwrap();
+    assert_eq!(log["impacts"], r["impacts"]);
+    assert!(log["count"].as_u64().unwrap() > 0);
     let has_pyarrow = Command::new("python3")
         .args(["-c", "import pyarrow"])
         .status()
