@@ -11,7 +11,7 @@
 //!   [`SPECTRUM_POINTS`] points (each point the largest bin of its group, so no peak is lost)
 //!   and rounded to [`SIGNIFICANT_DIGITS`] significant digits;
 //! - `time_frequency`: the maps max-pooled to at most [`MAP_CELLS`] x [`MAP_CELLS`] cells,
-//!   rounded likewise;
+//!   rounded likewise, with the magnitude's `unit` and its level `reference` and `label`;
 //! - `levels` ([`levels`]): what the page needs to draw every spectrum as a level in dB: the
 //!   ISO 1683 reference of each spectrum channel, the A-weighting at each plot frequency, and
 //!   the 1/3-octave band levels (IEC 61260-1) of every spectrum, A-weighted too for
@@ -267,7 +267,17 @@ pub fn summary(data: &RunData) -> Value {
         "time_frequency".into(),
         data.time_frequency
             .iter()
-            .map(|(k, m)| (k.clone(), pooled_map(m, MAP_CELLS)))
+            .map(|(k, m)| {
+                let mut map = pooled_map(m, MAP_CELLS);
+                // The magnitude's unit and level reference, for the map's readout.
+                let unit = th.units.get(k).cloned().unwrap_or_default();
+                if let Some(q) = Quantity::from_unit(&unit) {
+                    map["reference"] = json!(q.reference());
+                    map["label"] = json!(q.label());
+                }
+                map["unit"] = json!(unit);
+                (k.clone(), map)
+            })
             .collect::<Map<_, _>>()
             .into(),
     );

@@ -122,6 +122,9 @@ async fn the_summary_carries_levels_orders_and_resonances() {
             .is_some_and(|r| !r.is_empty())
     );
     assert!(s.get("impacts").is_none(), "the log is not in the summary");
+    let map = &s["time_frequency"]["accel_x1"];
+    assert_eq!(map["unit"], "m/s^2");
+    assert_eq!(map["label"], "dB re 1e-6 m/s^2");
 }
 
 /// Reads a WAV file with Python's `wave` module: (channels, sample width, rate, frames).
