@@ -274,3 +274,14 @@ export function cancelStudy(id, opts) {
 export function studyShareUrl(id) {
   return `${location.origin}/s/${encodeURIComponent(id)}`;
 }
+
+/** GET /api/v1/simulations/{id}/impacts: the impact log, `{count, impacts: [...]}`. */
+export function impacts(id, opts) {
+  return request('GET', `simulations/${encodeURIComponent(id)}/impacts`, opts);
+}
+
+/** URL of a channel as sound (GET .../audio.wav?channel=&a_weighting=). */
+export function audioUrl(id, channel, aWeighting = false) {
+  const q = new URLSearchParams({ channel, a_weighting: String(!!aWeighting) });
+  return `${BASE}/simulations/${encodeURIComponent(id)}/audio.wav?${q}`;
+}

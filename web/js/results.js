@@ -13,6 +13,7 @@ import { HeatMap } from './heatmap.js';
 import * as api from './api.js';
 import { GEARS } from './form.js';
 import { unitsText } from './explain.js';
+import { renderNvh } from './nvh.js';
 
 const SPECTRUM_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
@@ -110,7 +111,9 @@ export class ResultView {
         h('section', { class: 'card', 'aria-labelledby': 'h-modes' },
           h('h3', { id: 'h-modes' }, 'Linearised modes'),
           this.modesBox)),
+      (this.nvhBox = h('div', { class: 'nvh', id: 'nvh-views' })),
     );
+    this.nvh = renderNvh(this.nvhBox, r, this.meta);
     // the time histories first: their channels are fetched while the rest is drawn
     this.renderHistories();
     this.renderModes();
