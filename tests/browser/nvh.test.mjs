@@ -106,7 +106,8 @@ test('levels, orders, resonances, impact log, rattle view and sound', { timeout:
   assert.ok(rows.length > 0, 'the run has resonances');
   rows.forEach((r, i) => { assert.equal(r[0], want[i][0]); assert.match(r[6], new RegExp(`\\(k = ${want[i][1]}\\)`)); });
 
-  // ---- impact log: rows per gear and flank = the metrics' counts
+  // ---- impact log (fetched when its card comes into view): rows per gear and flank = the metrics' counts
+  await page.locator('#h-impacts').scrollIntoViewIfNeeded();
   await page.waitForSelector('#impact-table tbody tr');
   const impacts = await page.$$eval('#impact-table tbody tr', (trs) => trs.map((tr) => ({ ...tr.dataset })));
   let total = 0;

@@ -156,12 +156,27 @@ const IMPACT_COLUMNS = [
   ['peak_load_n', 'Load peak (N)', (v) => fmt(v)],
 ];
 
-async function renderImpacts(box, view) {
-  if (!view.meta?.id) {
-    box.replaceChildren(h('p', { class: 'not-available' }, 'Impact log: not available.'));
+/** Calls `f` once, when `el` first comes into view (the page fetches only what it shows). */
+function whenVisible(el, f) {
+  if (typeof IntersectionObserver !== 'function') { f(); return; }
+  const io = new IntersectionObserver((entries) => {
+    if (entries.some((e) => e.isIntersecting)) { io.disconnect(); f(); }
+  }, { rootMargin: '200px' });
+  io.observe(el);
+}
+
+function renderImpacts(box, view) {
+  // the log is detected on the film channels: a result without them has none
+  const films = (view.result?.channels ?? []).some((c) => c.name?.startsWith?.('film_'));
+  if (!view.meta?.id || !films) {
+    box.replaceChildren(h('p', { class: 'not-available' }, 'Impact log: not available in this result.'));
     return;
   }
   box.replaceChildren(h('p', { class: 'loading' }, 'Loading the impact log…'));
+  whenVisible(box, () => loadImpacts(box, view));
+}
+
+async function loadImpacts(box, view) {
   let log;
   try {
     log = await api.impacts(view.meta.id);
