@@ -8,6 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
+import { createRequire } from 'node:module';
 import { withServers, openPage, artifacts } from './harness.mjs';
 
 const env = withServers();
@@ -161,6 +162,12 @@ test('levels, orders, resonances, impact log, rattle view and sound', { timeout:
   assert.deepEqual(head, { status: 200, type: 'audio/wav', riff: 'RIFF', wave: 'WAVE' });
   assert.match(await page.innerText('#listen-note'), /no transfer path/);
   await page.locator('#nvh-views section').nth(2).screenshot({ path: join(artifacts, 'nvh-listen.png') });
+
+  // ---- accessibility of the three cards, everything loaded (axe-core, as a11y.test.mjs)
+  await page.addScriptTag({ path: createRequire(import.meta.url).resolve('axe-core/axe.min.js') });
+  const found = await page.evaluate(async () => (await window.axe.run('#nvh-views', { resultTypes: ['violations'] })).violations
+    .filter((v) => ['serious', 'critical'].includes(v.impact)).map((v) => `${v.impact} ${v.id} at ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`));
+  assert.deepEqual(found, [], 'axe: nothing serious or critical in the NVH cards');
   assert.deepEqual(problems, []);
   await context.close();
 });
