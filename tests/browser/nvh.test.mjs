@@ -80,7 +80,24 @@ test('levels, orders, resonances, impact log, rattle view and sound', { timeout:
   const k1 = at(p.data[0][50]);
   assert.ok(close(p.data[col][50], 20 * Math.log10(a[k1] / Math.SQRT2 / ref.reference) + w[k1], 1e-9), 'A-weighting from the summary');
   assert.match(await page.innerText('#nvh-note'), /peak amplitudes of one Hann-windowed segment/);
+  // the 1/3-octave band levels are the summary's (A-weighted while A-weighting is on)
+  const bandCells = async () => page.$$eval('#band-table tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  const bands = s.levels.third_octave;
+  const chans = Object.keys(s.spectra.channels).filter((n) => n.startsWith('accel_phi')).sort();
+  const checkBands = async (key) => {
+    const cells = await bandCells();
+    assert.equal(cells.length, bands.bands.length);
+    cells.forEach((row, i) => {
+      assert.equal(row[0], bands.bands[i].label);
+      chans.forEach((n, j) => {
+        const v = bands.channels[n][key][i];
+        assert.equal(row[j + 1], v == null ? '–' : v.toFixed(2), `${n} band ${bands.bands[i].label} ${key}`);
+      });
+    });
+  };
+  await checkBands('a_weighted_level_db');
   await page.uncheck('#nvh-aweighting');
+  await checkBands('level_db');
   await page.selectOption('#nvh-amplitude', 'peak');
 
   // ---- orders: x in engine orders, firing harmonics labelled at their orders

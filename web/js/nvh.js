@@ -107,7 +107,8 @@ function renderLevels(box, view) {
   box.replaceChildren(controls,
     h('p', { class: 'hint', id: 'nvh-note' }, `The spectra are ${r.levels?.amplitude ?? 'peak'} amplitudes of one Hann-windowed segment (a sine of amplitude A reads A; equivalent noise bandwidth ${fmt(r.levels?.enbw_bins ?? 1.5)} bins); RMS is peak / √2 (for the lines of a sine). ${ref ? `Reference: ${fmtRef(ref)} (${ref.source ?? 'ISO 1683'}).` : ''} ${aOn ? 'A-weighting: the model\'s IEC 61672-1 values at each frequency.' : ''} ${firing}`),
     plotBox,
-    resonanceTable(r, names));
+    resonanceTable(r, names),
+    bandTable(r, names, ref, aOn));
   view.levelPlot?.destroy();
   view.levelPlot = new LinePlot(plotBox, { xLabel, yLabel, logX: st.logX, logY: st.scale === 'linear', markers });
   view.levelPlot.setTables(tables);
@@ -141,6 +142,29 @@ function resonanceTable(r, names) {
     h('p', { class: 'hint' }, 'Neighbouring firing harmonics on one hump of the spectrum are one resonance (the model\'s grouping, docs/model.md “Orders and resonances”): its band, centre and strongest harmonic.'),
     h('div', { class: 'table-scroll' }, h('table', { class: 'data-table compact', id: 'resonance-table' },
       h('thead', {}, h('tr', {}, ['Channel', 'Band (Hz)', 'Centre (Hz)', 'Lines', 'Strongest (Hz)', 'Its order', 'Its amplitude (peak)'].map((t) => h('th', { scope: 'col' }, t)))),
+      h('tbody', {}, rows))));
+}
+
+/**
+ * The summary's 1/3-octave band levels (IEC 61260-1 bands, RMS, dB re the reference; the
+ * model's `levels.rs` from the full-resolution spectra), A-weighted when that is chosen.
+ */
+function bandTable(r, names, ref, aOn) {
+  const t = r.levels?.third_octave;
+  if (!Array.isArray(t?.bands) || !t.channels || !ref) return null;
+  const shown = names.filter((n) => t.channels[n]);
+  const key = aOn ? 'a_weighted_level_db' : 'level_db';
+  const dbText = `${aOn ? 'dB(A)' : 'dB'} re ${fmtRef(ref)}`;
+  const rows = t.bands.map((b, i) => h('tr', {},
+    h('th', { scope: 'row' }, b.label),
+    shown.map((n) => {
+      const v = t.channels[n][key]?.[i];
+      return h('td', { class: 'num' }, v == null ? '–' : v.toFixed(2));
+    })));
+  return h('details', {}, h('summary', {}, `1/3-octave band levels (${t.bands.length} bands, ${dbText})`),
+    h('p', { class: 'hint' }, `IEC 61260-1 bands up to the Nyquist frequency; RMS band levels in ${dbText}, computed by the model from the full-resolution spectra (the bins of each band summed; – for a band without power${aOn ? '; A-weighted by IEC 61672-1' : ''}).`),
+    h('div', { class: 'table-scroll' }, h('table', { class: 'data-table compact', id: 'band-table', dataset: { key } },
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Band (Hz)'), shown.map((n) => h('th', { scope: 'col' }, n)))),
       h('tbody', {}, rows))));
 }
 
