@@ -17,7 +17,8 @@ import { chromium } from 'playwright-core';
 export const here = dirname(fileURLToPath(import.meta.url));
 export const root = resolve(here, '../..');
 export const artifacts = join(here, 'artifacts');
-const BIN = process.env.RATTLE_BIN ?? join(root, 'target/debug/rattle');
+// (a relative RATTLE_BIN is taken from the directory node runs in, not the server's cwd)
+const BIN = process.env.RATTLE_BIN ? resolve(process.env.RATTLE_BIN) : join(root, 'target/debug/rattle');
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const ARGS = [
   '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
