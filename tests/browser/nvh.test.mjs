@@ -137,6 +137,9 @@ test('levels, orders, resonances, impact log, rattle view and sound', { timeout:
     }
   }
   assert.ok(total > 0, 'the reference run rattles');
+  // the CSV link is the endpoint's, as many lines as impacts
+  const csv = await page.evaluate(async (u) => (await fetch(u)).text(), await page.getAttribute('#impact-csv', 'href'));
+  assert.equal(csv.trim().split('\n').length, total + 1, 'header and one line per impact');
   // sorting by energy, descending on the second click
   await page.click('#impact-table button.sort[data-key="energy_j"]');
   await page.click('#impact-table button.sort[data-key="energy_j"]');

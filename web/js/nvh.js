@@ -170,6 +170,9 @@ function bandTable(r, names, ref, aOn) {
 
 // ---- impact log and rattle view --------------------------------------------------------
 
+/** Rows drawn at most (a long run logs tens of thousands of impacts). */
+const MAX_ROWS = 2000;
+
 const IMPACT_COLUMNS = [
   ['time_s', 'Time (s)', (v) => fmt(v, 6)],
   ['gear', 'Gear', String],
@@ -214,12 +217,14 @@ async function loadImpacts(box, view) {
   const tbody = h('tbody');
   const headRow = h('tr');
   const rattleBox = h('div', { class: 'rattle' });
+  const shownNote = h('p', { class: 'hint', id: 'impact-shown' });
   const fill = () => {
     const rows = [...list].sort((a, b) => {
       const x = a[sort.key], y = b[sort.key];
       return (typeof x === 'number' ? x - y : String(x).localeCompare(String(y))) * sort.dir || a.time_s - b.time_s;
     });
-    tbody.replaceChildren(...rows.map((imp) => h('tr', { dataset: { gear: imp.gear, flank: imp.flank, time: String(imp.time_s) } },
+    shownNote.textContent = rows.length > MAX_ROWS ? `Showing the first ${MAX_ROWS.toLocaleString('en')} of ${rows.length.toLocaleString('en')} impacts in this order; the whole log is in the CSV.` : '';
+    tbody.replaceChildren(...rows.slice(0, MAX_ROWS).map((imp) => h('tr', { dataset: { gear: imp.gear, flank: imp.flank, time: String(imp.time_s) } },
       IMPACT_COLUMNS.map(([k, , f], i) => (i === 0
         ? h('td', { class: 'num' }, h('button', { type: 'button', class: 'link', title: 'Show in the rattle view', onclick: () => showRattle(rattleBox, view, imp.gear, imp.time_s) }, f(imp[k])))
         : h('td', { class: typeof imp[k] === 'number' ? 'num' : null }, f(imp[k])))))));
@@ -228,7 +233,9 @@ async function loadImpacts(box, view) {
   };
   fill();
   box.replaceChildren(
-    h('p', { class: 'hint' }, `${list.length} impacts recorded (every impact the metrics counted; time on the time-history axis). Click a header to sort, a time to show the impact in the rattle view.`),
+    h('p', { class: 'hint' }, `${list.length} impacts recorded (every impact the metrics counted; time on the time-history axis). Click a header to sort, a time to show the impact in the rattle view. `,
+      h('a', { href: `/api/v1/simulations/${encodeURIComponent(view.meta.id)}/impacts?format=csv`, download: `impacts-${view.meta.id}.csv`, id: 'impact-csv' }, 'Impact log as CSV')),
+    shownNote,
     h('div', { class: 'table-scroll impact-scroll' }, h('table', { class: 'data-table compact', id: 'impact-table' },
       h('caption', { class: 'sr-only' }, 'Impact log'), h('thead', {}, headRow), tbody)),
     rattleBox);
@@ -253,7 +260,8 @@ function showRattle(box, view, gear, centre, gearList) {
     box.replaceChildren(h('p', { class: 'not-available' }, 'Rattle view: no film channels in this result.'));
     return;
   }
-  const window = centre == null ? { min: th.start_s, max: th.end_s }
+  // the whole record, or its first 100 000 samples for a long run (the films come as samples)
+  const window = centre == null ? { min: th.start_s, max: Math.min(th.end_s, th.start_s + 1e5 / th.sample_rate_hz) }
     : { min: Math.max(th.start_s, centre - 0.01), max: Math.min(th.end_s, centre + 0.01) };
   const plotBox = h('div', { id: 'rattle-plot', 'aria-label': `Rattle view of the ${gear} gear; keys: + and − zoom, arrows pan, 0 resets` });
   plotBox.dataset.gear = gear;
