@@ -116,6 +116,10 @@ test('levels, orders, resonances, impact log, rattle view and sound', { timeout:
   assert.equal(new Set(drawn.map((d) => d.label)).size, drawn.length, 'no two marks share a label');
   await page.locator('#nvh-views section').first().screenshot({ path: join(artifacts, 'nvh-orders.png') });
   await page.selectOption('#nvh-axis', 'hz');
+  const inHz = await page.$eval('#nvh-plot', (el) => el.__markers);
+  const eo2 = inHz.find((d) => d.label === firing[0].label);
+  assert.ok(close(eo2.x, s.orders.firing_frequency_hz, 1e-9), `${eo2.label} at the firing frequency ${s.orders.firing_frequency_hz} Hz on the Hz axis`);
+  assert.match(await page.innerText('#nvh-note'), new RegExp(`Firing order ${s.orders.firing_order} \\(${s.orders.firing_frequency_hz} Hz`));
 
   // ---- resonances: the summary's
   const rows = await page.$$eval('#resonance-table tbody tr', (trs) => trs.map((tr) => [tr.dataset.channel, ...[...tr.cells].map((c) => c.textContent)]));
