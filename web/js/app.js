@@ -517,7 +517,7 @@ async function openResult(id, { push, job: known = null }) {
     $('result-state').textContent = `This run is ${job.status}; the result opens when it finishes.`;
     $('result-loading')?.remove();
     view.replaceChildren();
-    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
+    renderShareBar($('share-bar'), { id, job, result: null });
     if (state.watching?.id !== id) watchJob(id, job);
     return;
   }
@@ -525,14 +525,14 @@ async function openResult(id, { push, job: known = null }) {
     // deleted by the server's retention setting: the link says so, and offers the rerun
     $('result-state').textContent = `This result is no longer stored: ${errorText(job)}`;
     view.replaceChildren();
-    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
+    renderShareBar($('share-bar'), { id, job, result: null });
     if (job.config) head.append(h('button', { type: 'button', onclick: () => { setConfig(structuredClone(job.config)); selectTab('configure', { focus: true }); history.pushState({}, '', '/'); } }, 'Edit this configuration'));
     return;
   }
   if (job.status !== 'succeeded') {
     $('result-state').textContent = `This run ${job.status === 'failed' ? 'failed' : `was ${job.status}`}${errorText(job) ? `: ${errorText(job)}` : '.'}`;
     view.replaceChildren();
-    renderShareBar($('share-bar'), { id, job, result: null, onOverlay: async () => {} });
+    renderShareBar($('share-bar'), { id, job, result: null });
     return;
   }
   let result;
@@ -554,15 +554,7 @@ async function openResult(id, { push, job: known = null }) {
   if (config && typeof config === 'object') {
     head.append(h('button', { type: 'button', onclick: () => { setConfig(structuredClone(config)); selectTab('configure', { focus: true }); history.pushState({}, '', '/'); } }, 'Edit this configuration'));
   }
-  renderShareBar($('share-bar'), {
-    id, job, result,
-    onOverlay: async (other) => {
-      if (!other) { resultView.setOverlay(null); return; }
-      // the other run's summary only: its spectra are there at plot resolution
-      const o = await api.result(other);
-      resultView.setOverlay(o, { id: other });
-    },
-  });
+  renderShareBar($('share-bar'), { id, job, result, view: resultView });
   const t0 = performance.now();
   const viewBox = $('result-view');
   delete viewBox.dataset.firstViewMs;

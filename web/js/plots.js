@@ -11,6 +11,7 @@
 // web/vendor/ is filled by `npm ci` in web/; without it the page works, without plots
 const uPlot = await import('../vendor/uPlot.esm.js').then((m) => m.default, () => null);
 import { fmt, h } from './dom.js';
+import { plotSvg, canvasPng } from './export.js';
 
 /** Colour-blind-safe palette (Okabe-Ito, then Tol's muted). */
 export const PALETTE = [
@@ -403,6 +404,42 @@ export class LinePlot {
       ctx.stroke();
     }
     ctx.restore();
+  }
+
+  /**
+   * What is drawn, for export: the shown series as plotted (decimated for the view), the
+   * view, the y range uPlot chose, the axis labels and the markers.
+   */
+  exportSpec(title = '') {
+    const u = this.plot;
+    if (!u) return null;
+    const meta = new Map();
+    for (const t of this.tables) for (const s of t.series) meta.set(s.label, s);
+    const series = [];
+    u.series.forEach((s, i) => {
+      if (i === 0 || !s.show) return;
+      const m = meta.get(s._label) ?? {};
+      series.push({ label: s._label, stroke: m.stroke, dash: m.dash, width: m.width, x: u.data[0], y: u.data[i] });
+    });
+    const o = this.options;
+    return {
+      title, xLabel: o.xLabel, yLabel: o.yLabel, logX: !!o.logX, logY: !!o.logY,
+      x: [this.view.min, this.view.max], y: [u.scales.y.min, u.scales.y.max],
+      series, markers: o.markers ?? [],
+    };
+  }
+
+  /** The plot as an SVG document (string), rebuilt from the plotted series. */
+  toSvg(title = '') {
+    const spec = this.exportSpec(title);
+    return spec ? plotSvg({ ...spec, width: Math.round(this.plot.width), height: Math.round(this.plot.height) + 60 }) : null;
+  }
+
+  /** The plot as a PNG blob: uPlot's canvas with the legend under it. */
+  toPng(title = '') {
+    const spec = this.exportSpec(title);
+    if (!spec) return Promise.reject(new Error('nothing is drawn'));
+    return canvasPng(this.plot.ctx.canvas, { title, legend: spec.series });
   }
 
   destroy() {

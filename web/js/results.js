@@ -7,12 +7,14 @@
 // view the shown channels of the shown group, again for each zoom or pan. Sections the
 // summary does not carry are shown as "not available".
 
-import { h, svg, fmt } from './dom.js';
+import { h, svg, fmt, download } from './dom.js';
 import { LinePlot, PALETTE } from './plots.js';
 import { HeatMap } from './heatmap.js';
 import * as api from './api.js';
 import { GEARS } from './form.js';
 import { unitsText } from './explain.js';
+import { compareCard, runLabels, RUN_DASH } from './compare.js';
+import { canvasPng, fileName } from './export.js';
 
 const SPECTRUM_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
@@ -65,7 +67,7 @@ export class ResultView {
   constructor(root) {
     this.root = root;
     this.result = null;
-    this.overlay = null;
+    this.compared = [];
     this.spectrumCache = new WeakMap();
   }
 
@@ -73,15 +75,34 @@ export class ResultView {
   show(result, meta) {
     this.result = result;
     this.meta = meta;
-    this.overlay = null;
+    this.compared = [];
     this.render();
   }
 
-  /** Overlays a second result on the spectra (null removes it). */
-  setOverlay(result, meta) {
-    this.overlay = result ? { result, meta } : null;
+  /** The compared runs, the open one first: [{id, name, result}] with their labels. */
+  compareRuns() {
+    const runs = [{ id: this.meta?.id, name: this.meta?.name || this.meta?.config?.name || '', result: this.result }, ...this.compared];
+    const labels = runLabels(runs);
+    return runs.map((r, i) => ({ ...r, label: labels[i].label, dash: RUN_DASH[i] }));
+  }
+
+  /** Sets the runs compared with the open one ([{id, name, result}], at most three). */
+  setCompared(list) {
+    this.compared = list;
+    this.renderCompare();
     this.renderSpectra();
-    this.renderOverlayNote();
+    this.renderHistories();
+  }
+
+  /** The series labels of a channel: its name, or one per compared run (`x1 · name`). */
+  seriesLabels(channel) {
+    return this.compared.length ? this.compareRuns().map((r) => `${channel} · ${r.label}`) : [channel];
+  }
+
+  renderCompare() {
+    const on = this.compared.length > 0;
+    this.compareSection.hidden = !on;
+    this.compareBox.replaceChildren(on ? compareCard(this.compareRuns()) : '');
   }
 
   render() {
@@ -89,16 +110,18 @@ export class ResultView {
     this.spectraBox = h('div', { class: 'card-body' });
     this.historyBox = h('div', { class: 'card-body' });
     this.tfBox = h('div', { class: 'card-body' });
-    this.overlayNote = h('p', { class: 'overlay-note', 'aria-live': 'polite' });
+    this.compareBox = h('div', { class: 'card-body' });
+    this.compareSection = h('section', { class: 'card', id: 'compare-card', 'aria-labelledby': 'h-compare', hidden: true },
+      h('h3', { id: 'h-compare' }, 'Comparison'), this.compareBox);
     this.modesBox = h('div', { class: 'card-body' });
     this.root.replaceChildren(
       h('section', { class: 'card', 'aria-labelledby': 'h-metrics' },
         h('h3', { id: 'h-metrics' }, 'Rattle metrics per gear'),
         this.metricsSection(r)),
+      this.compareSection,
       h('div', { class: 'plots' },
         h('section', { class: 'card', 'aria-labelledby': 'h-spectra' },
           h('h3', { id: 'h-spectra' }, 'Spectra'),
-          this.overlayNote,
           this.spectraBox),
         h('section', { class: 'card', 'aria-labelledby': 'h-history' },
           h('h3', { id: 'h-history' }, 'Time histories'),
@@ -135,13 +158,6 @@ export class ResultView {
       onchange: (e) => { this.modalKey = e.target.value; this.renderModes(); this.renderSpectra(); },
     }, choices.map(([k, t]) => h('option', { value: k, selected: k === this.modalKey }, t)))) : null;
     this.modesBox.replaceChildren(...[pick, modesTable(this.modalOf(r))].filter(Boolean));
-  }
-
-  renderOverlayNote() {
-    const o = this.overlay;
-    this.overlayNote.textContent = o
-      ? `Dashed: overlay ${o.meta?.name ? `“${o.meta.name}” ` : ''}(${o.meta?.id ?? ''}), rattling gears: ${(o.result.metrics?.rattling_gears ?? []).join(', ') || 'none'}.`
-      : '';
   }
 
   // ---- metrics ------------------------------------------------------------------------
@@ -245,21 +261,18 @@ export class ResultView {
     }
     const names = Object.keys(sp.channels);
     const colourOf = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
-    const tables = [{
-      x: sp.frequency_hz,
-      series: names.map((n) => ({ label: n, values: sp.channels[n], stroke: colourOf(n), show: !st.hidden.has(n) })),
-    }];
-    let overlayNames = [];
-    if (this.overlay) {
-      const osp = this.spectraOf(this.overlay.result, group);
-      if (osp) {
-        overlayNames = Object.keys(osp.channels).filter((n) => names.includes(n));
-        tables.push({
-          x: osp.frequency_hz,
-          series: overlayNames.map((n) => ({ label: `${n} (B)`, values: osp.channels[n], stroke: colourOf(n), dash: [6, 4], show: !st.hidden.has(n) })),
-        });
-      }
-    }
+    // one table per compared run (each its own frequency grid), the open run first
+    const runs = this.compared.length ? this.compareRuns() : [{ result: r }];
+    const tables = [];
+    runs.forEach((run, i) => {
+      const osp = i === 0 ? sp : this.spectraOf(run.result, group);
+      if (!osp) return;
+      const own = Object.keys(osp.channels).filter((n) => names.includes(n));
+      tables.push({
+        x: osp.frequency_hz,
+        series: own.map((n) => ({ label: this.seriesLabels(n)[i], values: osp.channels[n], stroke: colourOf(n), dash: run.dash, width: i ? 1.5 : 1.25, show: !st.hidden.has(n) })),
+      });
+    });
     // peaks: the result's, else the largest local maxima here
     const peaks = [];
     for (const n of names) {
@@ -271,7 +284,7 @@ export class ResultView {
     if (st.marks.natural) natural.forEach((m, i) => markers.push({ x: m.frequency_hz, label: `f${i + 1}`, color: '#555', dash: [2, 3], row: 0 }));
     const mesh = meshFrequencies(r);
     if (st.marks.mesh) Object.entries(mesh).forEach(([g, f]) => markers.push({ x: f, label: g === 'reverse' ? 'rev' : g, color: '#8a4f00', dash: [8, 3], row: 1 }));
-    const points = st.marks.peaks ? peaks.map((p) => ({ x: p.frequency_hz, y: p.amplitude, series: p.channel })) : [];
+    const points = st.marks.peaks ? peaks.map((p) => ({ x: p.frequency_hz, y: p.amplitude, series: this.seriesLabels(p.channel)[0] })) : [];
 
     const toggles = h('fieldset', { class: 'toggles' }, h('legend', {}, 'Show channels'),
       names.map((n) => h('label', { class: 'check' },
@@ -279,8 +292,7 @@ export class ResultView {
           type: 'checkbox', checked: !st.hidden.has(n), dataset: { channel: n },
           onchange: (e) => {
             if (e.target.checked) st.hidden.delete(n); else st.hidden.add(n);
-            this.plot.setShow(n, e.target.checked);
-            if (overlayNames.includes(n)) this.plot.setShow(`${n} (B)`, e.target.checked);
+            for (const l of this.seriesLabels(n)) this.plot.setShow(l, e.target.checked);
           },
         }),
         h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
@@ -290,7 +302,7 @@ export class ResultView {
     box.replaceChildren(controls, toggles,
       h('p', { class: 'hint', id: 'spectrum-hint' }, `Amplitude (${group.unit}) against frequency. Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
       plotBox,
-      zoomButtons(() => this.plot),
+      zoomButtons(() => this.plot, () => `spectra ${group.label}`),
       this.peaksTable(peaks, group.unit, natural, mesh));
     this.plot?.destroy();
     this.plot = new LinePlot(plotBox, {
@@ -355,7 +367,7 @@ export class ResultView {
           type: 'checkbox', checked: !hidden.has(n),
           onchange: (e) => {
             if (e.target.checked) hidden.delete(n); else hidden.add(n);
-            this.historyPlot.setShow(n, e.target.checked);
+            for (const l of this.seriesLabels(n)) this.historyPlot.setShow(l, e.target.checked);
             if (e.target.checked) this.fetchHistories(this.historyPlot.view);
           },
         }),
@@ -364,10 +376,12 @@ export class ResultView {
     this.historyLoading = h('p', { class: 'loading', id: 'history-loading', 'aria-live': 'polite' });
     box.replaceChildren(controls, toggles,
       h('p', { class: 'hint' }, `${Number(th.sample_count).toLocaleString('en')} samples per channel at ${fmt(th.sample_rate_hz)} Hz, after the discarded start-up; fetched for the visible window at the plot's width (each pixel column's minimum and maximum, so no spike is lost).`),
-      this.historyLoading, plotBox, zoomButtons(() => this.historyPlot));
+      this.historyLoading, plotBox, zoomButtons(() => this.historyPlot, () => `time histories ${group.label}`));
     this.historyPlot?.destroy();
     this.history = { names, hidden, colourOf, group, scale: group.scale ?? 1 };
-    const domain = { min: th.start_s, max: th.end_s };
+    // the compared runs' records together (each run's channels cover its own record)
+    const spans = this.compareRuns().map((run) => run.result?.time_histories).filter((t) => t?.end_s > t?.start_s);
+    const domain = { min: Math.min(...spans.map((t) => t.start_s)), max: Math.max(...spans.map((t) => t.end_s)) };
     this.historyPlot = new LinePlot(plotBox, {
       xLabel: 'time (s)', yLabel: unit ? `${group.label.toLowerCase()} (${unit})` : group.label, logY,
       domain, emptyText: 'Loading…', onViewChange: (view) => this.fetchHistories(view),
@@ -393,19 +407,27 @@ export class ResultView {
     const plot = this.historyPlot;
     const { names, hidden, colourOf, scale } = this.history;
     const shown = names.filter((n) => !hidden.has(n));
-    const th = this.result.time_histories;
-    const from = Math.max(th.start_s, view.min), to = Math.min(th.end_s, view.max);
     const points = Math.max(100, Math.round(plot.width()));
     const status = this.historyLoading;
+    // each compared run's envelopes of the same window (the open run only, when none)
+    const runs = this.compared.length ? this.compareRuns() : [{ id: this.meta.id, result: this.result }];
+    const asks = [];
+    runs.forEach((run, i) => {
+      const th = run.result?.time_histories;
+      const from = Math.max(th?.start_s, view.min), to = Math.min(th?.end_s, view.max);
+      if (!(to > from)) return;
+      const has = new Set((run.result.channels ?? []).filter((c) => c.kind === 'time_history').map((c) => c.name));
+      for (const n of shown) if (has.has(n)) asks.push({ run: i, id: run.id, n, from, to });
+    });
     let done = 0;
-    status.textContent = `Loading ${shown.length} channel${shown.length === 1 ? '' : 's'}…`;
+    status.textContent = `Loading ${asks.length} channel${asks.length === 1 ? '' : 's'}…`;
     const started = performance.now();
     let answers;
     try {
-      answers = await Promise.all(shown.map((n) => api.channel(this.meta.id, n, { from, to, points, signal: abort.signal }).then((a) => {
+      answers = await Promise.all(asks.map((a) => api.channel(a.id, a.n, { from: a.from, to: a.to, points, signal: abort.signal }).then((ans) => {
         done++;
-        status.textContent = `Loading channels: ${done} of ${shown.length}…`;
-        return a;
+        status.textContent = `Loading channels: ${done} of ${asks.length}…`;
+        return ans;
       })));
     } catch (err) {
       if (err.name !== 'AbortError') status.textContent = `Cannot load the time histories: ${err.message}`;
@@ -413,10 +435,17 @@ export class ResultView {
     }
     if (abort.signal.aborted || plot !== this.historyPlot) return;
     status.textContent = '';
-    const byName = new Map(shown.map((n, i) => [n, answers[i]]));
-    plot.setTables([historyTable(names, byName, colourOf, hidden, scale)], { keepView: true });
+    const tables = runs.map((run, i) => {
+      const byName = new Map(asks.map((a, k) => [a, answers[k]]).filter(([a]) => a.run === i).map(([a, ans]) => [a.n, ans]));
+      if (!byName.size) return null;
+      const t = historyTable(names, byName, colourOf, hidden, scale);
+      t.series.forEach((s) => { s.label = this.seriesLabels(s.label)[i]; s.dash = run.dash; });
+      return t;
+    }).filter(Boolean);
+    plot.setTables(tables, { keepView: true });
     plot.container.dataset.loaded = String(Number(plot.container.dataset.loaded ?? 0) + 1);
     plot.container.dataset.envelope = String(answers.some((a) => a.envelope));
+    plot.container.dataset.runs = String(tables.length);
     plot.container.dataset.fetchMs = String(Math.round(performance.now() - started));
     this.onHistoriesDrawn?.();
   }
@@ -450,6 +479,11 @@ export class ResultView {
           onchange: (e) => this.heat.setRange(Number(e.target.value)),
         }, [40, 60, 80, 100].map((d) => h('option', { value: d, selected: d === 60 }, `${d} dB`))))),
       h('div', { class: 'heatmap-box' }, canvas),
+      h('div', { class: 'zoom-buttons', role: 'toolbar', 'aria-label': 'Export the time-frequency map' },
+        h('button', {
+          type: 'button', class: 'small', id: 'tf-png',
+          onclick: async () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.png`, await canvasPng(canvas, { title: `Time-frequency map, ${this.tfChannel}` }), 'image/png'),
+        }, 'PNG')),
       readout, method);
     this.heat = new HeatMap(canvas, readout);
     load();
@@ -584,9 +618,16 @@ function shapeDrawing(shape, index) {
   return el;
 }
 
-function zoomButtons(getPlot) {
+function zoomButtons(getPlot, titleOf) {
   const b = (text, label, f) => h('button', { type: 'button', class: 'small', 'aria-label': label, onclick: () => { const p = getPlot(); if (p?.plot) f(p); } }, text);
-  return h('div', { class: 'zoom-buttons', role: 'toolbar', 'aria-label': 'Zoom' },
+  // export: the plot as drawn (PNG from the canvas; SVG rebuilt from the plotted series)
+  const name = () => fileName(`rattle-${titleOf()}`);
+  const exports = titleOf ? [
+    h('button', { type: 'button', class: 'small export-png', 'aria-label': 'Download this plot as PNG', onclick: async () => { const p = getPlot(); if (p?.plot) download(`${name()}.png`, await p.toPng(titleOf()), 'image/png'); } }, 'PNG'),
+    h('button', { type: 'button', class: 'small export-svg', 'aria-label': 'Download this plot as SVG', onclick: () => { const p = getPlot(); if (p?.plot) download(`${name()}.svg`, p.toSvg(titleOf()), 'image/svg+xml'); } }, 'SVG'),
+  ] : [];
+  return h('div', { class: 'zoom-buttons', role: 'toolbar', 'aria-label': 'Zoom and export' },
+    ...exports,
     b('Zoom in', 'Zoom in', (p) => p.zoomBy(0.5)),
     b('Zoom out', 'Zoom out', (p) => p.zoomBy(2)),
     b('◀', 'Pan left', (p) => p.panBy(-0.25)),

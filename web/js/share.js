@@ -1,9 +1,11 @@
 // The share bar of a result: its permanent link /r/{id} with a copy button, downloads
-// (the summary JSON, the time histories and spectra as Parquet and CSV), and overlaying a
-// second result, named by its link, on the spectra.
+// (the summary JSON, the time histories and spectra as Parquet and CSV), the printable report,
+// and the runs to compare with (compare.js).
 
 import * as api from './api.js';
 import { h, announce } from './dom.js';
+import { compareControls } from './compare.js';
+import { renderReport } from './report.js';
 
 /**
  * The downloads the server offers for a job (its `links.*_parquet` and `links.*_csv`), by
@@ -24,9 +26,10 @@ function downloadLinks(job) {
 /**
  * Draws the share bar.
  * @param {HTMLElement} root
- * @param {{id, job, result, onOverlay: (id|null) => Promise<void>}} opts
+ * @param {{id, job, result, view}} opts `view`: the ResultView, whose runs are compared
  */
-export function renderShareBar(root, { id, job, result, onOverlay }) {
+export function renderShareBar(root, { id, job, result, view }) {
+  closeReport();
   const url = api.shareUrl(id);
   const files = downloadLinks(job);
   const status = h('span', { class: 'copy-status', role: 'status' });
@@ -45,28 +48,6 @@ export function renderShareBar(root, { id, job, result, onOverlay }) {
       setTimeout(() => (status.textContent = ''), 3000);
     },
   }, 'Copy link');
-  const overlayInput = h('input', { id: 'overlay-link', type: 'text', placeholder: 'link /r/… or id of another result', 'aria-label': 'Link of a result to overlay on the spectra' });
-  const overlayStatus = h('span', { class: 'overlay-status', role: 'status' });
-  const overlayForm = h('form', {
-    class: 'overlay-form',
-    onsubmit: async (e) => {
-      e.preventDefault();
-      const other = api.idFromLink(overlayInput.value);
-      if (!other) { overlayStatus.textContent = 'Give a share link or a result id.'; return; }
-      overlayStatus.textContent = 'Loading…';
-      try {
-        await onOverlay(other);
-        overlayStatus.textContent = 'Overlaid on the spectra (dashed).';
-      } catch (err) {
-        overlayStatus.textContent = `Cannot overlay: ${err.message}`;
-      }
-    },
-  },
-  h('label', { for: 'overlay-link' }, 'Compare with'), overlayInput,
-  h('button', { type: 'submit' }, 'Overlay'),
-  h('button', { type: 'button', onclick: async () => { await onOverlay(null); overlayStatus.textContent = 'Overlay removed.'; overlayInput.value = ''; } }, 'Remove overlay'),
-  overlayStatus);
-
   root.replaceChildren(
     h('div', { class: 'share-row' },
       h('label', { for: 'share-link' }, 'Share'), link, copy, status),
@@ -74,7 +55,33 @@ export function renderShareBar(root, { id, job, result, onOverlay }) {
     result ? h('div', { class: 'share-row', id: 'downloads' },
       h('span', { class: 'label' }, 'Download'),
       h('a', { class: 'button', id: 'download-json', href: api.resultUrl(id), download: `rattle-${id}.json` }, 'Summary JSON'),
-      files.map((l) => h('a', { class: `button ${l.kind}`, href: l.href, download: '' }, l.label))) : null,
-    result ? overlayForm : null,
+      files.map((l) => h('a', { class: `button ${l.kind}`, href: l.href, download: '' }, l.label)),
+      h('button', { type: 'button', id: 'report-button', onclick: () => openReport({ id, job, result }) }, 'Printable report')) : null,
+    result && view ? compareControls(view, { id, name: job?.config?.name ?? '' }) : null,
   );
+}
+
+/** Leaves the report (if shown): the result view is shown again. */
+function closeReport() {
+  document.getElementById('report-view')?.remove();
+  document.body.classList.remove('reporting');
+  for (const id of ['result-header', 'share-bar', 'result-view']) {
+    const el = document.getElementById(id);
+    if (el) el.hidden = false;
+  }
+}
+
+/** Shows the printable report of the open run in place of the result view. */
+async function openReport({ id, job, result }) {
+  closeReport();
+  const box = h('div', { id: 'report-view' });
+  document.getElementById('panel-result').append(box);
+  document.body.classList.add('reporting');
+  for (const el of ['result-header', 'share-bar', 'result-view']) document.getElementById(el).hidden = true;
+  await renderReport(box, {
+    id, job, result, name: job?.config?.name ?? '',
+    tfCanvas: document.getElementById('tf-canvas'),
+    onClose: () => { closeReport(); document.getElementById('report-button')?.focus(); },
+  });
+  document.getElementById('report-print')?.focus();
 }

@@ -1,0 +1,198 @@
+// Compare and export (issue 13): three short runs with different names compared on one
+// page (added by link and from the recent runs, one removed again), the legends named by the
+// configurations' names, the difference table equal to the API's summaries (absolute and
+// %), each plot downloaded as PNG (a valid PNG) and SVG (parses, one path per series), and the
+// printable report with the metrics and the plot images.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { withServers, openPage, artifacts, root } from './harness.mjs';
+import { fmt } from '../../web/js/dom.js';
+
+const env = withServers();
+const PNG_MAGIC = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
+
+/** Submits a configuration through the API and waits for its result summary. */
+export async function runToEnd(request, base, config) {
+  const job = await (await request.post(`${base}/api/v1/simulations`, { data: config })).json();
+  for (let i = 0; i < 3000; i++) {
+    const s = await (await request.get(`${base}/api/v1/simulations/${job.id}`)).json();
+    if (s.status === 'succeeded') break;
+    assert.ok(['queued', 'running'].includes(s.status), `run ended ${s.status}: ${JSON.stringify(s.error)}`);
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  return { id: job.id, result: await (await request.get(`${base}/api/v1/simulations/${job.id}/result`)).json() };
+}
+
+/** A 0.2 s run of the reference gearbox named `name`, changed by `edit`. */
+export function variant(reference, name, edit = () => {}) {
+  const c = structuredClone(reference);
+  c.name = name;
+  Object.assign(c.simulation, { duration_s: 0.2, discard_s: 0.05 });
+  edit(c);
+  return c;
+}
+
+/** Waits for a download started by clicking `selector`; resolves with its bytes. */
+async function downloaded(page, selector) {
+  const [file] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+  return { name: file.suggestedFilename(), bytes: readFileSync(await file.path()) };
+}
+
+const legendOf = (page, plot) => page.evaluate((sel) => document.querySelector(sel).__plot.series.slice(1).map((s) => s.label), plot);
+
+test('compare three runs by name, difference table, PNG and SVG export, printable report', { timeout: 300_000 }, async () => {
+  const base = env.server.base;
+  const { context, page, problems } = await openPage(env.browser);
+  const reference = await (await context.request.get(`${base}/api/v1/reference-config`)).json();
+  const configs = [
+    variant(reference, 'baseline'),
+    variant(reference, 'tight backlash', (c) => { for (const p of Object.values(c.gear_pairs)) p.backlash_um *= 0.5; }),
+    variant(reference, 'faster idle', (c) => { c.excitation.mean_speed_rpm += 100; }),
+  ];
+  const runs = [];
+  for (const c of configs) runs.push(await runToEnd(context.request, base, c));
+  const names = configs.map((c) => c.name);
+
+  await page.goto(`${base}/r/${runs[0].id}`);
+  await page.waitForSelector('#history-plot[data-loaded]');
+  // one by its share link, one from the recent runs list
+  await page.fill('#compare-link', `${base}/r/${runs[1].id}`);
+  await page.click('#compare-add');
+  await page.waitForSelector('#compare-table');
+  await page.focus('#compare-recent');
+  await page.waitForSelector('#compare-recent[data-loaded]');
+  assert.ok(await page.locator(`#compare-recent option[value="${runs[2].id}"]`).count(), `the third run is in the recent list: ${await page.$$eval("#compare-recent option", (o) => o.map((x) => x.value + "=" + x.textContent).join("; "))} ${runs[2].id}`);
+  assert.match(await page.locator(`#compare-recent option[value="${runs[2].id}"]`).innerText(), /faster idle/);
+  await page.selectOption('#compare-recent', runs[2].id);
+  await page.click('#compare-recent-add');
+  await page.waitForFunction(() => document.querySelectorAll('#compare-list li').length === 2);
+  await page.waitForSelector('#history-plot[data-runs="3"]');
+
+  // the legends are named by the configurations' names, not by ids
+  const spectrum = await legendOf(page, '#spectrum-plot');
+  const history = await legendOf(page, '#history-plot');
+  for (const n of names) {
+    for (const ch of ['x1', 'y1', 'x2', 'y2']) {
+      assert.ok(spectrum.includes(`${ch} · ${n}`), `spectrum legend has ${ch} · ${n}: ${spectrum}`);
+      assert.ok(history.includes(`${ch} · ${n}`), `history legend has ${ch} · ${n}: ${history}`);
+    }
+  }
+  assert.ok(!spectrum.some((l) => runs.some((r) => l.includes(r.id.slice(0, 8)))), 'no id in the legend when the names differ');
+  const legendText = await page.innerText('#spectrum-plot .u-legend');
+  for (const n of names) assert.ok(legendText.includes(n), `the drawn legend shows ${n}`);
+  // the compared runs' spectra and envelopes have data
+  const drawn = await page.evaluate(() => {
+    const u = document.querySelector('#history-plot').__plot;
+    return u.series.slice(1).map((s, i) => ({ label: s.label, n: u.data[i + 1].filter((v) => v != null && Number.isFinite(v)).length }));
+  });
+  for (const s of drawn.filter((d) => /^x1 /.test(d.label))) assert.ok(s.n > 100, `${s.label} has data (${s.n})`);
+
+  // the difference table: every metric of each run against the first, as the API gives it
+  const cells = await page.$$eval('#compare-table tbody tr[data-metric]', (rows) => rows.map((tr) => ({
+    metric: tr.dataset.metric,
+    first: tr.querySelector('td').dataset.value,
+    diffs: [...tr.querySelectorAll('td.diff')].map((td) => ({ run: Number(td.dataset.run), diff: td.dataset.diff, text: td.innerText })),
+    pcts: [...tr.querySelectorAll('td.pct')].map((td) => ({ run: Number(td.dataset.run), pct: td.dataset.pct, text: td.innerText })),
+  })));
+  const valueOf = (r, key) => {
+    const [a, b] = key.split('.');
+    return b ? r.result.metrics.gears[a]?.[b] : r.result.metrics[a];
+  };
+  const signed = (v, d) => `${v > 0 ? '+' : v < 0 ? '−' : ''}${fmt(Math.abs(v), d)}`;
+  assert.ok(cells.length >= 1 + 7 * 9, `a row per metric (${cells.length})`);
+  assert.ok(cells.some((c) => c.metric === 'total_rattle_power_w'));
+  let nonZero = 0;
+  for (const c of cells) {
+    const a = valueOf(runs[0], c.metric);
+    assert.equal(Number(c.first), a, `${c.metric} of the first run`);
+    const scale = /min_film/.test(c.metric) ? 1e6 : 1;
+    for (const k of [1, 2]) {
+      const b = valueOf(runs[k], c.metric);
+      const d = c.diffs.find((x) => x.run === k), p = c.pcts.find((x) => x.run === k);
+      if (!Number.isFinite(a) || !Number.isFinite(b)) { assert.equal(d.diff, ''); continue; }
+      assert.equal(Number(d.diff), b - a, `${c.metric}, run ${k}: difference`);
+      assert.equal(d.text, signed((b - a) * scale, 4), `${c.metric}, run ${k}: difference as shown`);
+      if (a === 0) assert.equal(p.text, '–', `${c.metric}: no % of 0`);
+      else {
+        assert.equal(Number(p.pct), ((b - a) / Math.abs(a)) * 100, `${c.metric}, run ${k}: %`);
+        assert.equal(p.text, `${signed(((b - a) / Math.abs(a)) * 100, 3)} %`);
+      }
+      if (b !== a) nonZero++;
+    }
+  }
+  assert.ok(nonZero > 10, `the runs differ (${nonZero} differences)`);
+  await page.locator('#compare-card').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(artifacts, 'compare-page.png'), fullPage: true });
+  await page.locator('#compare-card').screenshot({ path: join(root, 'docs/img/compare-table.png') });
+  await page.locator('section[aria-labelledby="h-spectra"]').screenshot({ path: join(root, 'docs/img/compare-spectra.png') });
+
+  // export: PNG from the canvas, SVG rebuilt with one path per shown series
+  const png = await downloaded(page, 'section[aria-labelledby="h-spectra"] .export-png');
+  assert.match(png.name, /\.png$/);
+  assert.deepEqual([...png.bytes.subarray(0, 8)], PNG_MAGIC, 'a PNG file');
+  assert.ok(png.bytes.length > 5000, `the PNG holds a drawing (${png.bytes.length} bytes)`);
+  for (const plot of ['spectra', 'history']) {
+    const sel = plot === 'spectra' ? 'section[aria-labelledby="h-spectra"]' : 'section[aria-labelledby="h-history"]';
+    const svg = await downloaded(page, `${sel} .export-svg`);
+    assert.match(svg.name, /\.svg$/);
+    const shown = await page.evaluate((s) => document.querySelector(s).__plot.series.slice(1).filter((x) => x.show).map((x) => x.label), plot === 'spectra' ? '#spectrum-plot' : '#history-plot');
+    const parsed = await page.evaluate((text) => {
+      const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
+      return {
+        error: doc.querySelector('parsererror')?.textContent ?? null,
+        root: doc.documentElement.nodeName,
+        paths: [...doc.querySelectorAll('path')].map((p) => ({ label: p.getAttribute('data-label'), segments: (p.getAttribute('d').match(/L/g) ?? []).length })),
+        texts: [...doc.querySelectorAll('text')].map((t) => t.textContent),
+      };
+    }, svg.bytes.toString('utf8'));
+    assert.equal(parsed.error, null, `${plot} SVG parses`);
+    assert.equal(parsed.root, 'svg');
+    assert.deepEqual(parsed.paths.map((p) => p.label), shown, `${plot}: one path per shown series`);
+    for (const p of parsed.paths.filter((x) => x.label.startsWith('x1'))) assert.ok(p.segments > 50, `${p.label} is drawn (${p.segments})`);
+    for (const n of names) assert.ok(parsed.texts.some((t) => t.includes(n)), `${plot} SVG legend names ${n}`);
+    assert.ok(parsed.texts.some((t) => t === (plot === 'spectra' ? 'frequency (Hz)' : 'time (s)')), `${plot} SVG has its x label`);
+  }
+  const tf = await downloaded(page, '#tf-png');
+  assert.deepEqual([...tf.bytes.subarray(0, 8)], PNG_MAGIC, 'the heat map as PNG');
+
+  // remove a run: its series and its columns go
+  await page.click('#compare-list button[aria-label*="faster idle"]');
+  await page.waitForFunction(() => document.querySelectorAll('#compare-list li').length === 1);
+  assert.ok(!(await legendOf(page, '#spectrum-plot')).some((l) => l.includes('faster idle')));
+  await page.waitForSelector('#history-plot[data-runs="2"]');
+  assert.equal(await page.locator('#compare-table thead th[scope="colgroup"]').count(), 1);
+  // the same run twice is refused; a duplicated name is told apart by the short id
+  await page.fill('#compare-link', runs[1].id);
+  await page.click('#compare-add');
+  await page.waitForFunction(() => /already/.test(document.getElementById('compare-status').textContent));
+
+  // the printable report
+  await page.click('#report-button');
+  await page.waitForSelector('#report-view[data-ready]');
+  assert.ok(await page.locator('#result-view').isHidden(), 'the report replaces the result view');
+  const gears = Object.keys(runs[0].result.metrics.gears);
+  assert.equal(await page.locator('#report-metrics tbody tr').count(), gears.length, 'a row per gear');
+  const powers = await page.$$eval('#report-metrics tbody tr', (rows) => rows.map((r) => [r.querySelector('th').innerText, r.cells[4].innerText]));
+  for (const [gear, text] of powers) assert.equal(text, fmt(runs[0].result.metrics.gears[gear].rattle_power_w), `${gear} rattle power in the report`);
+  assert.match(await page.innerText('#report-summary'), new RegExp(`Total rattle power ${fmt(runs[0].result.metrics.total_rattle_power_w).replace('.', '\\.')} W`));
+  assert.match(await page.innerText('#report-config'), /baseline/);
+  const images = await page.$$eval('#report img', (imgs) => imgs.map((i) => ({ alt: i.alt, w: i.naturalWidth, src: i.src.slice(0, 20) })));
+  assert.ok(images.length >= 3, `spectra, time histories and map (${images.length})`);
+  for (const i of images) assert.ok(i.w > 100 && i.alt, `image ${i.alt} is drawn`);
+  await page.screenshot({ path: join(root, 'docs/img/report.png'), fullPage: true });
+  // printed: one page
+  await page.emulateMedia({ media: 'print' });
+  assert.ok(await page.locator('nav.tabs').isHidden(), 'printing hides the page around the report');
+  await page.emulateMedia({ media: 'screen' });
+  const pdf = await page.pdf({ format: 'A4' });
+  const pages = (pdf.toString('latin1').match(/\/Type\s*\/Page[^s]/g) ?? []).length;
+  assert.equal(pages, 1, `the report prints on one page (${pages})`);
+  await page.click('#report-close');
+  assert.ok(await page.locator('#result-view').isVisible());
+
+  assert.deepEqual(problems, []);
+  await context.close();
+});
