@@ -1,7 +1,7 @@
 // Accessibility (issue 13): axe-core (pinned in package.json and its lockfile) on every tab of
 // the page, in the states a person meets: the configuration (by viscosity and by oil
 // temperature, with the token field and with validation problems shown), the recent runs,
-// and a result. No serious or critical finding is allowed; the others are printed.
+// a result, a result compared with a second run, and the printable report. No serious or critical finding is allowed; the others are printed.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -55,6 +55,26 @@ test('axe finds nothing serious or critical on any tab', { timeout: 240_000 }, a
   await page.waitForSelector('#metrics-table tbody tr', { timeout: 120_000 });
   await page.waitForSelector('#history-plot[data-loaded]');
   found.push(...await audit(page, 'Result'));
+
+  // compare with a second run (a different name), then the printable report
+  const second = await context.request.post(`${env.server.base}/api/v1/simulations`, {
+    data: { ...JSON.parse(await page.inputValue('#json-editor')), name: 'second design' },
+  });
+  const other = await second.json();
+  for (let i = 0; i < 1200; i++) {
+    const s = await (await context.request.get(`${env.server.base}/api/v1/simulations/${other.id}`)).json();
+    if (s.status === 'succeeded') break;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  await page.fill('#compare-link', other.id);
+  await page.click('#compare-add');
+  await page.waitForSelector('#compare-table');
+  await page.waitForSelector('#history-plot[data-runs="2"]');
+  found.push(...await audit(page, 'Result, compared with a second run'));
+  await page.click('#report-button');
+  await page.waitForSelector('#report-view[data-ready]');
+  found.push(...await audit(page, 'Printable report'));
+  await page.click('#report-close');
 
   await page.click('#tab-runs');
   await page.waitForSelector(`#runs-body a[href="/r/${job.id}"]`);

@@ -6,7 +6,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { withServers, openPage, artifacts, root } from './harness.mjs';
 import { fmt } from '../../web/js/dom.js';
@@ -182,12 +182,16 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   const images = await page.$$eval('#report img', (imgs) => imgs.map((i) => ({ alt: i.alt, w: i.naturalWidth, src: i.src.slice(0, 20) })));
   assert.ok(images.length >= 3, `spectra, time histories and map (${images.length})`);
   for (const i of images) assert.ok(i.w > 100 && i.alt, `image ${i.alt} is drawn`);
-  await page.screenshot({ path: join(root, 'docs/img/report.png'), fullPage: true });
+  await page.screenshot({ path: join(artifacts, 'report.png'), fullPage: true });
   // printed: one page
   await page.emulateMedia({ media: 'print' });
   assert.ok(await page.locator('nav.tabs').isHidden(), 'printing hides the page around the report');
-  await page.emulateMedia({ media: 'screen' });
   const pdf = await page.pdf({ format: 'A4' });
+  writeFileSync(join(artifacts, 'report.pdf'), pdf);
+  await page.setViewportSize({ width: 718, height: 1047 });
+  await page.screenshot({ path: join(root, 'docs/img/report-print.png'), fullPage: true });
+  await page.emulateMedia({ media: 'screen' });
+  await page.setViewportSize({ width: 1440, height: 900 });
   const pages = (pdf.toString('latin1').match(/\/Type\s*\/Page[^s]/g) ?? []).length;
   assert.equal(pages, 1, `the report prints on one page (${pages})`);
   await page.click('#report-close');

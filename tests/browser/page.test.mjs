@@ -182,12 +182,10 @@ test('configure, run a short reference run, read the spectra, share the link', {
   await other.page.waitForSelector('#metrics-table tbody tr');
   assert.equal(await other.page.innerText('#metrics-table'), metricsText, 'the share link shows the same metrics');
   assert.equal(await other.page.getAttribute('#tab-result', 'aria-selected'), 'true');
-  // overlay a second result by its link on the spectra
-  await other.page.fill('#overlay-link', link);
-  await other.page.click('.overlay-form button[type="submit"]');
-  await other.page.waitForFunction(() => document.querySelector('#spectrum-plot').__plot?.series.some((s) => s.label === 'x1 (B)'));
-  const overlaid = await seriesData(other.page, '#spectrum-plot');
-  assert.ok(overlaid.find((s) => s.label === 'x1 (B)').positive > 20, 'the overlay has data');
+  // comparing needs another run (compare.test.mjs): the open run itself is refused
+  await other.page.fill('#compare-link', link);
+  await other.page.click('#compare-add');
+  await other.page.waitForFunction(() => /already in the comparison/.test(document.getElementById('compare-status').textContent));
   await other.page.screenshot({ path: join(artifacts, 'share-overlay-1366.png'), fullPage: true });
   // the shared result opens its configuration for editing: the edits made above
   await other.page.click('#result-header button:has-text("Edit this configuration")');

@@ -25,7 +25,7 @@ export function logTicks(min, max) {
   if (!(min > 0) || !(max > min)) return [];
   const out = [];
   const lo = Math.floor(Math.log10(min)), hi = Math.ceil(Math.log10(max));
-  const few = hi - lo < 2;
+  const few = Math.log10(max / min) < 2;
   for (let e = lo; e <= hi; e++) {
     for (const k of few ? [1, 2, 5] : [1]) {
       const t = Number((k * 10 ** e).toPrecision(12));
