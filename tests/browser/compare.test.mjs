@@ -124,6 +124,8 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
     }
   }
   assert.ok(nonZero > 10, `the runs differ (${nonZero} differences)`);
+  // the doc's picture: x1 of the three runs
+  for (const ch of ['y1', 'x2', 'y2']) await page.uncheck(`section[aria-labelledby="h-spectra"] input[data-channel="${ch}"]`);
   await page.locator('#compare-card').scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(artifacts, 'compare-page.png'), fullPage: true });
   await page.locator('#compare-card').screenshot({ path: join(root, 'docs/img/compare-table.png') });
@@ -164,10 +166,32 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   assert.ok(!(await legendOf(page, '#spectrum-plot')).some((l) => l.includes('faster idle')));
   await page.waitForSelector('#history-plot[data-runs="2"]');
   assert.equal(await page.locator('#compare-table thead th[scope="colgroup"]').count(), 1);
-  // the same run twice is refused; a duplicated name is told apart by the short id
+  // the same run twice is refused
   await page.fill('#compare-link', runs[1].id);
   await page.click('#compare-add');
   await page.waitForFunction(() => /already/.test(document.getElementById('compare-status').textContent));
+  // a duplicated name and an empty one are told apart by the short id, and the page says so
+  const twin = await runToEnd(context.request, base, variant(reference, 'baseline', (c) => { c.excitation.mean_speed_rpm += 50; }));
+  const nameless = await runToEnd(context.request, base, variant(reference, '', (c) => { c.excitation.mean_speed_rpm -= 50; }));
+  for (const r of [twin, nameless]) {
+    const before = await page.locator('#compare-list li').count();
+    await page.fill('#compare-link', r.id);
+    await page.click('#compare-add');
+    await page.waitForFunction((n) => document.querySelectorAll('#compare-list li').length === n, before + 1);
+  }
+  const labels = await legendOf(page, '#spectrum-plot');
+  const short = (r) => r.id.slice(0, 8);
+  assert.ok(labels.includes(`x1 · baseline (${short(runs[0])})`) && labels.includes(`x1 · baseline (${short(twin)})`), `duplicated names get the short id: ${labels}`);
+  assert.ok(labels.includes(`x1 · run ${short(nameless)}`), `an empty name is the short id: ${labels}`);
+  assert.ok(labels.includes('x1 · tight backlash'), 'a unique name stays as it is');
+  const notes = await page.innerText('#compare-notes');
+  assert.match(notes, /also named “baseline”: its short id is added/);
+  assert.match(notes, /has no name: named by its short id/);
+  // four at most
+  await page.fill('#compare-link', runs[2].id);
+  await page.click('#compare-add');
+  await page.waitForFunction(() => /At most 4 runs/.test(document.getElementById('compare-status').textContent));
+  assert.equal(await page.locator('#compare-list li').count(), 3);
 
   // the printable report
   await page.click('#report-button');

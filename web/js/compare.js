@@ -13,7 +13,12 @@ import { GEARS } from './form.js';
 /** The most runs compared at once, the open one included. */
 export const MAX_RUNS = 4;
 
-/** Line style of each compared run, in order: solid, dashed, dotted, dash-dot. */
+/**
+ * Colour and line style of each compared run, in order (the channels are told apart by
+ * their toggles and the legend): blue solid, vermilion dashed, green dotted, purple dash-dot
+ * (Okabe-Ito colours, and a dash too, for colour-blind readers and black-and-white print).
+ */
+export const RUN_COLOURS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7'];
 export const RUN_DASH = [undefined, [7, 4], [2, 3], [10, 3, 2, 3]];
 
 const shortId = (id) => String(id).slice(0, 8);
@@ -102,8 +107,8 @@ export function compareCard(runs) {
   }
   const notes = labels.map((l, i) => (l.note ? h('li', {}, `“${l.label}”: ${l.note}.`) : null)).filter(Boolean);
   return h('div', { id: 'compare-body' },
-    h('p', { class: 'hint' }, `Compared with “${labels[0].label}”: the spectra and the time histories draw each run in its own line style (`,
-      labels.map((l, i) => `${i ? ', ' : ''}${l.label}: ${['solid', 'dashed', 'dotted', 'dash-dot'][i]}`), '), the channels in their colours. Rattling gears: ',
+    h('p', { class: 'hint' }, `Compared with “${labels[0].label}”: the spectra and the time histories draw each run in its own colour and line style (`,
+      labels.map((l, i) => `${i ? ', ' : ''}${l.label}: ${['blue, solid', 'vermilion, dashed', 'green, dotted', 'purple, dash-dot'][i]}`), '); show one channel at a time to read them apart. The peak, natural-frequency and mesh marks are the first run’s. Rattling gears: ',
       runs.map((r, i) => `${i ? '; ' : ''}${labels[i].label}: ${(r.result.metrics?.rattling_gears ?? []).join(', ') || 'none'}`), '.'),
     notes.length ? h('ul', { class: 'compare-notes', id: 'compare-notes' }, notes) : null,
     h('div', { class: 'table-scroll' },

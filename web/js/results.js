@@ -13,7 +13,7 @@ import { HeatMap } from './heatmap.js';
 import * as api from './api.js';
 import { GEARS } from './form.js';
 import { unitsText } from './explain.js';
-import { compareCard, runLabels, RUN_DASH } from './compare.js';
+import { compareCard, runLabels, RUN_DASH, RUN_COLOURS } from './compare.js';
 import { canvasPng, fileName } from './export.js';
 
 const SPECTRUM_GROUPS = [
@@ -83,7 +83,7 @@ export class ResultView {
   compareRuns() {
     const runs = [{ id: this.meta?.id, name: this.meta?.name || this.meta?.config?.name || '', result: this.result }, ...this.compared];
     const labels = runLabels(runs);
-    return runs.map((r, i) => ({ ...r, label: labels[i].label, dash: RUN_DASH[i] }));
+    return runs.map((r, i) => ({ ...r, label: labels[i].label, dash: RUN_DASH[i], colour: RUN_COLOURS[i] }));
   }
 
   /** Sets the runs compared with the open one ([{id, name, result}], at most three). */
@@ -270,7 +270,7 @@ export class ResultView {
       const own = Object.keys(osp.channels).filter((n) => names.includes(n));
       tables.push({
         x: osp.frequency_hz,
-        series: own.map((n) => ({ label: this.seriesLabels(n)[i], values: osp.channels[n], stroke: colourOf(n), dash: run.dash, width: i ? 1.5 : 1.25, show: !st.hidden.has(n) })),
+        series: own.map((n) => ({ label: this.seriesLabels(n)[i], values: osp.channels[n], stroke: run.colour ?? colourOf(n), dash: run.dash, width: i ? 1.5 : 1.25, show: !st.hidden.has(n) })),
       });
     });
     // peaks: the result's, else the largest local maxima here
@@ -439,7 +439,7 @@ export class ResultView {
       const byName = new Map(asks.map((a, k) => [a, answers[k]]).filter(([a]) => a.run === i).map(([a, ans]) => [a.n, ans]));
       if (!byName.size) return null;
       const t = historyTable(names, byName, colourOf, hidden, scale);
-      t.series.forEach((s) => { s.label = this.seriesLabels(s.label)[i]; s.dash = run.dash; });
+      t.series.forEach((s) => { s.label = this.seriesLabels(s.label)[i]; s.dash = run.dash; s.stroke = run.colour ?? s.stroke; });
       return t;
     }).filter(Boolean);
     plot.setTables(tables, { keepView: true });
