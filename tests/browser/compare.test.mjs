@@ -129,6 +129,7 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   await page.locator('#compare-card').scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(artifacts, 'compare-page.png'), fullPage: true });
   await page.locator('#compare-card').screenshot({ path: join(root, 'docs/img/compare-table.png') });
+  await page.locator('#share-bar').screenshot({ path: join(root, 'docs/img/compare-controls.png') });
   await page.locator('section[aria-labelledby="h-spectra"]').screenshot({ path: join(root, 'docs/img/compare-spectra.png') });
 
   // export: PNG from the canvas, SVG rebuilt with one path per shown series
@@ -151,6 +152,7 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
       };
     }, svg.bytes.toString('utf8'));
     assert.equal(parsed.error, null, `${plot} SVG parses`);
+    if (plot === 'spectra') writeFileSync(join(root, 'docs/img/export-spectra.svg'), svg.bytes);
     assert.equal(parsed.root, 'svg');
     assert.deepEqual(parsed.paths.map((p) => p.label), shown, `${plot}: one path per shown series`);
     for (const p of parsed.paths.filter((x) => x.label.startsWith('x1'))) assert.ok(p.segments > 50, `${p.label} is drawn (${p.segments})`);
