@@ -56,6 +56,8 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   for (const c of configs) runs.push(await runToEnd(context.request, base, c));
   const names = configs.map((c) => c.name);
 
+  const asked = [];
+  page.on('request', (req) => { if (req.url().includes('/api/v1/')) asked.push(new URL(req.url())); });
   await page.goto(`${base}/r/${runs[0].id}`);
   await page.waitForSelector('#history-plot[data-loaded]');
   // one by its share link, one from the recent runs list
@@ -70,6 +72,16 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   await page.click('#compare-recent-add');
   await page.waitForFunction(() => document.querySelectorAll('#compare-list li').length === 2);
   await page.waitForSelector('#history-plot[data-runs="3"]');
+
+  // each compared run is fetched light: its job, its summary, channel windows at a width
+  for (const r of runs.slice(1)) {
+    const mine = asked.filter((u) => u.pathname.includes(`/simulations/${r.id}`));
+    const kinds = new Set(mine.map((u) => u.pathname.replace(`/api/v1/simulations/${r.id}`, '').replace(/\/channels\/.*/, '/channels')));
+    assert.deepEqual([...kinds].sort(), ['', '/channels', '/result'], `${r.id}: job, summary and channels only`);
+    for (const u of mine.filter((x) => x.pathname.includes('/channels/'))) {
+      assert.ok(Number(u.searchParams.get('points')) > 0, `a channel of a compared run is asked at the plot's width: ${u}`);
+    }
+  }
 
   // the legends are named by the configurations' names, not by ids
   const spectrum = await legendOf(page, '#spectrum-plot');
