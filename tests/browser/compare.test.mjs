@@ -173,6 +173,15 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   }
   const tf = await downloaded(page, '#tf-png');
   assert.deepEqual([...tf.bytes.subarray(0, 8)], PNG_MAGIC, 'the heat map as PNG');
+  const tfSvg = await downloaded(page, '#tf-svg');
+  const tfChannel = await page.inputValue('#tf-channel');
+  const tfMap = runs[0].result.time_frequency[tfChannel];
+  const tfParsed = await page.evaluate((text) => {
+    const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
+    return { error: doc.querySelector('parsererror')?.textContent ?? null, cells: doc.querySelectorAll('g.cells rect').length };
+  }, tfSvg.bytes.toString('utf8'));
+  assert.equal(tfParsed.error, null, 'the heat map SVG parses');
+  assert.equal(tfParsed.cells, tfMap.time_s.length * tfMap.frequency_hz.length, 'a cell per map value');
 
   // remove a run: its series and its columns go
   await page.click('#compare-list button[aria-label*="faster idle"]');

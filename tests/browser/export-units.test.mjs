@@ -4,7 +4,8 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { plotSvg, linearTicks, logTicks } from '../../web/js/export.js';
+import { plotSvg, linearTicks, logTicks, heatMapSvg } from '../../web/js/export.js';
+import { colour } from '../../web/js/heatmap.js';
 import { runLabels, difference } from '../../web/js/compare.js';
 
 /** The subpaths of each <path> of an SVG string, as [[x, y], ...] lists. */
@@ -77,4 +78,22 @@ test('differences against the first run: absolute and %, none of 0 or of a missi
   assert.deepEqual(difference(-4, -2), { diff: 2, pct: 50 });
   assert.deepEqual(difference(0, 1), { diff: 1, pct: null });
   assert.deepEqual(difference(null, 1), { diff: null, pct: null });
+});
+
+test('heatMapSvg: a cell per map value, coloured by its level below the largest', () => {
+  // time across (3 columns), frequency up (2 rows): the largest value, 60 dB below, nothing
+  const map = { time_s: [0, 0.1, 0.2], frequency_hz: [100, 200], magnitude: [[1, 1e-3], [1e-3, 0], [1e-3, 1e-3]] };
+  const svg = heatMapSvg(map, { range: 60 });
+  const cells = [...svg.matchAll(/<rect x="([\d.]+)" y="([\d.]+)" width="[\d.]+" height="[\d.]+" fill="(rgb\([^)]*\))"\/>/g)];
+  assert.equal(cells.length, 6, 'one rect per cell');
+  const rgb = (x) => { const [r, g, b] = colour(x); return `rgb(${r | 0},${g | 0},${b | 0})`; };
+  // cell order: time i outer, frequency j inner; j = 0 is the lower row
+  assert.equal(cells[0][3], rgb(1), 'the largest value is the top of the scale');
+  assert.equal(cells[1][3], rgb(0), '60 dB below is the bottom');
+  assert.equal(cells[3][3], rgb(0), 'zero is below the range');
+  assert.ok(Number(cells[0][2]) > Number(cells[1][2]), 'frequency goes up');
+  assert.ok(Number(cells[2][1]) > Number(cells[0][1]), 'time goes right');
+  assert.match(svg, />time \(s\)</);
+  assert.match(svg, />−60 dB</);
+  assert.equal(heatMapSvg({ time_s: [0], frequency_hz: [1, 2], magnitude: [[1, 2, 3]] }), null, 'a map that does not fit its axes');
 });

@@ -5,34 +5,19 @@
 // tested) without a browser.
 
 import { fmt } from './dom.js';
+import { ticks, logTicks as heatLogTicks, normaliseMap, colour, indexOf, isLogSpaced } from './heatmap.js';
 
 const esc = (s) => String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
 const num = (v) => (Math.round(v * 100) / 100).toString();
 
-/** About `count` round ticks (1, 2, 5 times a power of ten) covering [min, max]. */
-export function linearTicks(min, max, count = 6) {
-  if (!(max > min)) return Number.isFinite(min) ? [min] : [];
-  const raw = (max - min) / Math.max(1, count);
-  const mag = 10 ** Math.floor(Math.log10(raw));
-  const step = [1, 2, 5, 10].map((k) => k * mag).find((s) => s >= raw) ?? 10 * mag;
-  const out = [];
-  for (let i = Math.ceil(min / step - 1e-9); i * step <= max + step * 1e-9; i++) out.push(Number((i * step).toPrecision(12)));
-  return out;
-}
+/** About `count` round ticks (1, 2, 5 times a power of ten) in [min, max] (the heat map's). */
+export const linearTicks = (min, max, count = 6) => (max > min ? ticks(min, max, count) : Number.isFinite(min) ? [min] : []);
 
-/** Decade ticks in [min, max] (min > 0); with fewer than two decades also 2 and 5 times each. */
+/** Ticks of a log axis in [min, max] (min > 0): 1, 2, 5 per decade, only the decades over two or more. */
 export function logTicks(min, max) {
   if (!(min > 0) || !(max > min)) return [];
-  const out = [];
-  const lo = Math.floor(Math.log10(min)), hi = Math.ceil(Math.log10(max));
-  const few = Math.log10(max / min) < 2;
-  for (let e = lo; e <= hi; e++) {
-    for (const k of few ? [1, 2, 5] : [1]) {
-      const t = Number((k * 10 ** e).toPrecision(12));
-      if (t >= min * (1 - 1e-12) && t <= max * (1 + 1e-12)) out.push(t);
-    }
-  }
-  return out;
+  const all = heatLogTicks(min, max);
+  return Math.log10(max / min) < 2 ? all : all.filter((t) => Number.isInteger(Math.log10(t)) || Math.abs(Math.log10(t) - Math.round(Math.log10(t))) < 1e-9);
 }
 
 /** The finite range of the values of the series (positive only on a log axis). */
@@ -127,6 +112,55 @@ export function plotSvg(spec) {
     out.push(`<text x="${num(x + 28)}" y="${y + 4}">${esc(s.label)}</text>`);
   });
   out.push('</g></svg>');
+  return out.join('\n');
+}
+
+/**
+ * A time-frequency map as an SVG document: one <rect> per cell at the map's own resolution,
+ * coloured as on the page (viridis, dB relative to the map's largest value over `range` dB),
+ * with the axes labelled where the grid's rows and columns are drawn, and the colour bar.
+ */
+export function heatMapSvg(rawMap, { range = 60, title = '', width = 900, height = 420 } = {}) {
+  const map = normaliseMap(rawMap);
+  if (!map) return null;
+  const { rows } = map;
+  const t = map.time_s, fr = map.frequency_hz;
+  const nt = rows.length, nf = rows[0].length;
+  let max = 0;
+  for (const r of rows) for (const v of r) if (v > max) max = v;
+  const f = { left: 70, top: title ? 30 : 10, width: width - 70 - 90, height: height - (title ? 30 : 10) - 45 };
+  const cw = f.width / nt, ch = f.height / nf;
+  const rgb = (x) => { const [r, g, b] = colour(x); return `rgb(${r | 0},${g | 0},${b | 0})`; };
+  const out = [`<svg xmlns="http://www.w3.org/2000/svg" width="${width}" height="${height}" viewBox="0 0 ${width} ${height}" font-family="system-ui, sans-serif" font-size="12">`];
+  out.push(`<rect class="background" x="0" y="0" width="${width}" height="${height}" fill="#fff"/>`);
+  if (title) out.push(`<title>${esc(title)}</title>`, `<text x="${f.left}" y="18" font-size="14" font-weight="bold" fill="#222">${esc(title)}</text>`);
+  out.push('<g class="cells" shape-rendering="crispEdges">');
+  for (let i = 0; i < nt; i++) {
+    for (let j = 0; j < nf; j++) {
+      const v = rows[i][j];
+      const db = v > 0 && max > 0 ? 20 * Math.log10(v / max) : -Infinity;
+      out.push(`<rect x="${num(f.left + i * cw)}" y="${num(f.top + f.height - (j + 1) * ch)}" width="${num(cw + 0.05)}" height="${num(ch + 0.05)}" fill="${rgb(1 + db / range)}"/>`);
+    }
+  }
+  out.push('</g>', `<rect x="${f.left}" y="${f.top}" width="${f.width}" height="${f.height}" fill="none" stroke="#222"/>`);
+  out.push('<g class="tick-labels" fill="#222">');
+  for (const v of ticks(t[0], t[nt - 1], 6)) {
+    const x = f.left + ((indexOf(t, v) + 0.5) / nt) * f.width;
+    out.push(`<text x="${num(x)}" y="${f.top + f.height + 16}" text-anchor="middle">${esc(fmt(v, 3))}</text>`);
+  }
+  const logF = isLogSpaced(fr);
+  for (const v of logF ? heatLogTicks(fr[0], fr[nf - 1]) : ticks(fr[0], fr[nf - 1], 6)) {
+    const y = f.top + f.height - ((indexOf(fr, v) + 0.5) / nf) * f.height;
+    out.push(`<text x="${f.left - 6}" y="${num(y + 4)}" text-anchor="end">${esc(fmt(v, 4))}</text>`);
+  }
+  out.push('</g>');
+  out.push(`<text x="${f.left + f.width / 2}" y="${f.top + f.height + 36}" text-anchor="middle" fill="#222">time (s)</text>`);
+  out.push(`<text transform="translate(14 ${f.top + f.height / 2}) rotate(-90)" text-anchor="middle" fill="#222">${logF ? 'frequency (Hz, log)' : 'frequency (Hz)'}</text>`);
+  const bx = f.left + f.width + 20;
+  out.push(`<defs><linearGradient id="bar" x1="0" x2="0" y1="0" y2="1">${Array.from({ length: 10 }, (_, k) => `<stop offset="${num(k / 9)}" stop-color="${rgb(1 - k / 9)}"/>`).join('')}</linearGradient></defs>`);
+  out.push(`<rect class="colour-bar" x="${bx}" y="${f.top}" width="14" height="${f.height}" fill="url(#bar)"/>`);
+  out.push(`<text x="${bx + 18}" y="${f.top + 8}" fill="#222">0 dB</text><text x="${bx + 18}" y="${f.top + f.height}" fill="#222">−${range} dB</text>`);
+  out.push('</svg>');
   return out.join('\n');
 }
 

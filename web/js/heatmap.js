@@ -10,7 +10,7 @@ const VIRIDIS = [
   [31, 158, 137], [53, 183, 121], [110, 206, 88], [181, 222, 43], [253, 231, 37],
 ];
 
-function colour(t) {
+export function colour(t) {
   const x = Math.min(1, Math.max(0, t)) * (VIRIDIS.length - 1);
   const i = Math.min(VIRIDIS.length - 2, Math.floor(x));
   const f = x - i;
@@ -196,7 +196,7 @@ export class HeatMap {
 }
 
 /** Fractional index of value v in the increasing grid a (linear between grid points). */
-function indexOf(a, v) {
+export function indexOf(a, v) {
   let lo = 0, hi = a.length - 1;
   if (v <= a[0]) return 0;
   if (v >= a[hi]) return hi;
@@ -205,7 +205,7 @@ function indexOf(a, v) {
 }
 
 /** Whether a grid has (nearly) equal ratios rather than equal steps. */
-function isLogSpaced(a) {
+export function isLogSpaced(a) {
   if (a.length < 3 || !(a[0] > 0)) return false;
   const r1 = a[1] / a[0], r2 = a[a.length - 1] / a[a.length - 2];
   const d1 = a[1] - a[0], d2 = a[a.length - 1] - a[a.length - 2];
@@ -213,7 +213,7 @@ function isLogSpaced(a) {
 }
 
 /** 1-2-5 ticks per decade in [a, b]. */
-function logTicks(a, b) {
+export function logTicks(a, b) {
   const out = [];
   for (let e = Math.floor(Math.log10(a)); e <= Math.ceil(Math.log10(b)); e++) {
     for (const m of [1, 2, 5]) { const v = m * 10 ** e; if (v >= a && v <= b) out.push(Number(v.toPrecision(6))); }
@@ -222,7 +222,7 @@ function logTicks(a, b) {
 }
 
 /** About `count` round tick values in [a, b]. */
-function ticks(a, b, count) {
+export function ticks(a, b, count) {
   const span = b - a;
   if (!(span > 0)) return [a];
   const raw = span / count;

@@ -1,6 +1,6 @@
 // The one-page report of a run (issue 13): its configuration in short, the metrics per gear
 // and the main plots as images (the spectra and the time histories of the shaft
-// displacements as SVG rebuilt by plotSvg(), the time-frequency map as PNG from its canvas),
+// displacements as SVG rebuilt by plotSvg(), the time-frequency map by heatMapSvg()),
 // laid out for print (style.css `@media print`): the browser's "Print" / "Save as PDF"
 // makes the PDF. Drawn from the summary and four channel envelopes: no full result.
 
@@ -8,7 +8,7 @@ import * as api from './api.js';
 import { h, fmt } from './dom.js';
 import { GEARS } from './form.js';
 import { PALETTE } from './plots.js';
-import { plotSvg, svgDataUrl } from './export.js';
+import { plotSvg, svgDataUrl, heatMapSvg } from './export.js';
 
 const DISPLACEMENTS = ['x1', 'y1', 'x2', 'y2'];
 
@@ -76,10 +76,10 @@ async function historiesSvg(id, result) {
 }
 
 /**
- * Draws the report of run `id` into `root`. `tfCanvas`: the time-frequency map's canvas, when
- * the result view has drawn it; `onClose` goes back to the result.
+ * Draws the report of run `id` into `root`. `tfChannel`: the channel of the time-frequency map
+ * shown on the result page (else an acceleration); `onClose` goes back to the result.
  */
-export async function renderReport(root, { id, job, result, name, tfCanvas, onClose }) {
+export async function renderReport(root, { id, job, result, name, tfChannel, onClose }) {
   const config = job?.config ?? result?.config;
   const metrics = result?.metrics ?? {};
   const figures = h('div', { class: 'report-figures' }, h('p', { class: 'loading' }, 'Drawing the plots…'));
@@ -111,7 +111,10 @@ export async function renderReport(root, { id, job, result, name, tfCanvas, onCl
   } catch (err) {
     images.push(h('p', {}, `Time histories: ${err.message}`));
   }
-  if (tfCanvas?.width) images.push(h('img', { src: tfCanvas.toDataURL('image/png'), alt: 'Time-frequency map (as on the result page)', class: 'report-plot tf' }));
+  const maps = result?.time_frequency ?? {};
+  const channel = maps[tfChannel] ? tfChannel : Object.keys(maps).find((c) => c.startsWith('accel_')) ?? Object.keys(maps)[0];
+  const tf = channel ? heatMapSvg(maps[channel], { title: `Time-frequency map, ${channel} (dB relative to its largest value)`, width: 900, height: 330 }) : null;
+  if (tf) images.push(h('img', { src: svgDataUrl(tf), alt: `Time-frequency map of ${channel}, in dB relative to its largest value over 60 dB`, class: 'report-plot tf' }));
   figures.replaceChildren(...images);
   root.dataset.ready = 'true';
 }

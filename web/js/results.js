@@ -14,7 +14,7 @@ import * as api from './api.js';
 import { GEARS } from './form.js';
 import { unitsText } from './explain.js';
 import { compareCard, runLabels, RUN_DASH, RUN_COLOURS } from './compare.js';
-import { canvasPng, fileName } from './export.js';
+import { canvasPng, fileName, heatMapSvg } from './export.js';
 
 const SPECTRUM_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
@@ -483,7 +483,11 @@ export class ResultView {
         h('button', {
           type: 'button', class: 'small', id: 'tf-png',
           onclick: async () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.png`, await canvasPng(canvas, { title: `Time-frequency map, ${this.tfChannel}` }), 'image/png'),
-        }, 'PNG')),
+        }, 'PNG'),
+        h('button', {
+          type: 'button', class: 'small', id: 'tf-svg',
+          onclick: () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.svg`, heatMapSvg(maps[this.tfChannel], { range: this.heat.range, title: `Time-frequency map, ${this.tfChannel}` }), 'image/svg+xml'),
+        }, 'SVG')),
       readout, method);
     this.heat = new HeatMap(canvas, readout);
     load();

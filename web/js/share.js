@@ -80,7 +80,7 @@ async function openReport({ id, job, result }) {
   for (const el of ['result-header', 'share-bar', 'result-view']) document.getElementById(el).hidden = true;
   await renderReport(box, {
     id, job, result, name: job?.config?.name ?? '',
-    tfCanvas: document.getElementById('tf-canvas'),
+    tfChannel: document.getElementById('tf-channel')?.value,
     onClose: () => { closeReport(); document.getElementById('report-button')?.focus(); },
   });
   document.getElementById('report-print')?.focus();
