@@ -67,8 +67,8 @@ test('server problems are listed under their fields in plain words, with µm, an
   const { context, page, problems } = await openPage(env.browser, { expectedStatus: [422] });
   await ready(page, `${env.server.base}/`);
 
-  // a negative backlash: the reference gearbox's reference film of that pair (not on the
-  // form) is then "not less than the backlash" as well
+  // a negative backlash: reported on the backlash only (the model no longer also reports the
+  // pair's reference film, which is not on the form, as "not less than the backlash")
   await field(page, 'gear_pairs.3rd.backlash_um').fill('-5');
   const answered = nextSubmission(page);
   await page.click('#run-button');
@@ -87,14 +87,20 @@ test('server problems are listed under their fields in plain words, with µm, an
   const backlash = body.errors.find((e) => e.field === 'gear_pairs.3rd.backlash_um');
   assert.ok(backlash, JSON.stringify(body));
   assert.equal(await page.innerText('#f-gear_pairs_3rd_backlash_um-err'), backlash.message.replace(/\bum\b/g, 'µm'));
-  const film = body.errors.find((e) => e.field === 'gear_pairs.3rd.reference_film_um');
-  if (film) {
-    // off the form: what the field is, where it is set, and that it follows from the backlash
-    const item = await page.locator('#general-errors li', { hasText: 'reference_film_um' }).innerText();
-    assert.match(item, /reference film thickness of this pair for the linearised modes, not on the form: it is set in the JSON editor/);
-    assert.match(item, /follows from the problem of “3rd Backlash \(µm\)”: correcting that clears it/);
-  }
+  assert.equal(body.errors.find((e) => e.field === 'gear_pairs.3rd.reference_film_um'), undefined, JSON.stringify(body));
   assert.doesNotMatch(text, /\bum\b/, 'units are written µm');
+
+  // a valid backlash below the pair's reference film (3.2 µm): a problem of a field that is
+  // not on the form, listed with what it is and where it is set
+  await field(page, 'gear_pairs.3rd.backlash_um').fill('2');
+  const again = nextSubmission(page);
+  await page.click('#run-button');
+  const second = await again;
+  assert.equal(second.status(), 422);
+  const films = (await second.json()).errors.filter((e) => e.field === 'gear_pairs.3rd.reference_film_um');
+  assert.equal(films.length, 1);
+  const item = await page.locator('#general-errors li', { hasText: 'reference_film_um' }).innerText();
+  assert.match(item, /reference film thickness of this pair for the linearised modes, not on the form: it is set in the JSON editor/);
   await page.screenshot({ path: join(artifacts, 'server-errors.png') });
 
   // a parser problem (a text where a number belongs, from the JSON editor) in plain words
