@@ -12,6 +12,8 @@ import { withServers, openPage, artifacts, root } from './harness.mjs';
 import { fmt } from '../../web/js/dom.js';
 
 const env = withServers();
+// Screenshots go to the artifacts; DOCS_SCREENSHOTS=1 writes the docs' pictures (docs/img) instead.
+const shots = process.env.DOCS_SCREENSHOTS ? join(root, 'docs/img') : artifacts;
 const PNG_MAGIC = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
 
 /** Submits a configuration through the API and waits for its result summary. */
@@ -140,9 +142,9 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   for (const ch of ['y1', 'x2', 'y2']) await page.uncheck(`section[aria-labelledby="h-spectra"] input[data-channel="${ch}"]`);
   await page.locator('#compare-card').scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(artifacts, 'compare-page.png'), fullPage: true });
-  await page.locator('#compare-card').screenshot({ path: join(root, 'docs/img/compare-table.png') });
-  await page.locator('#share-bar').screenshot({ path: join(root, 'docs/img/compare-controls.png') });
-  await page.locator('section[aria-labelledby="h-spectra"]').screenshot({ path: join(root, 'docs/img/compare-spectra.png') });
+  await page.locator('#compare-card').screenshot({ path: join(shots, 'compare-table.png') });
+  await page.locator('#share-bar').screenshot({ path: join(shots, 'compare-controls.png') });
+  await page.locator('section[aria-labelledby="h-spectra"]').screenshot({ path: join(shots, 'compare-spectra.png') });
 
   // export: PNG from the canvas, SVG rebuilt with one path per shown series
   const png = await downloaded(page, 'section[aria-labelledby="h-spectra"] .export-png');
@@ -164,7 +166,7 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
       };
     }, svg.bytes.toString('utf8'));
     assert.equal(parsed.error, null, `${plot} SVG parses`);
-    if (plot === 'spectra') writeFileSync(join(root, 'docs/img/export-spectra.svg'), svg.bytes);
+    if (plot === 'spectra') writeFileSync(join(shots, 'export-spectra.svg'), svg.bytes);
     assert.equal(parsed.root, 'svg');
     assert.deepEqual(parsed.paths.map((p) => p.label), shown, `${plot}: one path per shown series`);
     for (const p of parsed.paths.filter((x) => x.label.startsWith('x1'))) assert.ok(p.segments > 50, `${p.label} is drawn (${p.segments})`);
@@ -236,7 +238,7 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   const pdf = await page.pdf({ format: 'A4' });
   writeFileSync(join(artifacts, 'report.pdf'), pdf);
   await page.setViewportSize({ width: 718, height: 1047 });
-  await page.screenshot({ path: join(root, 'docs/img/report-print.png'), fullPage: true });
+  await page.screenshot({ path: join(shots, 'report-print.png'), fullPage: true });
   await page.emulateMedia({ media: 'screen' });
   await page.setViewportSize({ width: 1440, height: 900 });
   const pages = (pdf.toString('latin1').match(/\/Type\s*\/Page[^s]/g) ?? []).length;
