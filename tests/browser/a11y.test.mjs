@@ -80,6 +80,25 @@ test('axe finds nothing serious or critical on any tab', { timeout: 240_000 }, a
   await page.waitForSelector(`#runs-body a[href="/r/${job.id}"]`);
   found.push(...await audit(page, 'Recent runs'));
 
+  await page.click('#tab-study');
+  await page.waitForSelector('#study-builder #study-pick');
+  found.push(...await audit(page, 'Study builder'));
+  // a small grid study, opened by its share link once its maps are drawn
+  const base = await (await context.request.get(`${env.server.base}/api/v1/reference-config`)).json();
+  base.simulation.duration_s = 0.2;
+  base.simulation.discard_s = 0.05;
+  const created = await context.request.post(`${env.server.base}/api/v1/studies`, {
+    data: { name: 'axe', kind: 'grid', base, parameters: [
+      { path: 'gear_pairs.3rd.backlash_um', values: [100, 120] },
+      { path: 'excitation.mean_speed_rpm', values: [750, 850] }] },
+  });
+  assert.equal(created.status(), 202);
+  const study = await created.json();
+  await page.goto(`${env.server.base}/s/${study.id}`);
+  await page.waitForSelector('#study-map');
+  await page.waitForSelector('#study-margin-map');
+  found.push(...await audit(page, 'Study view'));
+
   assert.deepEqual(found, []);
   assert.deepEqual(problems, []);
   await context.close();

@@ -66,7 +66,8 @@ export function gridMap(o) {
       const filled = c.value != null && Number.isFinite(c.value);
       const style = filled && o.scale ? cellColours(o.scale.at(c.value)) : null;
       const text = filled ? fmt(c.value, 3) : (c.done ? 'n/a' : '…');
-      const label = `${rows.path} = ${fmt(rv, 6)}, ${cols.path} = ${fmt(cv, 6)}: ${filled ? fmt(c.value, 6) : (c.done ? 'no value' : 'not done yet')}${c.marked ? ', rattles' : ''}`;
+      // the visible text first (an accessible name must contain it), then the exact value
+      const label = `${text}${filled ? ` (${fmt(c.value, 6)})` : (c.done ? ' (no value)' : ' (not done yet)')} at ${rows.path} = ${fmt(rv, 6)}, ${cols.path} = ${fmt(cv, 6)}${c.marked ? ', rattles' : ''}`;
       const link = h('a', {
         href: c.href, tabindex: '-1', 'aria-label': label, title: label,
         dataset: { index: String(c.index) },
