@@ -131,6 +131,10 @@ pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData
         .collect()
 }
 
+/// Most accepted steps between two progress reports (about a millisecond of computation at
+/// the smallest steps).
+const PROGRESS_STEPS: u32 = 256;
+
 struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
     system: &'a System<GEARBOX_DOF>,
     discard: f64,
@@ -143,6 +147,7 @@ struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
     metrics: MetricsAccumulator,
     progress: F,
     next_progress: f64,
+    steps_since_progress: u32,
     scratch: Evaluation<GEARBOX_DOF>,
 }
 
@@ -223,8 +228,13 @@ impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_
         let floor = self.system.film_floor();
         self.metrics
             .accepted_step(self.discard, prev, next, eval, floor);
-        if next.t >= self.next_progress {
-            self.next_progress = next.t + 1e-3;
+        // Every simulated millisecond, and every PROGRESS_STEPS accepted steps: with tiny
+        // steps a millisecond can take seconds, and a caller's time limit or cancel is
+        // checked here.
+        self.steps_since_progress += 1;
+        if next.t >= self.next_progress || self.steps_since_progress >= PROGRESS_STEPS {
+            self.next_progress = self.next_progress.max(next.t + 1e-3);
+            self.steps_since_progress = 0;
             return (self.progress)(next.t / self.t_end);
         }
         ControlFlow::Continue(())
@@ -233,7 +243,7 @@ impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_
 
 /// Runs the gearbox and returns time histories and metrics (spectra and modes come from
 /// their own modules). `progress` receives the fraction done (0..1) about every simulated
-/// millisecond; returning `Break` cancels the run.
+/// millisecond, and at least every 256 accepted steps; returning `Break` cancels the run.
 pub fn simulate_with(
     gearbox: &Gearbox,
     progress: impl FnMut(f64) -> ControlFlow<()>,
@@ -263,6 +273,7 @@ pub fn simulate_with(
         ),
         progress,
         next_progress: 0.0,
+        steps_since_progress: 0,
         scratch: Evaluation::default(),
     };
     let solver = match sim.integrator {

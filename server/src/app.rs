@@ -133,11 +133,17 @@ pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
     }
     let router = routes::router(AppState(app.clone()));
     let http_shutdown = CancellationToken::new();
-    let http = tokio::spawn(
-        axum::serve(listener, router)
-            .with_graceful_shutdown(http_shutdown.clone().cancelled_owned())
-            .into_future(),
-    );
+    let limits = crate::connections::Limits {
+        header_timeout: app.settings.header_timeout,
+        max_connections: app.settings.max_connections,
+        send_timeout: app.settings.send_timeout,
+    };
+    let http = tokio::spawn(crate::connections::serve(
+        listener,
+        router,
+        limits,
+        http_shutdown.clone(),
+    ));
     tracing::info!(%addr, workers = worker_count, "rattle service started");
     Ok(RunningServer {
         addr,
@@ -164,11 +170,19 @@ impl RunningServer {
         &self.app
     }
 
-    /// Graceful shutdown: stops accepting requests, stops the running simulations and puts
-    /// them back in the queue (the next start resumes them), waits for the workers and
-    /// closes the database.
+    /// Graceful shutdown: stops accepting requests; running simulations that can finish
+    /// within `--shutdown-grace` (at their pace so far) finish and are stored, the others
+    /// stop at once and go back to the queue (the next start runs them again); waits for the
+    /// workers and closes the database.
     pub async fn shutdown(self) {
-        self.app.runner.stop();
+        let grace = self.app.settings.shutdown_grace;
+        self.app.runner.stop_within(grace);
+        let runner = self.app.runner.clone();
+        let late = tokio::spawn(async move {
+            tokio::time::sleep(grace).await;
+            // Whatever still runs goes back to the queue.
+            runner.stop();
+        });
         self.http_shutdown.cancel();
         // Open connections get a moment to finish their requests.
         match tokio::time::timeout(Duration::from_secs(10), self.http).await {
@@ -182,6 +196,7 @@ impl RunningServer {
                 tracing::error!(error = %e, "worker task failed");
             }
         }
+        late.abort();
         self.app.store.close().await;
         tracing::info!("rattle service stopped");
     }

@@ -44,6 +44,27 @@ pub enum ApiError {
         /// The limit, bytes.
         limit: usize,
     },
+    /// The configuration would need more computation than this server allows a job
+    /// (status 422): the fields that drive the cost, each with its value.
+    #[error("{detail}")]
+    OverBudget {
+        /// The estimate against the budget.
+        detail: String,
+        /// The fields that drive the cost.
+        errors: Vec<FieldError>,
+    },
+    /// The body is not `application/json`, or is content-encoded (status 415).
+    #[error("{0}")]
+    UnsupportedMediaType(String),
+    /// The body did not arrive within the body timeout (status 408).
+    #[error("the request body did not arrive within {}", humantime::format_duration(*.0))]
+    RequestTimeout(std::time::Duration),
+    /// The request target is longer than allowed (status 414).
+    #[error("the request target is longer than the limit of {limit} bytes")]
+    UriTooLong {
+        /// The limit, bytes.
+        limit: usize,
+    },
     /// The job queue is full (status 429 with `Retry-After`).
     #[error("the simulation queue is full ({capacity} jobs waiting); retry later")]
     QueueFull {
@@ -114,9 +135,12 @@ impl ApiError {
                 StatusCode::BAD_REQUEST
             }
             ApiError::Gone(_) => StatusCode::GONE,
-            ApiError::Validation(_) | ApiError::IdempotencyKeyReused(_) => {
-                StatusCode::UNPROCESSABLE_ENTITY
-            }
+            ApiError::Validation(_)
+            | ApiError::IdempotencyKeyReused(_)
+            | ApiError::OverBudget { .. } => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ApiError::RequestTimeout(_) => StatusCode::REQUEST_TIMEOUT,
+            ApiError::UriTooLong { .. } => StatusCode::URI_TOO_LONG,
             ApiError::NotFound(_) => StatusCode::NOT_FOUND,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
@@ -140,6 +164,10 @@ impl ApiError {
             ApiError::Conflict(_) => "conflict",
             ApiError::IdempotencyKeyReused(_) => "idempotency-key-reused",
             ApiError::PayloadTooLarge { .. } => "payload-too-large",
+            ApiError::OverBudget { .. } => "over-budget",
+            ApiError::UnsupportedMediaType(_) => "unsupported-media-type",
+            ApiError::RequestTimeout(_) => "request-timeout",
+            ApiError::UriTooLong { .. } => "uri-too-long",
             ApiError::QueueFull { .. } => "queue-full",
             ApiError::Unauthorized => "unauthorized",
             ApiError::MethodNotAllowed => "method-not-allowed",
@@ -169,7 +197,9 @@ impl ApiError {
             other => other.to_string(),
         };
         let errors = match self {
-            ApiError::Validation(errors) | ApiError::BadParameters(errors) => {
+            ApiError::Validation(errors)
+            | ApiError::BadParameters(errors)
+            | ApiError::OverBudget { errors, .. } => {
                 Some(errors.iter().cloned().map(FieldErrorDoc::from).collect())
             }
             ApiError::MalformedJson(e) => Some(vec![e.clone().into()]),
@@ -203,6 +233,9 @@ impl IntoResponse for ApiError {
         match self {
             ApiError::QueueFull { retry_after_s, .. } => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(retry_after_s));
+            }
+            ApiError::UnsupportedMediaType(_) => {
+                headers.insert("accept-post", HeaderValue::from_static("application/json"));
             }
             ApiError::Unauthorized => {
                 headers.insert(

@@ -39,5 +39,26 @@ pub fn parse(bytes: &[u8]) -> Result<Gearbox, ApiError> {
             message: e.to_string(),
         }));
     }
+    require_object(text)?;
     Ok(GearboxConfig::from_json(text)?.validate()?)
+}
+
+/// A well-formed JSON document that is not an object (an array, a number, ...) is refused as
+/// such (422 naming the document), rather than read as a positional struct.
+pub fn require_object(text: &str) -> Result<(), ApiError> {
+    let first = text.trim_start().chars().next();
+    if first == Some('{') {
+        return Ok(());
+    }
+    let kind = match first {
+        Some('[') => "an array",
+        Some('"') => "a string",
+        Some('t' | 'f') => "a boolean",
+        Some('n') => "null",
+        _ => "a number",
+    };
+    Err(ApiError::Validation(vec![FieldError {
+        field: String::new(),
+        message: format!("the document must be a JSON object, got {kind}"),
+    }]))
 }

@@ -10,11 +10,17 @@
 //! - [`jobs`]: the store, the queue and the workers.
 //! - [`error`]: the one error type, answered as `application/problem+json`.
 //! - [`openapi`]: the OpenAPI document.
+//! - [`connections`]: the listener (timeouts, connection cap); [`edge`]: what every request
+//!   must be (body type, size and time, URI length) and the page's headers and files.
+//! - [`budget`]: the compute cost of a configuration, checked at submission.
 //! - [`artifacts`]: the stored form of a run (summary, Parquet files) and reading it.
 
 pub mod app;
 pub mod artifacts;
 pub mod auth;
+pub mod budget;
+pub mod connections;
+pub mod edge;
 pub mod error;
 pub mod gearbox_body;
 pub mod jobs;

@@ -104,3 +104,58 @@ impl ToSchema for SummarySchema {
         Cow::Borrowed("ResultSummary")
     }
 }
+
+/// Adds the answers every operation can get from the layers in front of the handlers
+/// (`edge::guard`): `414` on every operation; on those that take a body `408`, `413` and
+/// `415`; and `405` as a reusable response (for methods a path does not have).
+pub fn add_edge_responses(openapi: &mut OpenApi) {
+    use utoipa::openapi::{ContentBuilder, Ref, ResponseBuilder};
+    let problem = |description: &str| {
+        ResponseBuilder::new()
+            .description(description)
+            .content(
+                crate::error::PROBLEM_JSON,
+                ContentBuilder::new()
+                    .schema(Some(Ref::from_schema_name("Problem")))
+                    .build(),
+            )
+            .build()
+    };
+    for item in openapi.paths.paths.values_mut() {
+        let operations = [
+            (&mut item.get, false),
+            (&mut item.post, true),
+            (&mut item.put, true),
+            (&mut item.patch, true),
+            (&mut item.delete, false),
+        ];
+        for (operation, with_body) in operations {
+            let Some(op) = operation.as_mut() else {
+                continue;
+            };
+            let responses = &mut op.responses.responses;
+            responses
+                .entry("414".into())
+                .or_insert_with(|| problem("Request target longer than 8192 bytes").into());
+            if with_body {
+                responses.entry("408".into()).or_insert_with(|| {
+                    problem("The body did not arrive within the body timeout").into()
+                });
+                responses
+                    .entry("413".into())
+                    .or_insert_with(|| problem("Body larger than the server's limit").into());
+                responses.entry("415".into()).or_insert_with(|| {
+                    problem("The body is not `application/json`, or is content-encoded").into()
+                });
+            }
+        }
+    }
+    openapi
+        .components
+        .get_or_insert_with(Default::default)
+        .responses
+        .insert(
+            "MethodNotAllowed".into(),
+            problem("405: the path exists, not with this method").into(),
+        );
+}

@@ -68,8 +68,38 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_MAX_STUDY_MEMBERS", default_value_t = 1000)]
     pub max_study_members: usize,
 
-    /// Bearer tokens allowed to submit and cancel simulations, comma-separated. Unset or
-    /// empty: anyone may. Reading results by id stays open either way.
+    /// Longest time a client may take to send a request's headers (also the longest a
+    /// connection may sit idle between requests), e.g. `10s`; beyond, the connection is
+    /// closed.
+    #[arg(long, env = "RATTLE_HEADER_TIMEOUT", default_value = "10s", value_parser = parse_duration)]
+    pub header_timeout: Duration,
+
+    /// Longest time a client may take to send a request body, e.g. `30s`; beyond, `408`.
+    #[arg(long, env = "RATTLE_BODY_TIMEOUT", default_value = "30s", value_parser = parse_duration)]
+    pub body_timeout: Duration,
+
+    /// Longest time a client may accept no byte of an answer (a stalled download), e.g.
+    /// `60s`; beyond, the connection is closed.
+    #[arg(long, env = "RATTLE_SEND_TIMEOUT", default_value = "60s", value_parser = parse_duration)]
+    pub send_timeout: Duration,
+
+    /// Most connections open at once; further clients wait in the listen backlog until one
+    /// closes (keep it below the process's file descriptor limit).
+    #[arg(long, env = "RATTLE_MAX_CONNECTIONS", default_value_t = 512)]
+    pub max_connections: usize,
+
+    /// Most estimated compute time a submitted simulation may need (from its integrator,
+    /// step or tolerance and duration; see docs/service.md), e.g. `15m`; beyond, `422`.
+    #[arg(long, env = "RATTLE_JOB_BUDGET", default_value = "15m", value_parser = parse_duration)]
+    pub job_budget: Duration,
+
+    /// On SIGTERM, how long running simulations may take to finish; those that cannot
+    /// finish in time (by their progress so far) go back to the queue at once.
+    #[arg(long, env = "RATTLE_SHUTDOWN_GRACE", default_value = "8s", value_parser = parse_duration)]
+    pub shutdown_grace: Duration,
+
+    /// Bearer tokens allowed to submit and cancel simulations and to list them,
+    /// comma-separated. Unset or empty: anyone may. Reading a run by its id stays open.
     #[arg(
         long,
         env = "RATTLE_API_TOKENS",
@@ -97,6 +127,12 @@ impl Settings {
             max_body_bytes: 256 * 1024,
             max_output_samples: 240_000,
             max_study_members: 1000,
+            header_timeout: Duration::from_secs(10),
+            body_timeout: Duration::from_secs(30),
+            max_connections: 512,
+            send_timeout: Duration::from_secs(60),
+            job_budget: Duration::from_secs(15 * 60),
+            shutdown_grace: Duration::from_secs(8),
             api_tokens: Vec::new(),
         }
     }

@@ -85,8 +85,10 @@ pub struct Job {
     pub progress: f64,
     /// Why a failed job failed.
     pub error: Option<String>,
-    /// How many times a worker started the job.
+    /// Runs of the job that ended by themselves (succeeded or failed), or the one running.
     pub attempts: i64,
+    /// Runs cut short because the process died (found `running` at start-up).
+    pub interruptions: i64,
     /// Submission time, ms since the epoch.
     pub created_at: i64,
     /// Start of the last attempt, ms since the epoch.
@@ -105,6 +107,7 @@ struct JobRow {
     progress: f64,
     error: Option<String>,
     attempts: i64,
+    interruptions: i64,
     created_at: i64,
     started_at: Option<i64>,
     finished_at: Option<i64>,
@@ -128,6 +131,7 @@ impl TryFrom<JobRow> for Job {
             progress: r.progress,
             error: r.error,
             attempts: r.attempts,
+            interruptions: r.interruptions,
             created_at: r.created_at,
             started_at: r.started_at,
             finished_at: r.finished_at,
@@ -136,7 +140,7 @@ impl TryFrom<JobRow> for Job {
 }
 
 const JOB_COLUMNS: &str = "id, status, config_hash, model_version, idempotency_key, progress, \
-                           error, attempts, created_at, started_at, finished_at";
+                           error, attempts, interruptions, created_at, started_at, finished_at";
 
 /// A job to insert.
 #[derive(Debug, Clone)]
@@ -258,6 +262,7 @@ impl Store {
                 progress: 0.0,
                 error: None,
                 attempts: 0,
+                interruptions: 0,
                 created_at: now,
                 started_at: None,
                 finished_at: None,
@@ -305,6 +310,20 @@ impl Store {
         let sql = format!(
             "SELECT {JOB_COLUMNS} FROM simulations WHERE config_hash = $1 \
              AND status = 'succeeded' ORDER BY created_at LIMIT 1"
+        );
+        let row: Option<JobRow> = sqlx::query_as(&sql)
+            .bind(config_hash)
+            .fetch_optional(&self.pool)
+            .await?;
+        row.map(Job::try_from).transpose()
+    }
+
+    /// The oldest queued or running job with this configuration hash (an identical
+    /// submission joins it instead of computing the same thing again).
+    pub async fn find_live(&self, config_hash: &str) -> Result<Option<Job>, sqlx::Error> {
+        let sql = format!(
+            "SELECT {JOB_COLUMNS} FROM simulations WHERE config_hash = $1 \
+             AND status IN ('queued', 'running') ORDER BY created_at LIMIT 1"
         );
         let row: Option<JobRow> = sqlx::query_as(&sql)
             .bind(config_hash)
@@ -431,10 +450,13 @@ impl Store {
         Ok(updated.rows_affected() == 1)
     }
 
-    /// On start-up: jobs left `running` by a previous process go back to the queue.
+    /// On start-up: jobs left `running` by a previous process go back to the queue. Their
+    /// run was cut short by the process dying, not by the job: it counts as an interruption,
+    /// not as an attempt.
     pub async fn recover(&self) -> Result<u64, sqlx::Error> {
         let updated = sqlx::query(
-            "UPDATE simulations SET status = 'queued', progress = 0, started_at = NULL \
+            "UPDATE simulations SET status = 'queued', progress = 0, started_at = NULL, \
+             attempts = attempts - 1, interruptions = interruptions + 1 \
              WHERE status = 'running'",
         )
         .execute(&self.pool)

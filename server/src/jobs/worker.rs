@@ -17,8 +17,10 @@ use std::time::{Duration, Instant};
 use tokio::sync::Notify;
 use tokio_util::sync::CancellationToken;
 
-/// After this many starts a job is given up (it may be killing the process).
-pub const MAX_ATTEMPTS: i64 = 3;
+/// After this many runs cut short by the process dying, a job is given up: it may be what
+/// kills the process. (A process killed from outside, kill -9 or a crash elsewhere, costs
+/// the job no attempt; so the limit is generous.)
+pub const MAX_INTERRUPTIONS: i64 = 10;
 
 /// Why a run was asked to stop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,6 +37,7 @@ enum Stop {
 pub struct RunControl {
     progress: AtomicU64,
     stop: AtomicU8,
+    started: Instant,
 }
 
 impl RunControl {
@@ -42,12 +45,19 @@ impl RunControl {
         RunControl {
             progress: AtomicU64::new(0f64.to_bits()),
             stop: AtomicU8::new(Stop::None as u8),
+            started: Instant::now(),
         }
     }
 
     /// Fraction done, 0..1.
     pub fn progress(&self) -> f64 {
         f64::from_bits(self.progress.load(Ordering::Relaxed))
+    }
+
+    /// Time left at the pace so far (`None` before the first percent: no pace yet).
+    fn remaining(&self) -> Option<Duration> {
+        let p = self.progress();
+        (p >= 0.01).then(|| self.started.elapsed().mul_f64((1.0 - p).max(0.0) / p))
     }
 
     /// Asks the run to stop for `reason`, unless it was already asked for another.
@@ -122,6 +132,20 @@ impl Runner {
         self.typical_run_ms.load(Ordering::Relaxed) as f64 / 1000.0
     }
 
+    /// Seconds until a worker is likely to take the next queued job (a place in the queue
+    /// frees): the least time left of the running jobs at their pace so far, else the typical
+    /// run time; 1 to 3600.
+    pub fn next_free_s(&self) -> u64 {
+        let typical = Duration::from_secs_f64(self.typical_run_s());
+        let soonest = self
+            .lock()
+            .values()
+            .map(|c| c.remaining().unwrap_or(typical))
+            .min()
+            .unwrap_or(typical);
+        soonest.as_secs_f64().ceil().clamp(1.0, 3600.0) as u64
+    }
+
     /// Resolves once shutdown was asked for.
     pub async fn shutdown_requested(&self) {
         self.shutdown.cancelled().await;
@@ -129,9 +153,18 @@ impl Runner {
 
     /// Shutdown: workers take no new jobs, running jobs stop and go back to the queue.
     pub fn stop(&self) {
+        self.stop_within(Duration::ZERO);
+    }
+
+    /// Shutdown with a grace period: workers take no new jobs; running jobs that will not
+    /// finish within `grace` at their pace so far stop now and go back to the queue, the
+    /// others may finish (call [`Runner::stop`] when the grace period is over).
+    pub fn stop_within(&self, grace: Duration) {
         self.stopping.store(true, Ordering::SeqCst);
         for control in self.lock().values() {
-            control.request_stop(Stop::Shutdown);
+            if control.remaining().is_none_or(|left| left > grace) {
+                control.request_stop(Stop::Shutdown);
+            }
         }
         self.shutdown.cancel();
     }
@@ -236,9 +269,10 @@ async fn store_artifacts(
 
 async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed: Claimed) {
     let id = claimed.job.id.clone();
-    let outcome = if claimed.job.attempts > MAX_ATTEMPTS {
+    let outcome = if claimed.job.interruptions >= MAX_INTERRUPTIONS {
         Outcome::Failed(format!(
-            "given up after {MAX_ATTEMPTS} attempts: the server stopped during every run"
+            "given up after {MAX_INTERRUPTIONS} runs cut short by the server process dying \
+             (it may be this job that kills it)"
         ))
     } else {
         match Gearbox::from_json(&claimed.config) {
@@ -246,7 +280,8 @@ async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed:
             // stricter.
             Err(errors) => Outcome::Failed(errors.to_string()),
             Ok(gearbox) => {
-                tracing::info!(job = %id, attempt = claimed.job.attempts, "simulation started");
+                tracing::info!(job = %id, interruptions = claimed.job.interruptions,
+                    "simulation started");
                 let control = runner.register(&id);
                 let started = Instant::now();
                 let outcome = simulate(

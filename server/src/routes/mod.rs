@@ -11,6 +11,7 @@ pub mod simulations;
 pub mod studies;
 
 use crate::app::AppState;
+use crate::edge;
 use crate::error::ApiError;
 use crate::openapi;
 use axum::extract::DefaultBodyLimit;
@@ -20,7 +21,6 @@ use axum::{Extension, Router};
 use std::sync::Arc;
 use tower_http::compression::CompressionLayer;
 use tower_http::compression::predicate::{DefaultPredicate, NotForContentType, Predicate};
-use tower_http::services::ServeDir;
 use tower_http::set_header::SetResponseHeaderLayer;
 use tower_http::trace::TraceLayer;
 use utoipa_axum::router::OpenApiRouter;
@@ -59,23 +59,32 @@ struct OpenApiJson(Arc<String>);
 
 /// The whole service: API, OpenAPI document, share page and the static web page.
 pub fn router(state: AppState) -> Router {
-    let (api, spec) = api().split_for_parts();
+    let (api, mut spec) = api().split_for_parts();
+    openapi::add_edge_responses(&mut spec);
     let spec = OpenApiJson(Arc::new(spec.to_json().unwrap_or_else(|e| {
         tracing::error!(error = %e, "cannot serialise the OpenAPI document");
         String::from("{}")
     })));
-    let web =
-        ServeDir::new(&state.settings.web_dir).not_found_service(axum::routing::any(|| async {
-            ApiError::NotFound("no such page or resource".to_string())
-        }));
-    api.layer(Extension(spec))
+    let mut router = api
+        .layer(Extension(spec))
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
-        .fallback_service(web)
+        .fallback(edge::page)
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            edge::guard,
+        ))
         .layer(DefaultBodyLimit::max(state.settings.max_body_bytes))
         .layer(SetResponseHeaderLayer::if_not_present(
             header::X_CONTENT_TYPE_OPTIONS,
             HeaderValue::from_static("nosniff"),
-        ))
+        ));
+    for (name, value) in edge::SECURITY_HEADERS {
+        router = router.layer(SetResponseHeaderLayer::if_not_present(
+            header::HeaderName::from_static(name),
+            HeaderValue::from_static(value),
+        ));
+    }
+    router
         // Small dynamic answers only: stored results come compressed already (summary,
         // Parquet) or are compressed where they are written (CSV), off the async threads.
         .layer(

@@ -247,6 +247,7 @@ fn channel_ref(name: &str) -> ChannelRef {
 
 /// Query of the channel endpoint (documentation; parsed by hand to name every bad value).
 #[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
 #[allow(
     dead_code,
     reason = "describes the query for OpenAPI; parsed by `ChannelQuery`"
@@ -262,8 +263,10 @@ struct ChannelParams {
     to_hz: Option<f64>,
     /// At most this many min/max buckets (1 to 100000): a window with more than
     /// `2 x points` samples is answered as an envelope; absent: every sample of the window.
+    #[param(minimum = 1, maximum = 100_000)]
     points: Option<u64>,
     /// `json` (default), `f64` or `f32`: the values as little-endian floats.
+    #[param(pattern = "^(json|f64|f32)$")]
     format: Option<String>,
 }
 
@@ -590,6 +593,7 @@ fn json_response(body: &Value) -> Response {
 
 /// Query of a CSV export.
 #[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct CsvQuery {
     /// Comma-separated channel names (default: all).
     pub channels: Option<String>,
@@ -619,7 +623,7 @@ async fn csv(
         Some(list) => {
             for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
                 if !names.iter().skip(1).any(|n| n == name) {
-                    return Err(ApiError::Validation(vec![FieldError {
+                    return Err(ApiError::BadParameters(vec![FieldError {
                         field: "channels".to_string(),
                         message: format!(
                             "unknown channel {name:?}; the channels are: {}",
@@ -705,7 +709,8 @@ const DOWNLOADS: [(&str, Download); 4] = [
             content_type = "application/problem+json"),
         (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
             content_type = "application/problem+json"),
-        (status = UNPROCESSABLE_ENTITY, description = "Unknown channel (CSV)", body = Problem,
+        (status = BAD_REQUEST, description = "Unknown channel in `channels` (CSV), named \
+            with the channels there are", body = Problem,
             content_type = "application/problem+json"),
     )
 )]

@@ -25,8 +25,11 @@ pub fn router() -> OpenApiRouter<AppState> {
     params(("id" = String, Path, description = "Job id")),
     responses(
         (status = OK, description = "The page", body = String, content_type = "text/html"),
-        (status = NOT_FOUND, description = "No such job (the page), or the page is not \
-            installed (a problem)", body = Problem, content_type = "application/problem+json"),
+        (status = NOT_FOUND, description = "No such job (still the page, `text/html`), or \
+            the page is not installed (a problem)", content(
+                (String = "text/html"),
+                (Problem = "application/problem+json"),
+            )),
     )
 )]
 async fn share_page(

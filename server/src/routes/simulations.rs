@@ -51,11 +51,15 @@ pub struct Simulation {
     pub finished_at: Option<String>,
     /// Why it failed.
     pub error: Option<String>,
-    /// How many times a worker started it (more than one: it was resumed after the
-    /// server stopped during a run).
+    /// Runs of the job that ended by themselves (succeeded or failed, at most 1), or the
+    /// one running. A run cut short by the server process dying does not count.
     pub attempts: i64,
-    /// True when a submission found this identical configuration already computed under the
-    /// same model version: the stored result is returned instead of computing again.
+    /// Runs cut short by the server process dying (kill -9, a crash), each resumed from the
+    /// start by the next process; after 10 the job is given up.
+    pub interruptions: i64,
+    /// True when a submission found this identical configuration already computed (`200`)
+    /// or being computed (`202`) under the same model version: that job is answered instead
+    /// of computing again.
     pub reused: bool,
     /// The validated configuration the job runs (only in `GET /api/v1/simulations/{id}`, not
     /// in lists and submissions): what a shared link's reader opens to edit and run again.
@@ -99,8 +103,10 @@ pub struct SimulationList {
 
 /// Query of the job list.
 #[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct ListQuery {
     /// How many jobs, 1 to 100 (default 20).
+    #[param(minimum = 1, maximum = 100, default = 20)]
     pub limit: Option<u32>,
 }
 
@@ -137,6 +143,7 @@ fn view(state: &AppState, job: Job, reused: bool) -> Simulation {
         finished_at: job.finished_at.map(rfc3339),
         error: job.error,
         attempts: job.attempts,
+        interruptions: job.interruptions,
         reused,
         config: None,
     }
@@ -168,7 +175,9 @@ fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
         .to_str()
         .ok()
         .map(str::trim)
-        .filter(|k| !k.is_empty() && k.len() <= 255)
+        .filter(|k| {
+            !k.is_empty() && k.len() <= 255 && k.bytes().all(|b| (0x20..=0x7e).contains(&b))
+        })
         .ok_or_else(|| {
             ApiError::BadRequest(
                 "the Idempotency-Key header must be 1 to 255 visible ASCII characters".to_string(),
@@ -199,8 +208,10 @@ fn replay(state: &AppState, job: Job, config_hash: &str, key: &str) -> Result<Re
     path = "/api/v1/simulations",
     tag = "simulations",
     request_body(content = GearboxConfigSchema, description = "A gearbox configuration"),
-    params(("Idempotency-Key" = Option<String>, Header,
-        description = "Client-chosen key (1-255 characters) making retries safe")),
+    params(("Idempotency-Key" = Option<String>, Header, min_length = 1, max_length = 255,
+        pattern = r"^[!-~]([ -~]{0,253}[!-~])?$",
+        description = "Client-chosen key making retries safe: 1-255 visible ASCII \
+            characters (spaces inside allowed)")),
     security((), ("bearer" = [])),
     responses(
         (status = ACCEPTED, description = "Queued", body = Simulation,
@@ -214,7 +225,8 @@ fn replay(state: &AppState, job: Job, config_hash: &str, key: &str) -> Result<Re
         (status = PAYLOAD_TOO_LARGE, description = "Body too large", body = Problem,
             content_type = "application/problem+json"),
         (status = UNPROCESSABLE_ENTITY, description = "Invalid configuration (every problem \
-            listed with its field path), or an idempotency key reused with another \
+            listed with its field path), a run estimated above the server's compute budget \
+            (the fields that drive the cost), or an idempotency key reused with another \
             configuration", body = Problem, content_type = "application/problem+json"),
         (status = TOO_MANY_REQUESTS, description = "Queue full", body = Problem,
             content_type = "application/problem+json",
@@ -229,6 +241,7 @@ async fn submit(
 ) -> Result<Response, ApiError> {
     let key = idempotency_key(&headers)?;
     check_output_size(&gearbox, state.settings.max_output_samples)?;
+    crate::budget::check(&gearbox.config().simulation, state.settings.job_budget)?;
     let config = serde_json::to_string(&gearbox).map_err(ApiError::internal)?;
     let config_hash = jobs::config_hash(model::MODEL_VERSION, &config);
     if let Some(key) = &key {
@@ -240,14 +253,20 @@ async fn submit(
         return Ok(with_location(StatusCode::OK, view(&state, job, true)));
     }
     let admission = state.admission.lock().await;
+    // The same computation already queued or running (and no key of its own asked for a job
+    // of its own): join it. Under the admission lock, so that identical submissions
+    // arriving together make one job.
+    if key.is_none() {
+        if let Some(job) = state.store.find_live(&config_hash).await? {
+            return Ok(with_location(StatusCode::ACCEPTED, view(&state, job, true)));
+        }
+    }
     let queued = state.store.count(Status::Queued).await?;
     let capacity = state.settings.queue_capacity;
     if queued >= capacity as u64 {
-        let workers = state.settings.worker_count() as f64;
-        let wait = state.runner.typical_run_s() * (queued as f64 + 1.0) / workers;
         return Err(ApiError::QueueFull {
             capacity,
-            retry_after_s: wait.ceil().clamp(1.0, 3600.0) as u64,
+            retry_after_s: state.runner.next_free_s(),
         });
     }
     let new = NewJob {
@@ -298,20 +317,26 @@ fn check_output_size(gearbox: &model::Gearbox, max_samples: u64) -> Result<(), A
     Ok(())
 }
 
-/// Recent jobs, newest first.
+/// Recent jobs, newest first. Needs a token when the server has tokens: the list would
+/// otherwise hand out every id, and through them every configuration and result (reading
+/// one run by its id stays open, for share links).
 #[utoipa::path(
     get,
     path = "/api/v1/simulations",
     tag = "simulations",
     params(ListQuery),
+    security((), ("bearer" = [])),
     responses(
         (status = OK, description = "Recent jobs", body = SimulationList),
         (status = BAD_REQUEST, description = "Bad limit", body = Problem,
+            content_type = "application/problem+json"),
+        (status = UNAUTHORIZED, description = "Token missing or wrong", body = Problem,
             content_type = "application/problem+json"),
     )
 )]
 async fn list(
     State(state): State<AppState>,
+    _auth: Authorized,
     query: Result<Query<ListQuery>, QueryRejection>,
 ) -> Result<Json<SimulationList>, ApiError> {
     let Query(query) = query?;
@@ -367,6 +392,8 @@ async fn get_simulation(
             content_type = "application/problem+json"),
         (status = CONFLICT, description = "Already succeeded or failed", body = Problem,
             content_type = "application/problem+json"),
+        (status = SERVICE_UNAVAILABLE, description = "The job changed state meanwhile; \
+            try again", body = Problem, content_type = "application/problem+json"),
     )
 )]
 async fn cancel(

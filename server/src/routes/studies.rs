@@ -172,6 +172,9 @@ async fn submit(
 ) -> Result<Response, ApiError> {
     let text = std::str::from_utf8(&body)
         .map_err(|e| ApiError::BadRequest(format!("the body is not UTF-8 text ({e})")))?;
+    if serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok() {
+        crate::gearbox_body::require_object(text)?;
+    }
     let de = &mut serde_json::Deserializer::from_str(text);
     let spec: StudySpec = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
@@ -181,8 +184,24 @@ async fn submit(
         }])
     })?;
     let limit = state.settings.max_study_members;
+    let budget = state.settings.job_budget;
     let (spec, members, margins_json, news) = tokio::task::spawn_blocking(move || {
         let members = spec.members(limit).map_err(problem_of)?;
+        for (i, m) in members.iter().enumerate() {
+            crate::budget::check(&m.gearbox.config().simulation, budget).map_err(|e| match e {
+                ApiError::OverBudget { detail, errors } => ApiError::OverBudget {
+                    detail: format!("member {i}: {detail}"),
+                    errors: errors
+                        .into_iter()
+                        .map(|e| FieldError {
+                            field: format!("members[{i}].{}", e.field),
+                            message: e.message,
+                        })
+                        .collect(),
+                },
+                other => other,
+            })?;
+        }
         let margins = serde_json::to_string(&margins(&members)).map_err(ApiError::internal)?;
         let news = members
             .iter()

@@ -147,7 +147,21 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
             "/api/v1/simulations/{id}/result/time-histories.csv?channels=nope"
         ))
         .await;
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    // Reported as an unknown channel (a bad query parameter), not as a configuration problem.
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "channels");
+    assert!(
+        p["errors"][0]["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("unknown channel \"nope\""),
+        "{p}"
+    );
+    assert!(
+        !p["detail"].as_str().unwrap().contains("configuration"),
+        "{p}"
+    );
 
     // Spectra (full resolution in the files, plot resolution in the summary) and modes.
     let spectra = &summary["spectra"];

@@ -48,8 +48,9 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
     for (i, id) in pending.iter().enumerate() {
         let s = app.wait_final(id, JOB_WAIT).await;
         assert_eq!(s["status"], "succeeded", "{s}");
-        // The first was interrupted mid-run and run again; the others ran once.
-        assert_eq!(s["attempts"], if i == 0 { 2 } else { 1 }, "{s}");
+        // The first was interrupted mid-run and run again: an interruption, not an attempt.
+        assert_eq!(s["attempts"], 1, "{s}");
+        assert_eq!(s["interruptions"], if i == 0 { 1 } else { 0 }, "{s}");
         let r: Value = app
             .get_json(&format!("/api/v1/simulations/{id}/result"))
             .await;
@@ -66,7 +67,12 @@ async fn jobs_survive_a_crash_mid_run_and_results_stay() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn graceful_shutdown_puts_running_jobs_back_in_the_queue() {
-    let app = spawn_app_with(|s| s.workers = Some(1)).await;
+    // No grace period: the run cannot finish in it, so it goes back to the queue at once.
+    let app = spawn_app_with(|s| {
+        s.workers = Some(1);
+        s.shutdown_grace = std::time::Duration::ZERO;
+    })
+    .await;
     let id = app.submit_ok(&long_run("interrupted")).await;
     let queued = app.submit_ok(&config("waiting", 0.03)).await;
     app.wait_until(&id, JOB_WAIT, |s| {
@@ -80,5 +86,6 @@ async fn graceful_shutdown_puts_running_jobs_back_in_the_queue() {
         assert_eq!(s["status"], "succeeded", "{s}");
         // An attempt stopped by a graceful shutdown does not count.
         assert_eq!(s["attempts"], 1, "{s}");
+        assert_eq!(s["interruptions"], 0, "{s}");
     }
 }

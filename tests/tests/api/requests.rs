@@ -220,9 +220,8 @@ async fn tokens_guard_submit_and_cancel_but_not_reads() {
         .as_str()
         .unwrap()
         .to_string();
-    // Reads are open.
+    // Reading a run by its id is open; the list is not (hardening::the_list_needs_a_token_...).
     app.status(&id).await;
-    app.get_json("/api/v1/simulations").await;
     // Cancel needs a token too.
     assert_eq!(app.cancel(&id).await.status(), StatusCode::UNAUTHORIZED);
     let r = app
