@@ -28,6 +28,10 @@ pub struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "parsed once at start-up; the service's settings are simply the largest"
+)]
 enum Command {
     /// Print the reference gearbox configuration (JSON) on standard output.
     ReferenceConfig,

@@ -152,8 +152,9 @@ async fn idle_connections_beyond_the_descriptor_limit_do_not_stop_healthz() {
     let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
     let url = loop {
         let line = lines.next().expect("the child prints its address").unwrap();
-        if let Some(url) = line.strip_prefix("CHILD LISTENING ") {
-            break url.to_string();
+        // libtest prints "test connections::child_server ... " before it, on the same line.
+        if let Some((_, url)) = line.split_once("CHILD LISTENING ") {
+            break url.trim().to_string();
         }
     };
     let addr = addr(&url);
