@@ -420,6 +420,35 @@ mod tests {
         }
     }
 
+    /// A running job `fraction` done after `elapsed`.
+    fn paced(runner: &Runner, id: &str, fraction: f64, elapsed: Duration) -> Arc<RunControl> {
+        let control = Arc::new(RunControl {
+            progress: AtomicU64::new(fraction.to_bits()),
+            stop: AtomicU8::new(Stop::None as u8),
+            started: Instant::now() - elapsed,
+        });
+        runner.lock().insert(id.to_string(), control.clone());
+        control
+    }
+
+    #[test]
+    fn retry_after_is_the_least_time_left_and_the_grace_period_spares_who_can_finish() {
+        let runner = Runner::new(Duration::from_secs(60));
+        // Nothing running: the typical run time (5 s before any run).
+        assert_eq!(runner.next_free_s(), 5);
+        // 10 s left and 20 s left: a place frees in 10 s.
+        let soon = paced(&runner, "soon", 0.5, Duration::from_secs(10));
+        let late = paced(&runner, "late", 0.8, Duration::from_secs(80));
+        let s = runner.next_free_s();
+        assert!((10..=11).contains(&s), "{s}");
+        // A 15 s grace period: the first may finish, the second goes back to the queue.
+        runner.stop_within(Duration::from_secs(15));
+        assert_eq!(soon.stop_reason(), Stop::None);
+        assert_eq!(late.stop_reason(), Stop::Shutdown);
+        runner.stop();
+        assert_eq!(soon.stop_reason(), Stop::Shutdown);
+    }
+
     #[tokio::test]
     async fn a_panic_fails_the_job_with_its_message() {
         let outcome = simulate(
