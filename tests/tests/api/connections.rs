@@ -172,3 +172,45 @@ async fn idle_connections_beyond_the_descriptor_limit_do_not_stop_healthz() {
     let health = health.expect("/healthz answers despite 1100 idle connections");
     assert_eq!(health.status(), 200);
 }
+
+/// A client that stops reading a large answer is disconnected after the send timeout (a
+/// stalled CSV download held its connection and a blocking thread for ever; with the
+/// timeout at an hour this test sees the whole 71 MB arrive).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_client_that_stops_reading_is_disconnected_after_the_send_timeout() {
+    let app = spawn_app_with(|s| s.send_timeout = Duration::from_secs(1)).await;
+    // Long enough that its CSV (tens of MB) cannot sit in the sockets' buffers.
+    let mut c = config("a large CSV", 3.0);
+    c["simulation"]["sample_rate_hz"] = serde_json::json!(20_000.0);
+    let id = app.submit_ok(&c).await;
+    let s = app.wait_final(&id, crate::helpers::JOB_WAIT).await;
+    assert_eq!(s["status"], "succeeded", "{s}");
+    let addr = addr(&app.url);
+    let (text_len, complete) = tokio::task::spawn_blocking(move || {
+        let mut stream = TcpStream::connect(&addr).unwrap();
+        write!(
+            stream,
+            "GET /api/v1/simulations/{id}/result/time-histories.csv HTTP/1.1\r\n\
+             Host: rattle\r\nConnection: close\r\n\r\n"
+        )
+        .unwrap();
+        // Read the head, then stop reading for well beyond the send timeout.
+        let mut head = [0u8; 1024];
+        let _ = stream.read(&mut head).unwrap();
+        std::thread::sleep(Duration::from_secs(6));
+        let mut rest = Vec::new();
+        stream
+            .set_read_timeout(Some(Duration::from_secs(20)))
+            .unwrap();
+        let _ = stream.read_to_end(&mut rest);
+        // Chunked: a complete answer ends with the last, empty chunk.
+        (rest.len(), rest.ends_with(b"0\r\n\r\n"))
+    })
+    .await
+    .unwrap();
+    assert!(
+        !complete,
+        "the whole answer ({text_len} bytes) was still sent"
+    );
+    assert_eq!(app.get_json("/healthz").await["status"], "ok");
+}
