@@ -1,6 +1,6 @@
-//! Optional access control: when the server has tokens (`RATTLE_API_TOKENS`), submitting
-//! and cancelling need `Authorization: Bearer <token>`. Reads stay open to anyone holding
-//! a job id (the ids are unguessable).
+//! Optional access control: when the server has tokens (`RATTLE_API_TOKENS`), submitting,
+//! cancelling and listing jobs need `Authorization: Bearer <token>`. Reading one job by its
+//! id stays open to anyone holding it (the ids are unguessable: share links).
 
 use crate::app::AppState;
 use crate::error::ApiError;

@@ -47,7 +47,8 @@ impl Modify for BearerAuth {
                     .scheme(HttpAuthScheme::Bearer)
                     .description(Some(
                         "Needed to submit and cancel when the server is started with \
-                         RATTLE_API_TOKENS; reads are open.",
+                         RATTLE_API_TOKENS, and to list jobs; reading one job or study \
+                         by its id stays open (share links).",
                     ))
                     .build(),
             ),
