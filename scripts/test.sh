@@ -17,4 +17,5 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
 cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
+bash clients/python/check.sh   # the generated Python client is current and works
 bash tests/browser/run.sh
