@@ -21,9 +21,10 @@ url = sys.argv[1] if len(sys.argv) > 1 else "http://127.0.0.1:8080"
 client = Client(base_url=url, timeout=60.0)
 
 config = reference_config.sync(client=client)
-config["name"] = "python client example"
-config["simulation"]["duration_s"] = 0.3  # a short run; the reference is 1 s
-config["simulation"]["discard_s"] = 0.1
+# A typed model: every field of the configuration, as the OpenAPI document describes it.
+config.name = "python client example"
+config.simulation.duration_s = 0.3  # a short run; the reference is 1 s
+config.simulation.discard_s = 0.1
 job = submit.sync(client=client, body=config)
 print(f"simulation {job.id}: {job.status}, share link {url}{job.links.share}")
 while job.status not in ("succeeded", "failed", "cancelled", "expired"):

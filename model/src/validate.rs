@@ -10,8 +10,26 @@ use crate::config::{
     SimulationConfig, ValidationErrors,
 };
 
+/// The range a numeric field is checked against: what validation's range checks allow,
+/// recorded as they run (so the OpenAPI schema's ranges are validation's own).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldRange {
+    /// Field path, e.g. `simulation.duration_s`.
+    pub field: String,
+    /// Smallest value allowed (excluded when `min_exclusive`).
+    pub min: f64,
+    /// Whether `min` itself is refused.
+    pub min_exclusive: bool,
+    /// Largest value allowed.
+    pub max: f64,
+    /// Unit as validation states it (`s`, `um`, empty).
+    pub unit: String,
+}
+
+#[derive(Default)]
 struct Checker {
     errors: Vec<FieldError>,
+    ranges: Vec<FieldRange>,
 }
 
 impl Checker {
@@ -22,8 +40,19 @@ impl Checker {
         });
     }
 
+    fn record(&mut self, field: &str, min: f64, min_exclusive: bool, max: f64, unit: &str) {
+        self.ranges.push(FieldRange {
+            field: field.to_string(),
+            min,
+            min_exclusive,
+            max,
+            unit: unit.trim().to_string(),
+        });
+    }
+
     /// Checks `min <= value <= max` (and finiteness); returns whether it holds.
     fn range(&mut self, field: &str, value: f64, min: f64, max: f64, unit: &str) -> bool {
+        self.record(field, min, false, max, unit);
         let ok = value.is_finite() && value >= min && value <= max;
         if !ok {
             self.push(
@@ -36,6 +65,7 @@ impl Checker {
 
     /// Checks `min < value <= max`.
     fn positive_range(&mut self, field: &str, value: f64, min: f64, max: f64, unit: &str) {
+        self.record(field, min, true, max, unit);
         if !(value.is_finite() && value > min && value <= max) {
             self.push(
                 field,
@@ -48,47 +78,62 @@ impl Checker {
 impl GearboxConfig {
     /// Checks every field and the relations between them; returns all problems at once.
     pub fn validate(self) -> Result<Gearbox, ValidationErrors> {
-        let mut c = Checker { errors: Vec::new() };
-        for id in MeshId::ALL {
-            check_pair(&mut c, id, self.gear_pairs.get(id));
-        }
-        check_layout(&mut c, &self.gear_pairs);
-        c.positive_range(
-            "input_shaft.inertia_kg_m2",
-            self.input_shaft.inertia_kg_m2,
-            0.0,
-            10.0,
-            " kg m^2",
-        );
-        for (key, shaft) in [
-            ("shaft_1", &self.output_shafts.shaft_1),
-            ("shaft_2", &self.output_shafts.shaft_2),
-        ] {
-            check_shaft(&mut c, &format!("output_shafts.{key}"), shaft);
-        }
-        let eta0 = check_lubricant(&mut c, &self.lubricant);
-        check_excitation(&mut c, &self.excitation);
-        check_physics(&mut c, &self.physics);
-        check_simulation(&mut c, &self.simulation);
-        if self.modal.reference_film == ReferenceFilm::PerMesh {
-            for id in MeshId::ALL {
-                let field = format!("gear_pairs.{id}.reference_film_um");
-                if self.gear_pairs.get(id).reference_film_um.is_none()
-                    && !c.errors.iter().any(|e| e.field == field)
-                {
-                    c.push(
-                        field,
-                        "is required when modal.reference_film is \"per_mesh\" (a film \
-                         thickness from 0.01 to 1000 um)",
-                    );
-                }
-            }
-        }
+        let mut c = Checker::default();
+        let eta0 = check_all(&mut c, &self);
         match eta0 {
             Some(eta0) if c.errors.is_empty() => Ok(Gearbox::checked(self, Lubricant { eta0 })),
             _ => Err(ValidationErrors(c.errors)),
         }
     }
+
+    /// The range checks validation makes of this configuration's numeric fields, in the
+    /// order it makes them (a range that depends on other fields is the one for this
+    /// configuration's values).
+    pub fn field_ranges(&self) -> Vec<FieldRange> {
+        let mut c = Checker::default();
+        check_all(&mut c, self);
+        c.ranges
+    }
+}
+
+/// Every check of `validate`; the viscosity at the inlet when the lubricant is valid.
+fn check_all(c: &mut Checker, cfg: &GearboxConfig) -> Option<f64> {
+    for id in MeshId::ALL {
+        check_pair(c, id, cfg.gear_pairs.get(id));
+    }
+    check_layout(c, &cfg.gear_pairs);
+    c.positive_range(
+        "input_shaft.inertia_kg_m2",
+        cfg.input_shaft.inertia_kg_m2,
+        0.0,
+        10.0,
+        " kg m^2",
+    );
+    for (key, shaft) in [
+        ("shaft_1", &cfg.output_shafts.shaft_1),
+        ("shaft_2", &cfg.output_shafts.shaft_2),
+    ] {
+        check_shaft(c, &format!("output_shafts.{key}"), shaft);
+    }
+    let eta0 = check_lubricant(c, &cfg.lubricant);
+    check_excitation(c, &cfg.excitation);
+    check_physics(c, &cfg.physics);
+    check_simulation(c, &cfg.simulation);
+    if cfg.modal.reference_film == ReferenceFilm::PerMesh {
+        for id in MeshId::ALL {
+            let field = format!("gear_pairs.{id}.reference_film_um");
+            if cfg.gear_pairs.get(id).reference_film_um.is_none()
+                && !c.errors.iter().any(|e| e.field == field)
+            {
+                c.push(
+                    field,
+                    "is required when modal.reference_film is \"per_mesh\" (a film \
+                         thickness from 0.01 to 1000 um)",
+                );
+            }
+        }
+    }
+    eta0
 }
 
 fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {

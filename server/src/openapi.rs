@@ -56,21 +56,133 @@ impl Modify for BearerAuth {
     }
 }
 
-/// Schema stand-in for `model::GearboxConfig`.
+/// Schema of `model::GearboxConfig`, field by field, from the model itself: the fields and
+/// their types from the reference configuration, which fields may be left out and their
+/// defaults from the deserializer (the reference parsed without each field in turn), and the
+/// numeric ranges and units from validation's own range checks
+/// (`GearboxConfig::field_ranges`). Relations between fields (a film inside its backlash,
+/// the output size) are validation's alone and answered as `422`.
 pub struct GearboxConfigSchema;
 
 impl PartialSchema for GearboxConfigSchema {
     fn schema() -> RefOr<Schema> {
-        let example = serde_json::to_value(model::reference_config()).ok();
-        ObjectBuilder::new()
-            .description(Some(
+        let reference = model::reference_config();
+        let mut ranges: std::collections::HashMap<String, model::validate::FieldRange> =
+            std::collections::HashMap::new();
+        for r in reference.field_ranges() {
+            // A field checked twice must pass both checks.
+            ranges
+                .entry(r.field.clone())
+                .and_modify(|e| {
+                    if r.min > e.min || (r.min == e.min && r.min_exclusive) {
+                        e.min = r.min;
+                        e.min_exclusive = r.min_exclusive;
+                    }
+                    e.max = e.max.min(r.max);
+                })
+                .or_insert(r);
+        }
+        let root = serde_json::to_value(&reference).unwrap_or_default();
+        let mut schema = field_schema(&root, &root, &mut Vec::new(), &ranges);
+        if let Schema::Object(object) = &mut schema {
+            object.description = Some(
                 "A gearbox configuration, as `GET /api/v1/reference-config` returns it and \
-                 `rattle simulate --config` reads it. Units are in the field names where not \
-                 SI.",
-            ))
-            .examples(example)
-            .into()
+                 `rattle simulate --config` reads it (docs/configuration.md). Units are in \
+                 the field names where not SI; ranges are those validation checks."
+                    .to_string(),
+            );
+            object.examples = vec![root.clone()];
+        }
+        schema.into()
     }
+}
+
+/// The schema of the value at `path` (in `value`, a part of `root`, the reference as JSON).
+fn field_schema(
+    root: &serde_json::Value,
+    value: &serde_json::Value,
+    path: &mut Vec<String>,
+    ranges: &std::collections::HashMap<String, model::validate::FieldRange>,
+) -> Schema {
+    use serde_json::Value;
+    use utoipa::openapi::schema::{ArrayBuilder, SchemaType, Type};
+    let field = path.join(".");
+    match value {
+        Value::Object(map) => {
+            let mut object = ObjectBuilder::new().schema_type(SchemaType::new(Type::Object));
+            for (key, child) in map {
+                path.push(key.clone());
+                let mut schema = field_schema(root, child, path, ranges);
+                match default_of(root, path) {
+                    None => object = object.required(key),
+                    Some(default) => {
+                        if let Schema::Object(o) = &mut schema {
+                            o.default = Some(default);
+                        }
+                    }
+                }
+                path.pop();
+                object = object.property(key, schema);
+            }
+            object.into()
+        }
+        Value::Array(items) => {
+            let item = items.first().map_or_else(
+                || Schema::Object(ObjectBuilder::new().build()),
+                |first| field_schema(root, first, &mut vec![format!("{field}[]")], ranges),
+            );
+            ArrayBuilder::new()
+                .items(utoipa::openapi::schema::ArrayItems::RefOrSchema(Box::new(
+                    RefOr::T(item),
+                )))
+                .into()
+        }
+        Value::Number(n) => {
+            let kind = if n.is_f64() {
+                Type::Number
+            } else {
+                Type::Integer
+            };
+            let mut number = ObjectBuilder::new().schema_type(SchemaType::new(kind));
+            if let Some(r) = ranges.get(&field) {
+                number = if r.min_exclusive {
+                    number.exclusive_minimum(Some(r.min))
+                } else {
+                    number.minimum(Some(r.min))
+                };
+                number = number.maximum(Some(r.max));
+                if !r.unit.is_empty() {
+                    number = number.description(Some(format!("Unit: {}", r.unit)));
+                }
+            }
+            number.into()
+        }
+        Value::Bool(_) => ObjectBuilder::new()
+            .schema_type(SchemaType::new(Type::Boolean))
+            .into(),
+        Value::String(_) => ObjectBuilder::new()
+            .schema_type(SchemaType::new(Type::String))
+            .into(),
+        Value::Null => ObjectBuilder::new().into(),
+    }
+}
+
+/// The default the deserializer gives the field at `path` when it is left out of the
+/// reference; `None` when it may not be left out.
+fn default_of(root: &serde_json::Value, path: &[String]) -> Option<serde_json::Value> {
+    let mut doc = root.clone();
+    let (last, parents) = path.split_last()?;
+    let mut at = &mut doc;
+    for p in parents {
+        at = at.get_mut(p)?;
+    }
+    at.as_object_mut()?.remove(last);
+    let parsed = model::GearboxConfig::from_json(&doc.to_string()).ok()?;
+    let mut value = serde_json::to_value(parsed).ok()?;
+    for p in path {
+        value = value.get_mut(p)?.take();
+    }
+    Some(value)
 }
 
 impl ToSchema for GearboxConfigSchema {

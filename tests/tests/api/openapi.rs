@@ -120,3 +120,67 @@ async fn openapi_document_describes_what_the_server_sends() {
             .is_some()
     );
 }
+
+/// The configuration's schema is field by field, and its ranges are the server's: every
+/// numeric field with a range in the document is refused by the server just above it, with
+/// that field named.
+#[tokio::test]
+async fn the_configuration_schema_has_every_field_and_the_servers_ranges() {
+    let app = spawn_app().await;
+    let doc: serde_json::Value = app.get_json("/api/openapi.json").await;
+    let schema = &doc["components"]["schemas"]["GearboxConfig"];
+    let required = schema["required"].as_array().expect("required fields");
+    assert!(
+        required.contains(&serde_json::json!("gear_pairs")),
+        "{required:?}"
+    );
+    let sim = &schema["properties"]["simulation"];
+    let duration = &sim["properties"]["duration_s"];
+    assert_eq!(duration["type"], "number");
+    assert_eq!(duration["minimum"], 0.001);
+    assert_eq!(duration["maximum"], 60.0);
+    // Left out, the deserializer's default.
+    assert_eq!(sim["properties"]["tolerance"]["default"], 1e-6);
+    assert!(
+        sim["required"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!("duration_s"))
+    );
+    // Walk every field with a maximum; just above it, the server names that field.
+    let mut ranged = Vec::new();
+    fn walk(s: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<(Vec<String>, f64)>) {
+        if let Some(props) = s["properties"].as_object() {
+            for (k, v) in props {
+                path.push(k.clone());
+                walk(v, path, out);
+                path.pop();
+            }
+        } else if let Some(max) = s["maximum"].as_f64() {
+            out.push((path.clone(), max));
+        }
+    }
+    walk(schema, &mut Vec::new(), &mut ranged);
+    assert!(ranged.len() > 20, "{} ranged fields", ranged.len());
+    let reference = serde_json::to_value(model::reference_config()).unwrap();
+    for (path, max) in ranged {
+        let mut c = reference.clone();
+        let mut at = &mut c;
+        for p in &path {
+            at = &mut at[p.as_str()];
+        }
+        *at = serde_json::json!(max * 2.0 + 1.0);
+        let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+        let field = path.join(".");
+        assert_eq!(r.status(), 422, "{field} above its maximum {max}");
+        let p: serde_json::Value = r.json().await.unwrap();
+        assert!(
+            p["errors"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|e| e["field"] == field.as_str()),
+            "{field}: {p}"
+        );
+    }
+}

@@ -5,6 +5,63 @@ from .field_error import FieldError
 from .gate import Gate
 from .gate_failure import GateFailure
 from .gearbox_config import GearboxConfig
+from .gearbox_config_excitation import GearboxConfigExcitation
+from .gearbox_config_excitation_orders_item import GearboxConfigExcitationOrdersItem
+from .gearbox_config_gear_pairs import GearboxConfigGearPairs
+from .gearbox_config_gear_pairs_1_st import GearboxConfigGearPairs1St
+from .gearbox_config_gear_pairs_1_st_needle_bearing import (
+    GearboxConfigGearPairs1StNeedleBearing,
+)
+from .gearbox_config_gear_pairs_2_nd import GearboxConfigGearPairs2Nd
+from .gearbox_config_gear_pairs_2_nd_needle_bearing import (
+    GearboxConfigGearPairs2NdNeedleBearing,
+)
+from .gearbox_config_gear_pairs_3_rd import GearboxConfigGearPairs3Rd
+from .gearbox_config_gear_pairs_3_rd_needle_bearing import (
+    GearboxConfigGearPairs3RdNeedleBearing,
+)
+from .gearbox_config_gear_pairs_4_th import GearboxConfigGearPairs4Th
+from .gearbox_config_gear_pairs_4_th_needle_bearing import (
+    GearboxConfigGearPairs4ThNeedleBearing,
+)
+from .gearbox_config_gear_pairs_5_th import GearboxConfigGearPairs5Th
+from .gearbox_config_gear_pairs_5_th_needle_bearing import (
+    GearboxConfigGearPairs5ThNeedleBearing,
+)
+from .gearbox_config_gear_pairs_6_th import GearboxConfigGearPairs6Th
+from .gearbox_config_gear_pairs_6_th_needle_bearing import (
+    GearboxConfigGearPairs6ThNeedleBearing,
+)
+from .gearbox_config_gear_pairs_reverse import GearboxConfigGearPairsReverse
+from .gearbox_config_gear_pairs_reverse_needle_bearing import (
+    GearboxConfigGearPairsReverseNeedleBearing,
+)
+from .gearbox_config_input_shaft import GearboxConfigInputShaft
+from .gearbox_config_lubricant import GearboxConfigLubricant
+from .gearbox_config_modal import GearboxConfigModal
+from .gearbox_config_output_shafts import GearboxConfigOutputShafts
+from .gearbox_config_output_shafts_shaft_1 import GearboxConfigOutputShaftsShaft1
+from .gearbox_config_output_shafts_shaft_1_bearings_item import (
+    GearboxConfigOutputShaftsShaft1BearingsItem,
+)
+from .gearbox_config_output_shafts_shaft_1_bearings_item_x import (
+    GearboxConfigOutputShaftsShaft1BearingsItemX,
+)
+from .gearbox_config_output_shafts_shaft_1_bearings_item_y import (
+    GearboxConfigOutputShaftsShaft1BearingsItemY,
+)
+from .gearbox_config_output_shafts_shaft_2 import GearboxConfigOutputShaftsShaft2
+from .gearbox_config_output_shafts_shaft_2_bearings_item import (
+    GearboxConfigOutputShaftsShaft2BearingsItem,
+)
+from .gearbox_config_output_shafts_shaft_2_bearings_item_x import (
+    GearboxConfigOutputShaftsShaft2BearingsItemX,
+)
+from .gearbox_config_output_shafts_shaft_2_bearings_item_y import (
+    GearboxConfigOutputShaftsShaft2BearingsItemY,
+)
+from .gearbox_config_physics import GearboxConfigPhysics
+from .gearbox_config_simulation import GearboxConfigSimulation
 from .health import Health
 from .links import Links
 from .modal_response_200 import ModalResponse200
@@ -31,6 +88,37 @@ __all__ = (
     "Gate",
     "GateFailure",
     "GearboxConfig",
+    "GearboxConfigExcitation",
+    "GearboxConfigExcitationOrdersItem",
+    "GearboxConfigGearPairs",
+    "GearboxConfigGearPairs1St",
+    "GearboxConfigGearPairs1StNeedleBearing",
+    "GearboxConfigGearPairs2Nd",
+    "GearboxConfigGearPairs2NdNeedleBearing",
+    "GearboxConfigGearPairs3Rd",
+    "GearboxConfigGearPairs3RdNeedleBearing",
+    "GearboxConfigGearPairs4Th",
+    "GearboxConfigGearPairs4ThNeedleBearing",
+    "GearboxConfigGearPairs5Th",
+    "GearboxConfigGearPairs5ThNeedleBearing",
+    "GearboxConfigGearPairs6Th",
+    "GearboxConfigGearPairs6ThNeedleBearing",
+    "GearboxConfigGearPairsReverse",
+    "GearboxConfigGearPairsReverseNeedleBearing",
+    "GearboxConfigInputShaft",
+    "GearboxConfigLubricant",
+    "GearboxConfigModal",
+    "GearboxConfigOutputShafts",
+    "GearboxConfigOutputShaftsShaft1",
+    "GearboxConfigOutputShaftsShaft1BearingsItem",
+    "GearboxConfigOutputShaftsShaft1BearingsItemX",
+    "GearboxConfigOutputShaftsShaft1BearingsItemY",
+    "GearboxConfigOutputShaftsShaft2",
+    "GearboxConfigOutputShaftsShaft2BearingsItem",
+    "GearboxConfigOutputShaftsShaft2BearingsItemX",
+    "GearboxConfigOutputShaftsShaft2BearingsItemY",
+    "GearboxConfigPhysics",
+    "GearboxConfigSimulation",
     "Health",
     "Links",
     "ModalResponse200",

@@ -1,34 +1,150 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Self, TypeVar
+from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.gearbox_config_excitation import GearboxConfigExcitation
+    from ..models.gearbox_config_gear_pairs import GearboxConfigGearPairs
+    from ..models.gearbox_config_input_shaft import GearboxConfigInputShaft
+    from ..models.gearbox_config_lubricant import GearboxConfigLubricant
+    from ..models.gearbox_config_modal import GearboxConfigModal
+    from ..models.gearbox_config_output_shafts import GearboxConfigOutputShafts
+    from ..models.gearbox_config_physics import GearboxConfigPhysics
+    from ..models.gearbox_config_simulation import GearboxConfigSimulation
+
 
 T = TypeVar("T", bound="GearboxConfig")
 
 
 @_attrs_define
 class GearboxConfig:
-    """A gearbox configuration, as `GET /api/v1/reference-config` returns it and `rattle simulate --config` reads it. Units
-    are in the field names where not SI.
+    """A gearbox configuration, as `GET /api/v1/reference-config` returns it and `rattle simulate --config` reads it
+    (docs/configuration.md). Units are in the field names where not SI; ranges are those validation checks.
 
+        Attributes:
+            excitation (GearboxConfigExcitation):
+            gear_pairs (GearboxConfigGearPairs):
+            input_shaft (GearboxConfigInputShaft):
+            lubricant (GearboxConfigLubricant):
+            output_shafts (GearboxConfigOutputShafts):
+            simulation (GearboxConfigSimulation):
+            modal (GearboxConfigModal | Unset):
+            name (str | Unset):  Default: ''.
+            physics (GearboxConfigPhysics | Unset):
     """
 
+    excitation: GearboxConfigExcitation
+    gear_pairs: GearboxConfigGearPairs
+    input_shaft: GearboxConfigInputShaft
+    lubricant: GearboxConfigLubricant
+    output_shafts: GearboxConfigOutputShafts
+    simulation: GearboxConfigSimulation
+    modal: GearboxConfigModal | Unset = UNSET
+    name: str | Unset = ""
+    physics: GearboxConfigPhysics | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        excitation = self.excitation.to_dict()
+
+        gear_pairs = self.gear_pairs.to_dict()
+
+        input_shaft = self.input_shaft.to_dict()
+
+        lubricant = self.lubricant.to_dict()
+
+        output_shafts = self.output_shafts.to_dict()
+
+        simulation = self.simulation.to_dict()
+
+        modal: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.modal, Unset):
+            modal = self.modal.to_dict()
+
+        name = self.name
+
+        physics: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.physics, Unset):
+            physics = self.physics.to_dict()
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "excitation": excitation,
+                "gear_pairs": gear_pairs,
+                "input_shaft": input_shaft,
+                "lubricant": lubricant,
+                "output_shafts": output_shafts,
+                "simulation": simulation,
+            }
+        )
+        if modal is not UNSET:
+            field_dict["modal"] = modal
+        if name is not UNSET:
+            field_dict["name"] = name
+        if physics is not UNSET:
+            field_dict["physics"] = physics
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.gearbox_config_excitation import GearboxConfigExcitation
+        from ..models.gearbox_config_gear_pairs import GearboxConfigGearPairs
+        from ..models.gearbox_config_input_shaft import GearboxConfigInputShaft
+        from ..models.gearbox_config_lubricant import GearboxConfigLubricant
+        from ..models.gearbox_config_modal import GearboxConfigModal
+        from ..models.gearbox_config_output_shafts import GearboxConfigOutputShafts
+        from ..models.gearbox_config_physics import GearboxConfigPhysics
+        from ..models.gearbox_config_simulation import GearboxConfigSimulation
+
         d = dict(src_dict)
-        gearbox_config = cls()
+        excitation = GearboxConfigExcitation.from_dict(d.pop("excitation"))
+
+        gear_pairs = GearboxConfigGearPairs.from_dict(d.pop("gear_pairs"))
+
+        input_shaft = GearboxConfigInputShaft.from_dict(d.pop("input_shaft"))
+
+        lubricant = GearboxConfigLubricant.from_dict(d.pop("lubricant"))
+
+        output_shafts = GearboxConfigOutputShafts.from_dict(d.pop("output_shafts"))
+
+        simulation = GearboxConfigSimulation.from_dict(d.pop("simulation"))
+
+        _modal = d.pop("modal", UNSET)
+        modal: GearboxConfigModal | Unset
+        if isinstance(_modal, Unset):
+            modal = UNSET
+        else:
+            modal = GearboxConfigModal.from_dict(_modal)
+
+        name = d.pop("name", UNSET)
+
+        _physics = d.pop("physics", UNSET)
+        physics: GearboxConfigPhysics | Unset
+        if isinstance(_physics, Unset):
+            physics = UNSET
+        else:
+            physics = GearboxConfigPhysics.from_dict(_physics)
+
+        gearbox_config = cls(
+            excitation=excitation,
+            gear_pairs=gear_pairs,
+            input_shaft=input_shaft,
+            lubricant=lubricant,
+            output_shafts=output_shafts,
+            simulation=simulation,
+            modal=modal,
+            name=name,
+            physics=physics,
+        )
 
         gearbox_config.additional_properties = d
         return gearbox_config

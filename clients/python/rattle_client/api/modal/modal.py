@@ -95,7 +95,8 @@ def sync_detailed(
 
     Args:
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -126,7 +127,8 @@ def sync(
 
     Args:
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -152,7 +154,8 @@ async def asyncio_detailed(
 
     Args:
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -181,7 +184,8 @@ async def asyncio(
 
     Args:
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

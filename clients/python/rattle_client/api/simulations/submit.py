@@ -118,7 +118,8 @@ def sync_detailed(
     Args:
         idempotency_key (None | str | Unset):
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -155,7 +156,8 @@ def sync(
     Args:
         idempotency_key (None | str | Unset):
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -187,7 +189,8 @@ async def asyncio_detailed(
     Args:
         idempotency_key (None | str | Unset):
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -222,7 +225,8 @@ async def asyncio(
     Args:
         idempotency_key (None | str | Unset):
         body (GearboxConfig): A gearbox configuration, as `GET /api/v1/reference-config` returns
-            it and `rattle simulate --config` reads it. Units are in the field names where not SI.
+            it and `rattle simulate --config` reads it (docs/configuration.md). Units are in the field
+            names where not SI; ranges are those validation checks.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -1,0 +1,89 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, Self, TypeVar
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+if TYPE_CHECKING:
+    from ..models.gearbox_config_output_shafts_shaft_2_bearings_item import (
+        GearboxConfigOutputShaftsShaft2BearingsItem,
+    )
+
+
+T = TypeVar("T", bound="GearboxConfigOutputShaftsShaft2")
+
+
+@_attrs_define
+class GearboxConfigOutputShaftsShaft2:
+    """
+    Attributes:
+        bearings (list[GearboxConfigOutputShaftsShaft2BearingsItem]):
+        mass_kg (float): Unit: kg
+    """
+
+    bearings: list[GearboxConfigOutputShaftsShaft2BearingsItem]
+    mass_kg: float
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        bearings = []
+        for bearings_item_data in self.bearings:
+            bearings_item = bearings_item_data.to_dict()
+            bearings.append(bearings_item)
+
+        mass_kg = self.mass_kg
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "bearings": bearings,
+                "mass_kg": mass_kg,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.gearbox_config_output_shafts_shaft_2_bearings_item import (
+            GearboxConfigOutputShaftsShaft2BearingsItem,
+        )
+
+        d = dict(src_dict)
+        bearings = []
+        _bearings = d.pop("bearings")
+        for bearings_item_data in _bearings:
+            bearings_item = GearboxConfigOutputShaftsShaft2BearingsItem.from_dict(
+                bearings_item_data
+            )
+
+            bearings.append(bearings_item)
+
+        mass_kg = d.pop("mass_kg")
+
+        gearbox_config_output_shafts_shaft_2 = cls(
+            bearings=bearings,
+            mass_kg=mass_kg,
+        )
+
+        gearbox_config_output_shafts_shaft_2.additional_properties = d
+        return gearbox_config_output_shafts_shaft_2
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties
