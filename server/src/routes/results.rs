@@ -704,7 +704,10 @@ const DOWNLOADS: [(&str, Download); 4] = [
     ),
     responses(
         (status = OK, description = "Parquet (`application/vnd.apache.parquet`, ranges \
-            supported) or CSV (`text/csv`)", body = String),
+            supported) or CSV (`text/csv`)", content(
+                (String = "application/vnd.apache.parquet"),
+                (String = "text/csv"),
+            )),
         (status = NOT_FOUND, description = "No such job or file", body = Problem,
             content_type = "application/problem+json"),
         (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,

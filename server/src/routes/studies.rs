@@ -388,7 +388,7 @@ async fn view(state: &AppState, id: &str, fail_if: Option<&str>) -> Result<Study
     path = "/api/v1/studies/presets",
     tag = "studies",
     responses((status = OK, description = "The templates (name, description, spec)",
-        body = Object)),
+        body = [Object])),
 )]
 async fn presets() -> Json<Vec<model::study::Preset>> {
     Json(model::study::presets())

@@ -66,7 +66,7 @@ from .health import Health
 from .links import Links
 from .modal_response_200 import ModalResponse200
 from .openapi_json_response_200 import OpenapiJsonResponse200
-from .presets_response_200 import PresetsResponse200
+from .presets_response_200_item import PresetsResponse200Item
 from .problem import Problem
 from .progress import Progress
 from .result_summary import ResultSummary
@@ -123,7 +123,7 @@ __all__ = (
     "Links",
     "ModalResponse200",
     "OpenapiJsonResponse200",
-    "PresetsResponse200",
+    "PresetsResponse200Item",
     "Problem",
     "Progress",
     "ResultSummary",

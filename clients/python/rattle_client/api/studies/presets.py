@@ -5,7 +5,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.presets_response_200 import PresetsResponse200
+from ...models.presets_response_200_item import PresetsResponse200Item
 from ...models.problem import Problem
 from ...types import Response
 
@@ -22,9 +22,14 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> PresetsResponse200 | Problem | None:
+) -> Problem | list[PresetsResponse200Item] | None:
     if response.status_code == 200:
-        response_200 = PresetsResponse200.from_dict(response.json())
+        response_200 = []
+        _response_200 = response.json()
+        for response_200_item_data in _response_200:
+            response_200_item = PresetsResponse200Item.from_dict(response_200_item_data)
+
+            response_200.append(response_200_item)
 
         return response_200
 
@@ -41,7 +46,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[PresetsResponse200 | Problem]:
+) -> Response[Problem | list[PresetsResponse200Item]]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -53,7 +58,7 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[PresetsResponse200 | Problem]:
+) -> Response[Problem | list[PresetsResponse200Item]]:
     """Study templates: the idle-rattle test conditions of SAE J2555 (cold, intermediate and
     hot oil; idle speed low and high; with and without accessory load) and production
     scatter, each a study on the reference gearbox to edit and submit.
@@ -63,7 +68,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[PresetsResponse200 | Problem]
+        Response[Problem | list[PresetsResponse200Item]]
     """
 
     kwargs = _get_kwargs()
@@ -78,7 +83,7 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> PresetsResponse200 | Problem | None:
+) -> Problem | list[PresetsResponse200Item] | None:
     """Study templates: the idle-rattle test conditions of SAE J2555 (cold, intermediate and
     hot oil; idle speed low and high; with and without accessory load) and production
     scatter, each a study on the reference gearbox to edit and submit.
@@ -88,7 +93,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        PresetsResponse200 | Problem
+        Problem | list[PresetsResponse200Item]
     """
 
     return sync_detailed(
@@ -99,7 +104,7 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[PresetsResponse200 | Problem]:
+) -> Response[Problem | list[PresetsResponse200Item]]:
     """Study templates: the idle-rattle test conditions of SAE J2555 (cold, intermediate and
     hot oil; idle speed low and high; with and without accessory load) and production
     scatter, each a study on the reference gearbox to edit and submit.
@@ -109,7 +114,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[PresetsResponse200 | Problem]
+        Response[Problem | list[PresetsResponse200Item]]
     """
 
     kwargs = _get_kwargs()
@@ -122,7 +127,7 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> PresetsResponse200 | Problem | None:
+) -> Problem | list[PresetsResponse200Item] | None:
     """Study templates: the idle-rattle test conditions of SAE J2555 (cold, intermediate and
     hot oil; idle speed low and high; with and without accessory load) and production
     scatter, each a study on the reference gearbox to edit and submit.
@@ -132,7 +137,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        PresetsResponse200 | Problem
+        Problem | list[PresetsResponse200Item]
     """
 
     return (

@@ -6,11 +6,11 @@ from typing import Any, Self, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="PresetsResponse200")
+T = TypeVar("T", bound="PresetsResponse200Item")
 
 
 @_attrs_define
-class PresetsResponse200:
+class PresetsResponse200Item:
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -23,10 +23,10 @@ class PresetsResponse200:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
-        presets_response_200 = cls()
+        presets_response_200_item = cls()
 
-        presets_response_200.additional_properties = d
-        return presets_response_200
+        presets_response_200_item.additional_properties = d
+        return presets_response_200_item
 
     @property
     def additional_keys(self) -> list[str]:
