@@ -11,6 +11,9 @@
 //! - [`jobs`]: the store, the queue and the workers.
 //! - [`error`]: the one error type, answered as `application/problem+json`.
 //! - [`openapi`]: the OpenAPI document.
+//! - [`connections`]: the listener (timeouts, connection cap); [`edge`]: what every request
+//!   must be (body type, size and time, URI length) and the page's headers and files.
+//! - [`budget`]: the compute cost of a configuration, checked at submission.
 //! - [`artifacts`]: the stored form of a run (summary, Parquet files) and reading it.
 //! - [`audio`]: a channel rendered as a WAV file.
 
@@ -19,6 +22,9 @@ pub mod app;
 pub mod artifacts;
 pub mod audio;
 pub mod auth;
+pub mod budget;
+pub mod connections;
+pub mod edge;
 pub mod error;
 pub mod gearbox_body;
 pub mod jobs;

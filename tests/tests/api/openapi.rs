@@ -62,3 +62,130 @@ async fn openapi_document_is_valid_and_complete() {
     }
     assert!(components.security_schemes.contains_key("bearer"));
 }
+
+/// Issue 15: query parameters are query parameters with their ranges, every status and
+/// content type the server sends is listed, headers have their patterns.
+#[tokio::test]
+async fn openapi_document_describes_what_the_server_sends() {
+    let app = spawn_app().await;
+    let doc: serde_json::Value = app.get_json("/api/openapi.json").await;
+    let op = |path: &str, method: &str| doc["paths"][path][method].clone();
+    let param = |op: &serde_json::Value, name: &str| {
+        op["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == name)
+            .unwrap_or_else(|| panic!("parameter {name} in {op}"))
+            .clone()
+    };
+    let list = op("/api/v1/simulations", "get");
+    let limit = param(&list, "limit");
+    assert_eq!(limit["in"], "query");
+    assert_eq!(limit["required"], false);
+    assert_eq!(limit["schema"]["minimum"], 1);
+    assert_eq!(limit["schema"]["maximum"], 100);
+    assert!(
+        list["responses"].get("401").is_some(),
+        "the list needs a token"
+    );
+    let download = op("/api/v1/simulations/{id}/result/{file}", "get");
+    assert_eq!(param(&download, "channels")["in"], "query");
+    let channel = op("/api/v1/simulations/{id}/channels/{name}", "get");
+    for name in ["from_s", "to_s", "points", "format"] {
+        assert_eq!(param(&channel, name)["in"], "query", "{name}");
+    }
+    assert_eq!(param(&channel, "points")["schema"]["maximum"], 100_000);
+    let share = op("/r/{id}", "get");
+    let content = &share["responses"]["404"]["content"];
+    assert!(content.get("text/html").is_some(), "{content}");
+    assert!(
+        content.get("application/problem+json").is_some(),
+        "{content}"
+    );
+    let cancel = op("/api/v1/simulations/{id}/cancel", "post");
+    assert!(cancel["responses"].get("503").is_some());
+    let submit = op("/api/v1/simulations", "post");
+    for status in ["408", "413", "414", "415", "422", "429"] {
+        let r = &submit["responses"][status];
+        assert!(
+            r["content"].get("application/problem+json").is_some(),
+            "POST /api/v1/simulations {status}: {r}"
+        );
+    }
+    assert!(op("/healthz", "get")["responses"].get("414").is_some());
+    let key = param(&submit, "Idempotency-Key");
+    assert_eq!(key["in"], "header");
+    assert_eq!(key["schema"]["maxLength"], 255);
+    assert_eq!(key["schema"]["minLength"], 1);
+    assert!(key["schema"]["pattern"].is_string(), "{key}");
+    assert!(
+        doc["components"]["responses"]
+            .get("MethodNotAllowed")
+            .is_some()
+    );
+}
+
+/// The configuration's schema is field by field, and its ranges are the server's: every
+/// numeric field with a range in the document is refused by the server just above it, with
+/// that field named.
+#[tokio::test]
+async fn the_configuration_schema_has_every_field_and_the_servers_ranges() {
+    let app = spawn_app().await;
+    let doc: serde_json::Value = app.get_json("/api/openapi.json").await;
+    let schema = &doc["components"]["schemas"]["GearboxConfig"];
+    let required = schema["required"].as_array().expect("required fields");
+    assert!(
+        required.contains(&serde_json::json!("gear_pairs")),
+        "{required:?}"
+    );
+    let sim = &schema["properties"]["simulation"];
+    let duration = &sim["properties"]["duration_s"];
+    assert_eq!(duration["type"], "number");
+    assert_eq!(duration["minimum"], 0.001);
+    assert_eq!(duration["maximum"], 60.0);
+    // Left out, the deserializer's default.
+    assert_eq!(sim["properties"]["tolerance"]["default"], 1e-6);
+    assert!(
+        sim["required"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!("duration_s"))
+    );
+    // Walk every field with a maximum; just above it, the server names that field.
+    let mut ranged = Vec::new();
+    fn walk(s: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<(Vec<String>, f64)>) {
+        if let Some(props) = s["properties"].as_object() {
+            for (k, v) in props {
+                path.push(k.clone());
+                walk(v, path, out);
+                path.pop();
+            }
+        } else if let Some(max) = s["maximum"].as_f64() {
+            out.push((path.clone(), max));
+        }
+    }
+    walk(schema, &mut Vec::new(), &mut ranged);
+    assert!(ranged.len() > 20, "{} ranged fields", ranged.len());
+    let reference = serde_json::to_value(model::reference_config()).unwrap();
+    for (path, max) in ranged {
+        let mut c = reference.clone();
+        let mut at = &mut c;
+        for p in &path {
+            at = &mut at[p.as_str()];
+        }
+        *at = serde_json::json!(max * 2.0 + 1.0);
+        let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+        let field = path.join(".");
+        assert_eq!(r.status(), 422, "{field} above its maximum {max}");
+        let p: serde_json::Value = r.json().await.unwrap();
+        assert!(
+            p["errors"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|e| e["field"] == field.as_str()),
+            "{field}: {p}"
+        );
+    }
+}
