@@ -63,6 +63,7 @@ from .gearbox_config_output_shafts_shaft_2_bearings_item_y import (
 from .gearbox_config_physics import GearboxConfigPhysics
 from .gearbox_config_simulation import GearboxConfigSimulation
 from .health import Health
+from .impacts_response_200 import ImpactsResponse200
 from .links import Links
 from .modal_response_200 import ModalResponse200
 from .openapi_json_response_200 import OpenapiJsonResponse200
@@ -120,6 +121,7 @@ __all__ = (
     "GearboxConfigPhysics",
     "GearboxConfigSimulation",
     "Health",
+    "ImpactsResponse200",
     "Links",
     "ModalResponse200",
     "OpenapiJsonResponse200",

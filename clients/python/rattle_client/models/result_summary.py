@@ -16,7 +16,9 @@ class ResultSummary:
     `sample_count`, `start_s`, `end_s`); `channels` (the index of `/channels/{name}`: `name`, `unit`, `kind`, `group`,
     `axis`, `sample_rate_hz` or `resolution_hz`, `sample_count`, `first`, `last`); `spectra` (`frequency_hz`,
     `channels`: max-pooled to at most 1024 points, 5 significant digits) and `time_frequency` (maps max-pooled to at
-    most 64 x 64). See docs/service.md.
+    most 64 x 64); `orders` (engine speed, firing order and harmonics, mesh orders one mark per distinct frequency),
+    `resonances` (per spectrum, the firing comb grouped into resonances) and `levels` (ISO 1683 references, A-weighting
+    at each plot frequency, 1/3-octave band levels). See docs/service.md.
 
     """
 
