@@ -24,7 +24,7 @@ async function audit(page, what) {
 }
 
 test('axe finds nothing serious or critical on any tab', { timeout: 240_000 }, async () => {
-  const { context, page, problems } = await openPage(env.browser, { expectedStatus: [422] });
+  const { context, page, problems } = await openPage(env.browser, { expectedStatus: [422], bypassCSP: true });
   await ready(page, `${env.server.base}/`);
   const found = [];
   found.push(...await audit(page, 'Configure'));

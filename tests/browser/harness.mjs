@@ -68,10 +68,11 @@ export async function launchBrowser() {
 /**
  * A new context and page that collect any page error, failed request or console error in
  * `problems`; `expectedStatus` lists the HTTP statuses the test provokes (the browser logs
- * every 4xx/5xx answer as a console error).
+ * every 4xx/5xx answer as a console error); `bypassCSP` lets a test inject a script (axe-core)
+ * that the page's Content-Security-Policy would refuse.
  */
-export async function openPage(browser, { viewport = { width: 1440, height: 900 }, expectedStatus = [422, 501], context: existing } = {}) {
-  const context = existing ?? await browser.newContext({ viewport });
+export async function openPage(browser, { viewport = { width: 1440, height: 900 }, expectedStatus = [422, 501], context: existing, bypassCSP = false } = {}) {
+  const context = existing ?? await browser.newContext({ viewport, bypassCSP });
   const page = await context.newPage();
   const problems = [];
   const provoked = new RegExp(`status of (${expectedStatus.join('|')})`);

@@ -40,7 +40,7 @@ let run;
 const close = (a, b, tol) => Math.abs(a - b) <= tol;
 
 test('levels, orders, resonances, impact log, rattle view and sound', { timeout: 600_000 }, async () => {
-  const { context, page, problems } = await openPage(env.browser);
+  const { context, page, problems } = await openPage(env.browser, { bypassCSP: true });
   run = await referenceRun(context);
   const s = run.summary;
   await page.goto(`${env.server.base}/r/${run.id}`);

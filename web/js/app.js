@@ -354,7 +354,7 @@ async function watchJob(id, first) {
   }
   bar.dataset.state = 'done';
   $('cancel-run').hidden = true;
-  refreshRuns();
+  if (!$('panel-runs').hidden) refreshRuns();
   if (final.status === 'succeeded') {
     announce('Simulation finished');
     await openResult(id, { push: true, job: final });
@@ -670,7 +670,7 @@ async function main() {
   route();
   await loadReference();
   await studyBuilder.load();
-  refreshRuns();
+  // the runs list is fetched when its tab is shown (it may need a token: no 401 at start-up)
   document.body.dataset.ready = 'true';
 }
 
