@@ -32,7 +32,7 @@
 //!   which stand 10 dB above the comb further away: one resonance, about 1640-1900 Hz.)
 
 use crate::config::MeshId;
-use crate::spectrum::{PeakOptions, find_peaks};
+use crate::spectrum::{PeakOptions, find_peaks_in_bins};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -268,7 +268,12 @@ pub fn group_resonances(
                 min_separation_hz: 0.0,
                 frequency_range_hz: Some((lo, hi)),
             };
-            let (f, a) = match find_peaks(frequency_hz, amplitude, &options).first() {
+            // Only the bins of this line's window: the same peaks as over the whole axis,
+            // without scanning it once per harmonic.
+            let bin = |f: f64| ((f - frequency_hz[0]) / df).max(0.0);
+            let bins = (bin(lo).floor() as usize)..(bin(hi).ceil() as usize + 1);
+            let peak = find_peaks_in_bins(frequency_hz, amplitude, bins, &options);
+            let (f, a) = match peak.first() {
                 Some(p) => (p.frequency_hz, p.amplitude),
                 None => (centre, 0.0),
             };

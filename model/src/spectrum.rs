@@ -352,6 +352,18 @@ pub fn hann_kernel(d: f64) -> f64 {
 /// `frequency_hz` must be the uniform axis of the spectrum (same length as `amplitude`).
 /// Apply it to full-resolution spectra, not to [`Spectra::decimated`] ones.
 pub fn find_peaks(frequency_hz: &[f64], amplitude: &[f64], options: &PeakOptions) -> Vec<Peak> {
+    find_peaks_in_bins(frequency_hz, amplitude, 0..usize::MAX, options)
+}
+
+/// [`find_peaks`] among the bins `bins` only (clamped to the axis): the same peaks as over
+/// the whole axis restricted to those bins, for a caller that looks at many small windows of
+/// one long spectrum.
+pub fn find_peaks_in_bins(
+    frequency_hz: &[f64],
+    amplitude: &[f64],
+    bins: std::ops::Range<usize>,
+    options: &PeakOptions,
+) -> Vec<Peak> {
     let n = amplitude.len().min(frequency_hz.len());
     if n < 3 || options.max_peaks == 0 {
         return Vec::new();
@@ -362,7 +374,7 @@ pub fn find_peaks(frequency_hz: &[f64], amplitude: &[f64], options: &PeakOptions
             .frequency_range_hz
             .is_none_or(|(lo, hi)| f >= lo && f <= hi)
     };
-    let mut maxima: Vec<usize> = (1..n - 1)
+    let mut maxima: Vec<usize> = (bins.start.max(1)..bins.end.min(n - 1))
         .filter(|&k| {
             amplitude[k] > amplitude[k - 1]
                 && amplitude[k] >= amplitude[k + 1]

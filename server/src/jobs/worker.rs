@@ -258,8 +258,16 @@ async fn store_artifacts(
     let (artifacts, id) = (artifacts.clone(), id.to_string());
     on_own_thread(move || {
         std::panic::catch_unwind(AssertUnwindSafe(|| {
+            let start = std::time::Instant::now();
             let data = RunData::from_result(*result).map_err(|e| e.to_string())?;
-            artifacts.write(&id, &data).map_err(|e| e.to_string())
+            let split = start.elapsed();
+            let written = artifacts.write(&id, &data).map_err(|e| e.to_string());
+            tracing::debug!(
+                split_s = split.as_secs_f64(),
+                write_s = (start.elapsed() - split).as_secs_f64(),
+                "result split and its files written"
+            );
+            written
         }))
         .map_err(|p| format!("panicked: {}", panic_message(p.as_ref())))?
     })
