@@ -289,7 +289,7 @@ impl BandLevel {
 /// The 1/3-octave band mean squares of a one-sided Hann peak-amplitude spectrum (see the
 /// module docs): per band `sum(g_k^2 a_k^2 / 2) / 1.5` over its bins, `g_k` the
 /// A-weighting gain with `a_weighted`, else 1. Only bands whose upper edge lies below the
-/// last bin's frequency.
+/// last bin's frequency. `frequency_hz` ascends, as a spectrum's axis does.
 pub fn third_octave_levels(
     frequency_hz: &[f64],
     amplitude: &[f64],
@@ -299,13 +299,15 @@ pub fn third_octave_levels(
     third_octaves_up_to(last)
         .into_iter()
         .map(|band| {
+            // The band's bins, found on the ascending axis (not by scanning it per band).
+            let n = frequency_hz.len().min(amplitude.len());
+            let lo = frequency_hz[..n].partition_point(|&f| f < band.lower_hz);
+            let hi = lo + frequency_hz[lo..n].partition_point(|&f| f < band.upper_hz);
             let (mut bins, mut sum) = (0, 0.0);
-            for (&f, &a) in frequency_hz.iter().zip(amplitude) {
-                if f >= band.lower_hz && f < band.upper_hz {
-                    let g = if a_weighted { a_weighting_gain(f) } else { 1.0 };
-                    bins += 1;
-                    sum += 0.5 * (g * a).powi(2);
-                }
+            for (&f, &a) in frequency_hz[lo..hi].iter().zip(&amplitude[lo..hi]) {
+                let g = if a_weighted { a_weighting_gain(f) } else { 1.0 };
+                bins += 1;
+                sum += 0.5 * (g * a).powi(2);
             }
             BandLevel {
                 band,
