@@ -2,6 +2,7 @@
 //! graceful shutdown.
 
 use crate::artifacts::Artifacts;
+use crate::jobs::store::{Backend, JOBS_CHANNEL, redact};
 use crate::jobs::{Runner, Store, worker};
 use crate::routes;
 use crate::settings::Settings;
@@ -50,6 +51,10 @@ impl std::ops::Deref for AppState {
 /// Why the server could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum StartError {
+    /// The settings cannot work (an unsupported database URL, workers without a shared
+    /// database, ...).
+    #[error("{0}")]
+    Settings(String),
     /// The database could not be opened or migrated.
     #[error("cannot open the database {url}: {source}")]
     Database {
@@ -78,21 +83,101 @@ pub struct RunningServer {
     workers: Vec<JoinHandle<()>>,
 }
 
+/// The job side of a process (a server or a `rattle worker`): the store, the runner, the
+/// runs' files, and the workers' tasks.
+#[derive(Debug)]
+pub struct Jobs {
+    /// Jobs and results.
+    pub store: Store,
+    /// Running jobs and the workers' wake-up.
+    pub runner: Arc<Runner>,
+    /// The runs' Parquet files.
+    pub artifacts: Artifacts,
+    /// The workers (and the listener that wakes them).
+    pub tasks: Vec<JoinHandle<()>>,
+}
+
+/// Opens the database (refusing an unsupported URL), puts jobs a previous process left
+/// running back in the queue (SQLite: its one process), and starts `settings.worker_count()`
+/// workers, woken by `LISTEN/NOTIFY` on PostgreSQL (with polling as the fallback).
+pub async fn start_jobs(settings: &Settings) -> Result<Jobs, StartError> {
+    let url = settings.database_url();
+    let backend = Backend::of_url(&url).map_err(StartError::Settings)?;
+    let database = |source| StartError::Database {
+        url: redact(&url),
+        source,
+    };
+    let store = Store::connect(&url).await.map_err(database)?;
+    if backend == Backend::Sqlite {
+        match store.recover().await {
+            Ok(0) => {}
+            Ok(n) => tracing::info!(jobs = n, "jobs of a previous run put back in the queue"),
+            Err(source) => return Err(database(source)),
+        }
+    }
+    let runner = Arc::new(Runner::new(settings.job_timeout, settings.lease));
+    let artifacts = Artifacts::new(
+        settings.artifacts_dir(),
+        settings.artifacts_max_mb.saturating_mul(1 << 20),
+    );
+    let workers = settings.worker_count();
+    let mut tasks: Vec<JoinHandle<()>> = (0..workers)
+        .map(|n| {
+            tokio::spawn(worker::work(
+                store.clone(),
+                runner.clone(),
+                artifacts.clone(),
+                n,
+            ))
+        })
+        .collect();
+    if backend == Backend::Postgres && workers > 0 {
+        tasks.push(tokio::spawn(listen_for_jobs(url, runner.clone())));
+    }
+    Ok(Jobs {
+        store,
+        runner,
+        artifacts,
+        tasks,
+    })
+}
+
+/// Wakes the workers on every `NOTIFY rattle_jobs` (a job queued by any process) until
+/// shutdown. A lost connection is made again; the workers poll meanwhile.
+async fn listen_for_jobs(url: String, runner: Arc<Runner>) {
+    let mut listener: Option<sqlx::postgres::PgListener> = None;
+    loop {
+        if listener.is_none() {
+            match sqlx::postgres::PgListener::connect(&url).await {
+                Ok(mut l) => match l.listen(JOBS_CHANNEL).await {
+                    Ok(()) => listener = Some(l),
+                    Err(e) => tracing::warn!(error = %e, "cannot LISTEN for new jobs"),
+                },
+                Err(e) => tracing::warn!(error = %e, "cannot connect to LISTEN for new jobs"),
+            }
+        }
+        let Some(l) = listener.as_mut() else {
+            tokio::select! {
+                () = tokio::time::sleep(Duration::from_secs(2)) => continue,
+                () = runner.shutdown_requested() => return,
+            }
+        };
+        tokio::select! {
+            received = l.recv() => match received {
+                Ok(_) => runner.job_queued(),
+                Err(e) => {
+                    tracing::warn!(error = %e, "lost the connection that listens for new jobs");
+                    listener = None;
+                }
+            },
+            () = runner.shutdown_requested() => return,
+        }
+    }
+}
+
 /// Opens the database, puts jobs a previous process left running back in the queue,
 /// starts the workers and listens. Returns once the server accepts connections.
 pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
-    let url = settings.database_url();
-    let store = Store::connect(&url)
-        .await
-        .map_err(|source| StartError::Database {
-            url: url.clone(),
-            source,
-        })?;
-    match store.recover().await {
-        Ok(0) => {}
-        Ok(n) => tracing::info!(jobs = n, "jobs of a previous run put back in the queue"),
-        Err(source) => return Err(StartError::Database { url, source }),
-    }
     let listener = TcpListener::bind(settings.addr)
         .await
         .map_err(|source| StartError::Bind {
@@ -103,31 +188,22 @@ pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
         addr: settings.addr,
         source,
     })?;
-    let runner = Arc::new(Runner::new(settings.job_timeout));
+    let Jobs {
+        store,
+        runner,
+        artifacts,
+        tasks: mut workers,
+    } = start_jobs(&settings).await?;
     let worker_count = settings.worker_count();
-    let artifacts = Artifacts::new(
-        settings.artifacts_dir(),
-        settings.artifacts_max_mb.saturating_mul(1 << 20),
-    );
     let app = Arc::new(App {
         tokens: settings.tokens(),
-        artifacts: artifacts.clone(),
+        artifacts,
         restoring: Mutex::new(()),
         settings,
-        store: store.clone(),
-        runner: runner.clone(),
+        store,
+        runner,
         admission: Mutex::new(()),
     });
-    let workers = (0..worker_count)
-        .map(|_| {
-            tokio::spawn(worker::work(
-                store.clone(),
-                runner.clone(),
-                artifacts.clone(),
-            ))
-        })
-        .collect();
-    let mut workers: Vec<JoinHandle<()>> = workers;
     if let Some(keep) = app.settings.keep_results {
         workers.push(tokio::spawn(retention(app.clone(), keep)));
     }
@@ -268,6 +344,70 @@ pub fn serve(settings: Settings) -> Result<(), String> {
         server.shutdown().await;
         Ok(())
     })
+}
+
+/// `rattle worker`: runs jobs of a shared PostgreSQL database until SIGINT or SIGTERM, then
+/// lets the runs that can finish within the grace period finish and gives the others back
+/// to the queue. Prints `rattle worker WORKER_ID running N simulations at a time` on
+/// standard output once it takes jobs.
+pub fn work(worker: crate::settings::WorkerSettings) -> Result<(), String> {
+    init_logging();
+    crate::alloc::return_large_blocks_to_the_system();
+    match Backend::of_url(&worker.database_url)? {
+        Backend::Postgres => {}
+        Backend::Sqlite => {
+            return Err(format!(
+                "rattle worker needs a database shared between processes, PostgreSQL \
+                 (--database postgres://...); {:?} is a SQLite file, which belongs to one \
+                 `rattle serve` (run its workers there with --workers N)",
+                worker.database_url
+            ));
+        }
+    }
+    let settings = worker.as_server();
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .worker_threads(2)
+        .build()
+        .map_err(|e| format!("cannot start the async runtime: {e}"))?;
+    runtime.block_on(async {
+        let jobs = start_jobs(&settings).await.map_err(|e| e.to_string())?;
+        let count = settings.worker_count();
+        {
+            let mut stdout = std::io::stdout().lock();
+            writeln!(
+                stdout,
+                "rattle worker {} running {count} simulation{} at a time",
+                jobs.runner.worker_id(0).trim_end_matches("/0"),
+                if count == 1 { "" } else { "s" }
+            )
+            .and_then(|()| stdout.flush())
+            .map_err(|e| format!("cannot write to standard output: {e}"))?;
+        }
+        tracing::info!(workers = count, "rattle worker started");
+        shutdown_signal().await;
+        tracing::info!("shutdown requested");
+        stop_jobs(jobs, settings.shutdown_grace).await;
+        Ok(())
+    })
+}
+
+/// Stops the workers: runs that can finish within `grace` (at their pace so far) finish and
+/// are stored, the others stop and go back to the queue; then closes the database.
+async fn stop_jobs(jobs: Jobs, grace: Duration) {
+    jobs.runner.stop_within(grace);
+    let runner = jobs.runner.clone();
+    let late = tokio::spawn(async move {
+        tokio::time::sleep(grace).await;
+        runner.stop();
+    });
+    for task in jobs.tasks {
+        if let Err(e) = task.await {
+            tracing::error!(error = %e, "worker task failed");
+        }
+    }
+    late.abort();
+    jobs.store.close().await;
 }
 
 /// Resolves on SIGINT (Ctrl-C) or SIGTERM.

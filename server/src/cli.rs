@@ -88,6 +88,9 @@ enum Command {
     Study(study::StudyArgs),
     /// Run the HTTP service (API, share links, web page) until SIGINT or SIGTERM.
     Serve(rattle_server::Settings),
+    /// Run the jobs of a shared PostgreSQL database (no HTTP) until SIGINT or SIGTERM:
+    /// any number of these, on any machines, beside `rattle serve --workers 0`.
+    Worker(rattle_server::WorkerSettings),
 }
 
 /// The file format of `rattle simulate`.
@@ -193,6 +196,7 @@ fn execute(command: Command) -> Result<(), String> {
             write_output(None, &json)
         }
         Command::Serve(settings) => rattle_server::serve(settings),
+        Command::Worker(settings) => rattle_server::app::work(settings),
         Command::Study(_) => unreachable!("run() handles studies"),
     }
 }

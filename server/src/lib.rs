@@ -1,8 +1,9 @@
 //! # The rattle HTTP service
 //!
 //! `rattle serve` puts the model behind a REST API: simulation jobs stored durably (sqlx,
-//! SQLite by default) before they are acknowledged, run by a bounded set of workers on
-//! blocking threads, results reachable by permanent, unguessable links.
+//! SQLite by default, PostgreSQL to share them) before they are acknowledged, run by a
+//! bounded set of workers on blocking threads (in the server, or in `rattle worker`
+//! processes on other machines), results reachable by permanent, unguessable links.
 //!
 //! - [`settings`]: typed settings from flags and environment.
 //! - [`alloc`]: the allocator setting that keeps the resident memory near what is in use.
@@ -33,4 +34,4 @@ pub mod routes;
 pub mod settings;
 
 pub use app::{App, AppState, RunningServer, StartError, serve, start};
-pub use settings::Settings;
+pub use settings::{Settings, WorkerSettings};

@@ -14,8 +14,9 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_ADDR", default_value = "127.0.0.1:8080")]
     pub addr: SocketAddr,
 
-    /// Database URL, e.g. `sqlite:///var/lib/rattle/rattle.db` (created if missing).
-    /// Default: `rattle.db` in the data directory.
+    /// Database URL: `sqlite:///var/lib/rattle/rattle.db` (created if missing; one server
+    /// per file) or `postgres://USER:PASSWORD@HOST/DATABASE` (shared by any number of servers
+    /// and `rattle worker` processes). Default: `rattle.db` in the data directory.
     #[arg(long = "database", env = "RATTLE_DATABASE_URL")]
     pub database_url: Option<String>,
 
@@ -39,9 +40,18 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_KEEP_RESULTS", value_parser = parse_duration)]
     pub keep_results: Option<Duration>,
 
-    /// Number of simulations run at the same time (default: the number of cores).
+    /// Number of simulations run at the same time in this process (default: the number of
+    /// cores); 0: none, the server only answers the API (with PostgreSQL, `rattle worker`
+    /// processes run the jobs).
     #[arg(long, env = "RATTLE_WORKERS")]
     pub workers: Option<usize>,
+
+    /// How long a worker's claim on a running job lasts without renewal (it renews every
+    /// second), e.g. `30s`; a job whose worker died or lost the database for longer is then
+    /// run by another worker. Matters with PostgreSQL (SQLite's one process takes its jobs
+    /// back at start-up).
+    #[arg(long, env = "RATTLE_LEASE", default_value = "30s", value_parser = parse_lease)]
+    pub lease: Duration,
 
     /// Most jobs waiting in the queue; further submissions get `429 Too Many Requests`.
     #[arg(long, env = "RATTLE_QUEUE_CAPACITY", default_value_t = 64)]
@@ -121,6 +131,7 @@ impl Settings {
             keep_results: None,
             data_dir: data_dir.into(),
             workers: None,
+            lease: crate::jobs::store::DEFAULT_LEASE,
             queue_capacity: 64,
             job_timeout: Duration::from_secs(15 * 60),
             web_dir: PathBuf::from("web"),
@@ -152,11 +163,10 @@ impl Settings {
             .unwrap_or_else(|| self.data_dir.join("artifacts"))
     }
 
-    /// The number of workers in effect (at least one).
+    /// The number of workers in effect (0: API only).
     pub fn worker_count(&self) -> usize {
         self.workers
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-            .max(1)
     }
 
     /// The tokens in effect (blank entries dropped).
@@ -167,6 +177,69 @@ impl Settings {
             .filter(|t| !t.is_empty())
             .collect()
     }
+}
+
+/// Settings of `rattle worker`: a process without HTTP that runs the jobs of a shared
+/// PostgreSQL database.
+#[derive(Debug, Clone, Args)]
+pub struct WorkerSettings {
+    /// The shared database, `postgres://USER:PASSWORD@HOST/DATABASE`.
+    #[arg(long = "database", env = "RATTLE_DATABASE_URL")]
+    pub database_url: String,
+
+    /// Number of simulations run at the same time (default: the number of cores).
+    #[arg(long, env = "RATTLE_WORKER_THREADS")]
+    pub threads: Option<usize>,
+
+    /// Directory of the runs' Parquet files: best the one the servers read (a shared
+    /// volume), else the servers compute a run's files again when asked for them.
+    #[arg(long, env = "RATTLE_ARTIFACTS_DIR", default_value = "data/artifacts")]
+    pub artifacts_dir: PathBuf,
+
+    /// As for `rattle serve`.
+    #[arg(long, env = "RATTLE_ARTIFACTS_MAX_MB", default_value_t = 4096)]
+    pub artifacts_max_mb: u64,
+
+    /// As for `rattle serve`.
+    #[arg(long, env = "RATTLE_JOB_TIMEOUT", default_value = "15m", value_parser = parse_duration)]
+    pub job_timeout: Duration,
+
+    /// As for `rattle serve`.
+    #[arg(long, env = "RATTLE_LEASE", default_value = "30s", value_parser = parse_lease)]
+    pub lease: Duration,
+
+    /// As for `rattle serve`.
+    #[arg(long, env = "RATTLE_SHUTDOWN_GRACE", default_value = "8s", value_parser = parse_duration)]
+    pub shutdown_grace: Duration,
+}
+
+impl WorkerSettings {
+    /// The settings of a server with these workers' job settings (the worker shares the
+    /// server's start-up of store, runner and artifacts).
+    pub fn as_server(&self) -> Settings {
+        let mut s = Settings::new(([127, 0, 0, 1], 0).into(), "data");
+        s.database_url = Some(self.database_url.clone());
+        s.artifacts_dir = Some(self.artifacts_dir.clone());
+        s.artifacts_max_mb = self.artifacts_max_mb;
+        s.job_timeout = self.job_timeout;
+        s.lease = self.lease;
+        s.shutdown_grace = self.shutdown_grace;
+        s.workers = Some(
+            self.threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+                .max(1),
+        );
+        s
+    }
+}
+
+/// A lease: a duration of at least 1 s (renewed every second, it must outlast a renewal).
+fn parse_lease(text: &str) -> Result<Duration, String> {
+    let lease = parse_duration(text)?;
+    if lease < Duration::from_secs(1) {
+        return Err(format!("{text:?} is shorter than the 1 s between renewals"));
+    }
+    Ok(lease)
 }
 
 /// Parses `600`, `1.5` (seconds) or a humantime duration such as `10m`, `1h 30m`.

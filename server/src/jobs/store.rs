@@ -1,16 +1,69 @@
-//! Durable storage of jobs and results (sqlx, SQLite by default).
+//! Durable storage of jobs and results: SQLite (the default, one process) or PostgreSQL
+//! (shared by any number of servers and `rattle worker` processes), through sqlx's `Any`
+//! driver so that both run the same code.
 //!
 //! Every query is plain runtime SQL with numbered placeholders (`$1`), portable between
 //! SQLite and PostgreSQL; status changes are guarded in the `WHERE` clause so that two
-//! actors (a worker and a cancel request) can never both move a job.
+//! actors (a worker and a cancel request, or two workers) can never both move a job. A
+//! claimed job carries its worker's id and a lease that the worker renews with its progress
+//! ([`Store::renew`]); a running job whose lease expired is claimed again by the next worker
+//! (its worker died or lost the database), and every later write of the first worker is
+//! refused because the job is no longer its own.
 
 use crate::artifacts::Written;
 use serde::Serialize;
-use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
-use sqlx::{FromRow, SqlitePool};
+use sqlx::any::AnyPoolOptions;
+use sqlx::postgres::PgConnectOptions;
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode};
+use sqlx::{AnyPool, ConnectOptions, Connection, Executor, FromRow};
 use std::str::FromStr;
+use std::sync::Arc;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 use utoipa::ToSchema;
+
+/// The database behind a store.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backend {
+    /// A SQLite file: one process (`rattle serve`) uses it; a lock file keeps others out.
+    Sqlite,
+    /// A PostgreSQL database shared by servers and workers.
+    Postgres,
+}
+
+impl Backend {
+    /// The backend of a database URL, or why the URL is refused.
+    pub fn of_url(url: &str) -> Result<Backend, String> {
+        let scheme = url.split_once(':').map_or("", |(scheme, _)| scheme);
+        let backend = match scheme {
+            "sqlite" => Backend::Sqlite,
+            "postgres" | "postgresql" => Backend::Postgres,
+            _ => {
+                return Err(format!(
+                    "unsupported database URL {:?}: expected sqlite://PATH (the default, one \
+                     server) or postgres://USER@HOST/DATABASE (shared by servers and workers)",
+                    redact(url)
+                ));
+            }
+        };
+        let parsed = match backend {
+            Backend::Sqlite => SqliteConnectOptions::from_str(url).map(|_| ()),
+            Backend::Postgres => PgConnectOptions::from_str(url).map(|_| ()),
+        };
+        parsed.map_err(|e| format!("malformed database URL {:?}: {e}", redact(url)))?;
+        Ok(backend)
+    }
+}
+
+/// `url` without its password, for messages and logs.
+pub fn redact(url: &str) -> String {
+    match url::Url::parse(url) {
+        Ok(mut u) if u.password().is_some() => {
+            let _ = u.set_password(Some("***"));
+            u.to_string()
+        }
+        _ => url.to_string(),
+    }
+}
 
 /// The state of a job.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
@@ -98,6 +151,13 @@ pub struct Job {
 }
 
 #[derive(FromRow)]
+struct ClaimRow {
+    #[sqlx(flatten)]
+    job: JobRow,
+    config: String,
+}
+
+#[derive(FromRow)]
 struct JobRow {
     id: String,
     status: String,
@@ -182,45 +242,153 @@ pub fn now_ms() -> i64 {
         .map_or(0, |d| d.as_millis() as i64)
 }
 
+/// Takes the lock file of a SQLite database (`FILE.lock`), waiting up to 5 s for a process
+/// that is stopping; refuses while another process holds it. (`:memory:` needs no lock.)
+async fn lock_sqlite_file(file: &std::path::Path) -> Result<Option<std::fs::File>, String> {
+    if file.to_string_lossy().starts_with(':') {
+        return Ok(None);
+    }
+    let mut name = file.as_os_str().to_owned();
+    name.push(".lock");
+    let path = std::path::PathBuf::from(name);
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| format!("cannot open the lock file {}: {e}", path.display()))?;
+    let deadline = std::time::Instant::now() + Duration::from_secs(5);
+    loop {
+        match lock.try_lock() {
+            Ok(()) => return Ok(Some(lock)),
+            Err(std::fs::TryLockError::WouldBlock) if std::time::Instant::now() < deadline => {
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(format!(
+                    "the database {} is in use by another rattle process (it holds {}): a \
+                     SQLite database belongs to one server; to share jobs between processes \
+                     or machines use PostgreSQL (--database postgres://...)",
+                    file.display(),
+                    path.display()
+                ));
+            }
+            Err(std::fs::TryLockError::Error(e)) => {
+                return Err(format!("cannot lock {}: {e}", path.display()));
+            }
+        }
+    }
+}
+
+/// How long a worker may go without renewing the lease of a job it runs (by default) before
+/// another worker may take the job over.
+pub const DEFAULT_LEASE: Duration = Duration::from_secs(30);
+
+/// The PostgreSQL channel on which a new job is announced (`LISTEN rattle_jobs`).
+pub const JOBS_CHANNEL: &str = "rattle_jobs";
+
 /// The job store.
 #[derive(Debug, Clone)]
 pub struct Store {
-    pool: SqlitePool,
+    pool: AnyPool,
+    backend: Backend,
+    /// The lock that keeps a second process off a SQLite file, held while the store lives.
+    _lock: Option<Arc<std::fs::File>>,
 }
 
 impl Store {
-    /// Opens (creating if missing, with its directory) the database at `url` and runs the
-    /// migrations.
+    /// Opens the database at `url` (a SQLite file is created if missing, with its directory)
+    /// and runs the migrations of its backend.
+    ///
+    /// A SQLite file belongs to one process: its lock file (`rattle.db.lock` beside it) is
+    /// taken here, and a second process is refused (with PostgreSQL, any number share it).
     pub async fn connect(url: &str) -> Result<Store, sqlx::Error> {
+        let backend = Backend::of_url(url).map_err(|e| sqlx::Error::Configuration(e.into()))?;
+        sqlx::any::install_default_drivers();
+        match backend {
+            Backend::Sqlite => Store::connect_sqlite(url).await,
+            Backend::Postgres => {
+                let pool = AnyPoolOptions::new()
+                    .max_connections(8)
+                    // A lost database shows as an error within seconds (the worker carries
+                    // on and retries) rather than a request hanging for the default 30 s.
+                    .acquire_timeout(Duration::from_secs(5))
+                    .connect(url)
+                    .await?;
+                sqlx::migrate!("./migrations/postgres").run(&pool).await?;
+                Ok(Store {
+                    pool,
+                    backend,
+                    _lock: None,
+                })
+            }
+        }
+    }
+
+    async fn connect_sqlite(url: &str) -> Result<Store, sqlx::Error> {
         let options = SqliteConnectOptions::from_str(url)?
             .create_if_missing(true)
-            .journal_mode(SqliteJournalMode::Wal)
-            .synchronous(SqliteSynchronous::Full)
-            .busy_timeout(Duration::from_secs(10))
-            .foreign_keys(true);
-        let file = options.get_filename();
+            // WAL is a property of the file: set once here, it holds for every connection.
+            .journal_mode(SqliteJournalMode::Wal);
+        let file = options.get_filename().to_path_buf();
+        let config = |e: String| sqlx::Error::Configuration(e.into());
         if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| {
-                sqlx::Error::Configuration(
-                    format!(
-                        "cannot create the database directory {}: {e}",
-                        dir.display()
-                    )
-                    .into(),
-                )
+                config(format!(
+                    "cannot create the database directory {}: {e}",
+                    dir.display()
+                ))
             })?;
         }
-        let pool = SqlitePoolOptions::new()
+        let lock = lock_sqlite_file(&file).await.map_err(config)?;
+        options.connect().await?.close().await?;
+        let pool = AnyPoolOptions::new()
             .max_connections(8)
-            .connect_with(options)
+            .after_connect(|conn, _| {
+                Box::pin(async move {
+                    for pragma in [
+                        "PRAGMA synchronous = FULL",
+                        "PRAGMA busy_timeout = 10000",
+                        "PRAGMA foreign_keys = ON",
+                    ] {
+                        conn.execute(pragma).await?;
+                    }
+                    Ok(())
+                })
+            })
+            .connect(url)
             .await?;
-        sqlx::migrate!("./migrations").run(&pool).await?;
-        Ok(Store { pool })
+        sqlx::migrate!("./migrations/sqlite").run(&pool).await?;
+        Ok(Store {
+            pool,
+            backend: Backend::Sqlite,
+            _lock: lock.map(Arc::new),
+        })
+    }
+
+    /// The database behind the store.
+    pub fn backend(&self) -> Backend {
+        self.backend
     }
 
     /// The connection pool (for the study tables, `studies.rs`).
-    pub(crate) fn pool(&self) -> &SqlitePool {
+    pub(crate) fn pool(&self) -> &AnyPool {
         &self.pool
+    }
+
+    /// Tells listening workers of other processes that jobs were queued (PostgreSQL; a
+    /// no-op on SQLite, whose one process wakes its workers directly).
+    pub(crate) async fn announce<'e, E>(&self, executor: E) -> Result<(), sqlx::Error>
+    where
+        E: sqlx::Executor<'e, Database = sqlx::Any>,
+    {
+        if self.backend == Backend::Postgres {
+            sqlx::query("SELECT pg_notify($1, '')")
+                .bind(JOBS_CHANNEL)
+                .execute(executor)
+                .await?;
+        }
+        Ok(())
     }
 
     /// Closes every connection.
@@ -252,6 +420,9 @@ impl Store {
         .bind(now)
         .execute(&self.pool)
         .await;
+        if inserted.is_ok() {
+            self.announce(&self.pool).await?;
+        }
         match inserted {
             Ok(_) => Ok(Inserted::Created(Job {
                 id: new.id,
@@ -352,46 +523,87 @@ impl Store {
         Ok(n.max(0) as u64)
     }
 
-    /// Takes the oldest queued job and marks it running (one attempt more).
-    pub async fn claim_next(&self) -> Result<Option<Claimed>, sqlx::Error> {
-        loop {
-            let candidate: Option<(String,)> = sqlx::query_as(
-                "SELECT id FROM simulations WHERE status = 'queued' \
-                 ORDER BY created_at, id LIMIT 1",
-            )
+    /// Takes the oldest job that is queued, or running under an expired lease, for
+    /// `worker` with a lease of `lease`. A queued job counts one attempt more; a job taken
+    /// over from an expired lease counts an interruption instead (its run did not end by
+    /// itself). One statement: PostgreSQL skips the rows other workers are claiming at the
+    /// same moment (`FOR UPDATE SKIP LOCKED`), SQLite serialises writers.
+    pub async fn claim_next(
+        &self,
+        worker: &str,
+        lease: Duration,
+    ) -> Result<Option<Claimed>, sqlx::Error> {
+        let skip_locked = match self.backend {
+            Backend::Postgres => "FOR UPDATE SKIP LOCKED",
+            Backend::Sqlite => "",
+        };
+        let sql = format!(
+            "UPDATE simulations SET status = 'running', worker_id = $1, lease_until = $2, \
+             started_at = $3, progress = 0, \
+             attempts = CASE WHEN status = 'queued' THEN attempts + 1 ELSE attempts END, \
+             interruptions = CASE WHEN status = 'queued' THEN interruptions \
+             ELSE interruptions + 1 END \
+             WHERE id = (SELECT id FROM simulations \
+             WHERE status = 'queued' OR (status = 'running' AND lease_until < $3) \
+             ORDER BY created_at, id LIMIT 1 {skip_locked}) \
+             RETURNING {JOB_COLUMNS}, config"
+        );
+        let now = now_ms();
+        let row: Option<ClaimRow> = sqlx::query_as(&sql)
+            .bind(worker)
+            .bind(now.saturating_add(lease.as_millis() as i64))
+            .bind(now)
             .fetch_optional(&self.pool)
             .await?;
-            let Some((id,)) = candidate else {
-                return Ok(None);
-            };
-            // Guarded: another worker may have taken it in between; then try the next.
-            let claimed = sqlx::query(
-                "UPDATE simulations SET status = 'running', started_at = $1, \
-                 attempts = attempts + 1, progress = 0 WHERE id = $2 AND status = 'queued'",
-            )
-            .bind(now_ms())
-            .bind(&id)
-            .execute(&self.pool)
-            .await?;
-            if claimed.rows_affected() == 1 {
-                let config = self.config(&id).await?.ok_or(sqlx::Error::RowNotFound)?;
-                let job = self.get(&id).await?.ok_or(sqlx::Error::RowNotFound)?;
-                return Ok(Some(Claimed { job, config }));
-            }
-        }
+        row.map(|r| {
+            Ok(Claimed {
+                job: Job::try_from(r.job)?,
+                config: r.config,
+            })
+        })
+        .transpose()
+    }
+
+    /// The worker's heartbeat for a job it runs: extends the lease to `lease` from now and
+    /// stores the progress. False when the job is no longer this worker's to run (cancelled,
+    /// or taken over after its lease expired): the run is to stop and store nothing.
+    pub async fn renew(
+        &self,
+        id: &str,
+        worker: &str,
+        lease: Duration,
+        progress: f64,
+    ) -> Result<bool, sqlx::Error> {
+        let updated = sqlx::query(
+            "UPDATE simulations SET lease_until = $1, progress = $2 \
+             WHERE id = $3 AND worker_id = $4 AND status = 'running'",
+        )
+        .bind(now_ms().saturating_add(lease.as_millis() as i64))
+        .bind(progress.clamp(0.0, 1.0))
+        .bind(id)
+        .bind(worker)
+        .execute(&self.pool)
+        .await?;
+        Ok(updated.rows_affected() == 1)
     }
 
     /// Stores the summary of a running job's result and marks it succeeded (its Parquet
     /// files are written before). Returns false (and stores nothing) if the job is no longer
     /// running, e.g. cancelled meanwhile.
-    pub async fn succeed(&self, id: &str, summary: &Written) -> Result<bool, sqlx::Error> {
+    pub async fn succeed(
+        &self,
+        id: &str,
+        worker: &str,
+        summary: &Written,
+    ) -> Result<bool, sqlx::Error> {
         let mut tx = self.pool.begin().await?;
         let updated = sqlx::query(
             "UPDATE simulations SET status = 'succeeded', progress = 1, error = NULL, \
-             finished_at = $1 WHERE id = $2 AND status = 'running'",
+             finished_at = $1 WHERE id = $2 AND status = 'running' AND worker_id = $3",
         )
         .bind(now_ms())
         .bind(id)
+        .bind(worker)
         .execute(&mut *tx)
         .await?;
         if updated.rows_affected() != 1 {
@@ -411,29 +623,35 @@ impl Store {
         tx.commit().await
     }
 
-    /// Marks a running (or, when giving up on it, queued) job failed.
-    pub async fn fail(&self, id: &str, error: &str) -> Result<bool, sqlx::Error> {
+    /// Marks a job that `worker` runs failed.
+    pub async fn fail(&self, id: &str, worker: &str, error: &str) -> Result<bool, sqlx::Error> {
         let updated = sqlx::query(
             "UPDATE simulations SET status = 'failed', error = $1, finished_at = $2 \
-             WHERE id = $3 AND status IN ('running', 'queued')",
+             WHERE id = $3 AND status = 'running' AND worker_id = $4",
         )
         .bind(error)
         .bind(now_ms())
         .bind(id)
+        .bind(worker)
         .execute(&self.pool)
         .await?;
         Ok(updated.rows_affected() == 1)
     }
 
     /// Puts a running job back in the queue (graceful shutdown: this attempt does not count).
-    pub async fn requeue(&self, id: &str) -> Result<bool, sqlx::Error> {
+    pub async fn requeue(&self, id: &str, worker: &str) -> Result<bool, sqlx::Error> {
         let updated = sqlx::query(
             "UPDATE simulations SET status = 'queued', progress = 0, started_at = NULL, \
-             attempts = attempts - 1 WHERE id = $1 AND status = 'running'",
+             lease_until = NULL, attempts = attempts - 1 \
+             WHERE id = $1 AND status = 'running' AND worker_id = $2",
         )
         .bind(id)
+        .bind(worker)
         .execute(&self.pool)
         .await?;
+        if updated.rows_affected() == 1 {
+            self.announce(&self.pool).await?;
+        }
         Ok(updated.rows_affected() == 1)
     }
 
@@ -450,9 +668,11 @@ impl Store {
         Ok(updated.rows_affected() == 1)
     }
 
-    /// On start-up: jobs left `running` by a previous process go back to the queue. Their
-    /// run was cut short by the process dying, not by the job: it counts as an interruption,
-    /// not as an attempt.
+    /// On start-up of the one process of a SQLite database: jobs left `running` by a
+    /// previous process go back to the queue at once (no need to wait for their leases).
+    /// Their run was cut short by the process dying, not by the job: it counts as an
+    /// interruption, not as an attempt. (With PostgreSQL other processes' jobs run on: the
+    /// leases of a dead process's jobs expire instead.)
     pub async fn recover(&self) -> Result<u64, sqlx::Error> {
         let updated = sqlx::query(
             "UPDATE simulations SET status = 'queued', progress = 0, started_at = NULL, \
@@ -526,7 +746,7 @@ impl Store {
 }
 
 async fn insert_summary(
-    tx: &mut sqlx::Transaction<'_, sqlx::Sqlite>,
+    tx: &mut sqlx::Transaction<'_, sqlx::Any>,
     id: &str,
     summary: &Written,
 ) -> Result<(), sqlx::Error> {
@@ -584,18 +804,25 @@ mod tests {
         ));
         assert_eq!(store.count(Status::Queued).await.unwrap(), 2);
 
-        let a = store.claim_next().await.unwrap().unwrap();
+        let lease = Duration::from_secs(30);
+        let a = store.claim_next("w1", lease).await.unwrap().unwrap();
         assert_eq!(
             (a.job.id.as_str(), a.job.status, a.job.attempts),
             ("first", Status::Running, 1)
         );
-        let b = store.claim_next().await.unwrap().unwrap();
+        let b = store.claim_next("w2", lease).await.unwrap().unwrap();
         assert_eq!(b.job.id, "second");
-        assert!(store.claim_next().await.unwrap().is_none());
+        assert!(store.claim_next("w1", lease).await.unwrap().is_none());
 
         // Cancelled while running: the late result is not stored.
         assert!(store.cancel("second").await.unwrap());
-        assert!(!store.succeed("second", &written(b"late")).await.unwrap());
+        assert!(!store.renew("second", "w2", lease, 0.5).await.unwrap());
+        assert!(
+            !store
+                .succeed("second", "w2", &written(b"late"))
+                .await
+                .unwrap()
+        );
         assert_eq!(
             store.get("second").await.unwrap().unwrap().status,
             Status::Cancelled
@@ -603,7 +830,16 @@ mod tests {
         assert!(store.summary("second").await.unwrap().is_none());
         assert!(!store.cancel("second").await.unwrap());
 
-        assert!(store.succeed("first", &written(b"ok")).await.unwrap());
+        // Only the worker that holds the job may store its outcome.
+        assert!(store.renew("first", "w1", lease, 0.5).await.unwrap());
+        assert!(!store.renew("first", "w2", lease, 0.5).await.unwrap());
+        assert!(
+            !store
+                .succeed("first", "w2", &written(b"not mine"))
+                .await
+                .unwrap()
+        );
+        assert!(store.succeed("first", "w1", &written(b"ok")).await.unwrap());
         assert_eq!(
             store.summary("first").await.unwrap().as_deref(),
             Some(&b"ok"[..])
@@ -617,15 +853,48 @@ mod tests {
                 .id,
             "first"
         );
-        assert!(!store.fail("first", "too late").await.unwrap());
+        assert!(!store.fail("first", "w1", "too late").await.unwrap());
+        // A second process is kept off the file while this one has it.
+        let refused = Store::connect(&url).await.unwrap_err().to_string();
+        assert!(
+            refused.contains("in use by another rattle process"),
+            "{refused}"
+        );
         store.close().await;
+        drop(store);
 
-        // Reopening runs the migrations again harmlessly and keeps everything.
+        // Reopening (the lock is free again) runs the migrations again harmlessly and
+        // keeps everything.
         let store = Store::connect(&url).await.unwrap();
         assert_eq!(store.list(10).await.unwrap().len(), 2);
         assert_eq!(
             store.get("first").await.unwrap().unwrap().status,
             Status::Succeeded
+        );
+    }
+
+    #[tokio::test]
+    async fn an_expired_lease_lets_another_worker_take_the_job_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let url = format!("sqlite://{}", dir.path().join("lease.db").display());
+        let store = Store::connect(&url).await.unwrap();
+        store.insert(new_job("j", None)).await.unwrap();
+        let short = Duration::from_millis(50);
+        let first = store.claim_next("w1", short).await.unwrap().unwrap();
+        assert_eq!((first.job.attempts, first.job.interruptions), (1, 0));
+        // Within the lease nobody else gets it.
+        assert!(store.claim_next("w2", short).await.unwrap().is_none());
+        tokio::time::sleep(Duration::from_millis(80)).await;
+        let second = store.claim_next("w2", short).await.unwrap().unwrap();
+        // Taken over: an interruption, not an attempt.
+        assert_eq!((second.job.attempts, second.job.interruptions), (1, 1));
+        // The first worker comes back: its heartbeat and its result are refused.
+        assert!(!store.renew("j", "w1", short, 0.9).await.unwrap());
+        assert!(!store.succeed("j", "w1", &written(b"stale")).await.unwrap());
+        assert!(store.succeed("j", "w2", &written(b"fresh")).await.unwrap());
+        assert_eq!(
+            store.summary("j").await.unwrap().as_deref(),
+            Some(&b"fresh"[..])
         );
     }
 }

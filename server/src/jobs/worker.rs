@@ -4,6 +4,12 @@
 //! A run stops early through its progress closure: on a cancel request, at the job's time
 //! limit, or at shutdown (then the job goes back to the queue, to be resumed by the next
 //! process). A panic inside the model is caught and fails only that job.
+//!
+//! Each worker has an id (`HOST-PID-RANDOM/N`) and renews the lease of the job it runs every
+//! second, storing its progress at the same time ([`Store::renew`]); when the job turns out
+//! to be no longer its own (cancelled by any server, or taken over by another worker after
+//! the lease expired) the run stops and stores nothing. The same loop runs inside
+//! `rattle serve` and in `rattle worker` processes.
 
 use super::store::{Claimed, Store};
 use crate::artifacts::{Artifacts, RunData, Written};
@@ -83,6 +89,10 @@ impl RunControl {
 /// The in-memory side of the job system: wakes workers, tracks running jobs.
 #[derive(Debug)]
 pub struct Runner {
+    /// This process's part of its workers' ids.
+    process_id: String,
+    /// The lease a worker takes on a job, renewed every second.
+    lease: Duration,
     wake: Notify,
     running: Mutex<HashMap<String, Arc<RunControl>>>,
     stopping: AtomicBool,
@@ -93,9 +103,12 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// A runner whose jobs get `job_timeout` of wall-clock time each.
-    pub fn new(job_timeout: Duration) -> Runner {
+    /// A runner whose jobs get `job_timeout` of wall-clock time each and whose workers take
+    /// leases of `lease` on them.
+    pub fn new(job_timeout: Duration, lease: Duration) -> Runner {
         Runner {
+            process_id: process_id(),
+            lease,
             wake: Notify::new(),
             running: Mutex::new(HashMap::new()),
             stopping: AtomicBool::new(false),
@@ -105,9 +118,16 @@ impl Runner {
         }
     }
 
-    /// A job was queued: wake one idle worker.
+    /// Jobs were queued: wake the idle workers (and leave a wake-up for one that is about
+    /// to wait).
     pub fn job_queued(&self) {
+        self.wake.notify_waiters();
         self.wake.notify_one();
+    }
+
+    /// The id of this process's worker number `n`.
+    pub fn worker_id(&self, n: usize) -> String {
+        format!("{}/{n}", self.process_id)
     }
 
     /// Live progress of a running job, if this process runs it.
@@ -195,14 +215,27 @@ impl Runner {
     }
 }
 
-/// One worker: runs jobs until shutdown, writing their artifacts to `artifacts`.
-pub async fn work(store: Store, runner: Arc<Runner>, artifacts: Artifacts) {
+/// `HOST-PID-RANDOM`: which machine and process a worker runs in, unique across restarts.
+fn process_id() -> String {
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().to_string())
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "host".into());
+    let random = super::new_id().map_or_else(|_| "0".into(), |id| id[..8].to_string());
+    format!("{host}-{}-{random}", std::process::id())
+}
+
+/// Worker number `n`: runs jobs until shutdown, writing their artifacts to `artifacts`.
+pub async fn work(store: Store, runner: Arc<Runner>, artifacts: Artifacts, n: usize) {
+    let me = runner.worker_id(n);
     loop {
         if runner.stopping.load(Ordering::SeqCst) {
             return;
         }
-        match store.claim_next().await {
-            Ok(Some(claimed)) => run_job(&store, &runner, &artifacts, claimed).await,
+        match store.claim_next(&me, runner.lease).await {
+            Ok(Some(claimed)) => run_job(&store, &runner, &artifacts, &me, claimed).await,
             Ok(None) => {
                 tokio::select! {
                     () = runner.wake.notified() => {}
@@ -275,7 +308,59 @@ async fn store_artifacts(
     .map_err(|e| format!("the result could not be stored: {e}"))
 }
 
-async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed: Claimed) {
+/// Renews the lease of job `id` (and stores its progress) every second, or three times a
+/// lease when that is shorter, until dropped; asks the run to stop when the job is no longer
+/// `worker`'s. A database that does not answer is retried: the run carries on meanwhile.
+async fn heartbeat(
+    store: Store,
+    id: String,
+    worker: String,
+    lease: Duration,
+    control: Arc<RunControl>,
+) {
+    let every = (lease / 3).min(Duration::from_secs(1));
+    loop {
+        tokio::time::sleep(every).await;
+        match store.renew(&id, &worker, lease, control.progress()).await {
+            Ok(true) => {}
+            Ok(false) => {
+                tracing::info!(job = %id, "the job is no longer this worker's (cancelled or \
+                    taken over): stopping its run");
+                control.request_stop(Stop::Cancel);
+                return;
+            }
+            Err(e) => tracing::warn!(job = %id, error = %e, "cannot renew the lease"),
+        }
+    }
+}
+
+/// Retries `write` (the storing of a job's outcome) while the database does not answer,
+/// for up to two minutes: a worker cut off from the database for a while still delivers
+/// its result, unless its lease was taken meanwhile (then the write answers false).
+async fn with_retries<F, Fut>(id: &str, mut write: F) -> Result<bool, sqlx::Error>
+where
+    F: FnMut() -> Fut,
+    Fut: std::future::Future<Output = Result<bool, sqlx::Error>>,
+{
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        match write().await {
+            Err(e) if Instant::now() < deadline => {
+                tracing::warn!(job = %id, error = %e, "cannot store the outcome yet; retrying");
+                tokio::time::sleep(Duration::from_secs(1)).await;
+            }
+            other => return other,
+        }
+    }
+}
+
+async fn run_job(
+    store: &Store,
+    runner: &Runner,
+    artifacts: &Artifacts,
+    me: &str,
+    claimed: Claimed,
+) {
     let id = claimed.job.id.clone();
     let outcome = if claimed.job.interruptions >= MAX_INTERRUPTIONS {
         Outcome::Failed(format!(
@@ -291,6 +376,13 @@ async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed:
                 tracing::info!(job = %id, interruptions = claimed.job.interruptions,
                     "simulation started");
                 let control = runner.register(&id);
+                let beat = tokio::spawn(heartbeat(
+                    store.clone(),
+                    id.clone(),
+                    me.to_string(),
+                    runner.lease,
+                    control.clone(),
+                ));
                 let started = Instant::now();
                 let outcome = simulate(
                     gearbox,
@@ -299,6 +391,7 @@ async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed:
                     |g, progress| model::simulate_with(g, progress),
                 )
                 .await;
+                beat.abort();
                 runner.unregister(&id);
                 if matches!(outcome, Outcome::Succeeded(_)) {
                     runner.record_run_time(started.elapsed());
@@ -310,7 +403,7 @@ async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed:
     let (stored, done) = match outcome {
         Outcome::Succeeded(result) => match store_artifacts(artifacts, &id, result).await {
             Ok(written) => {
-                let stored = store.succeed(&id, &written).await;
+                let stored = with_retries(&id, || store.succeed(&id, me, &written)).await;
                 if !matches!(stored, Ok(true)) {
                     // Cancelled meanwhile (or the database failed): the files go too.
                     let _ = artifacts.remove(&id);
@@ -318,19 +411,19 @@ async fn run_job(store: &Store, runner: &Runner, artifacts: &Artifacts, claimed:
                 (stored, "simulation succeeded".to_string())
             }
             Err(error) => (
-                store.fail(&id, &error).await,
+                with_retries(&id, || store.fail(&id, me, &error)).await,
                 format!("simulation failed: {error}"),
             ),
         },
         Outcome::Failed(error) => (
-            store.fail(&id, &error).await,
+            with_retries(&id, || store.fail(&id, me, &error)).await,
             format!("simulation failed: {error}"),
         ),
         Outcome::Requeue => (
-            store.requeue(&id).await,
+            store.requeue(&id, me).await,
             "simulation put back in queue".into(),
         ),
-        // The cancel request has marked the job already.
+        // The cancel request has marked the job already (or another worker has it now).
         Outcome::Cancelled => (Ok(true), "simulation cancelled".into()),
     };
     log_outcome(&id, stored, &done);
@@ -441,7 +534,7 @@ mod tests {
 
     #[test]
     fn retry_after_is_the_least_time_left_and_the_grace_period_spares_who_can_finish() {
-        let runner = Runner::new(Duration::from_secs(60));
+        let runner = Runner::new(Duration::from_secs(60), Duration::from_secs(30));
         // Nothing running: the typical run time (5 s before any run).
         assert_eq!(runner.next_free_s(), 5);
         // 10 s left and 20 s left: a place frees in 10 s.

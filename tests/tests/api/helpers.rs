@@ -1,5 +1,10 @@
 //! `spawn_app()`: the real server on port 0 with a temporary database, and a small typed
 //! client for it.
+//!
+//! The database is a SQLite file in a temporary directory; with `RATTLE_TEST_POSTGRES` set
+//! (to a superuser URL of a throwaway cluster, as `scripts/with-postgres.sh` does) it is a
+//! fresh PostgreSQL database per server instead, so that the one suite runs against both
+//! backends.
 
 use rattle_server::{RunningServer, Settings};
 use reqwest::{Client, Response, StatusCode};
@@ -39,8 +44,31 @@ pub async fn spawn_app_with(adjust: impl FnOnce(&mut Settings)) -> TestApp {
     let mut settings = Settings::new("127.0.0.1:0".parse().unwrap(), dir.path().join("data"));
     settings.workers = Some(2);
     settings.web_dir = web;
+    if let Some(url) = fresh_postgres_database().await {
+        settings.database_url = Some(url);
+        // No start-up recovery with PostgreSQL (other processes' jobs may be running):
+        // the jobs of a crashed server come back when their leases expire.
+        settings.lease = Duration::from_secs(2);
+    }
     adjust(&mut settings);
     start(settings, dir).await
+}
+
+/// With `RATTLE_TEST_POSTGRES` set: a new empty database in that cluster, its URL.
+pub async fn fresh_postgres_database() -> Option<String> {
+    let admin = std::env::var("RATTLE_TEST_POSTGRES").ok()?;
+    let name = format!("rattle_{}", rattle_server::jobs::new_id().unwrap());
+    sqlx::any::install_default_drivers();
+    let pool = sqlx::AnyPool::connect(&admin)
+        .await
+        .expect("the test PostgreSQL answers");
+    sqlx::query(&format!("CREATE DATABASE {name}"))
+        .execute(&pool)
+        .await
+        .expect("create a test database");
+    pool.close().await;
+    let (base, _) = admin.rsplit_once('/').expect("a database URL");
+    Some(format!("{base}/{name}"))
 }
 
 async fn start(settings: Settings, dir: Arc<TempDir>) -> TestApp {

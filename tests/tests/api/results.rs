@@ -235,7 +235,8 @@ async fn a_result_stored_before_summaries_still_opens() {
     old["model_version"] = json!("rattle-model 0.0.9");
     let id = "00112233445566778899aabbccddeeff";
     let url = app.settings.database_url();
-    let pool = sqlx::SqlitePool::connect(&url).await.unwrap();
+    sqlx::any::install_default_drivers();
+    let pool = sqlx::AnyPool::connect(&url).await.unwrap();
     sqlx::query(
         "INSERT INTO simulations (id, status, config, config_hash, model_version, progress, \
          attempts, created_at, started_at, finished_at) \
