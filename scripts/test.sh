@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # All checks and tests of the project, as CI runs them. Installs what a fresh machine lacks
-# (Debian's chromium, the npm packages from their lockfiles, pyarrow from PyPI).
+# (Debian's chromium and postgresql, the npm packages from their lockfiles, pyarrow from PyPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The Parquet read-back test (server/tests/cli.rs) reads files with pyarrow.
@@ -16,6 +16,10 @@ fi
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+# The same API suite against PostgreSQL, and the servers-and-workers tests (issue 12), beside
+# a throwaway cluster (Debian's postgresql is installed when missing).
+scripts/with-postgres.sh bash -c 'cargo test -p rattle-e2e --test api \
+  && cargo test -p rattle-server --test workers -- --ignored'
 cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
 bash clients/python/check.sh   # the generated Python client is current and works
 bash tests/browser/run.sh

@@ -39,27 +39,43 @@ impl Backend {
             "postgres" | "postgresql" => Backend::Postgres,
             _ => {
                 return Err(format!(
-                    "unsupported database URL {:?}: expected sqlite://PATH (the default, one \
-                     server) or postgres://USER@HOST/DATABASE (shared by servers and workers)",
+                    "unsupported database URL {:?}: expected {EXPECTED_URLS}",
                     redact(url)
                 ));
             }
         };
         let parsed = match backend {
             Backend::Sqlite => SqliteConnectOptions::from_str(url).map(|_| ()),
+            Backend::Postgres if !url.contains("://") => Err(sqlx::Error::Configuration(
+                "a PostgreSQL URL is postgres://USER:PASSWORD@HOST:PORT/DATABASE".into(),
+            )),
             Backend::Postgres => PgConnectOptions::from_str(url).map(|_| ()),
         };
-        parsed.map_err(|e| format!("malformed database URL {:?}: {e}", redact(url)))?;
+        parsed.map_err(|e| {
+            format!(
+                "malformed database URL {:?}: {e}; expected {EXPECTED_URLS}",
+                redact(url)
+            )
+        })?;
         Ok(backend)
     }
 }
 
-/// `url` without its password, for messages and logs.
+/// The database URLs a store takes, for messages.
+const EXPECTED_URLS: &str = "sqlite://PATH (the default, one server) or \
+                             postgres://USER:PASSWORD@HOST:PORT/DATABASE (shared by servers and \
+                             workers)";
+
+/// `url` without its password, for messages and logs (also when the URL is malformed).
 pub fn redact(url: &str) -> String {
-    match url::Url::parse(url) {
-        Ok(mut u) if u.password().is_some() => {
-            let _ = u.set_password(Some("***"));
-            u.to_string()
+    let Some((scheme, rest)) = url.split_once("://") else {
+        return url.to_string();
+    };
+    let authority_end = rest.find(['/', '?']).unwrap_or(rest.len());
+    match rest[..authority_end].rsplit_once('@') {
+        Some((user_info, host)) if user_info.contains(':') => {
+            let user = user_info.split(':').next().unwrap_or_default();
+            format!("{scheme}://{user}:***@{host}{}", &rest[authority_end..])
         }
         _ => url.to_string(),
     }
@@ -259,12 +275,12 @@ async fn lock_sqlite_file(file: &std::path::Path) -> Result<Option<std::fs::File
         .map_err(|e| format!("cannot open the lock file {}: {e}", path.display()))?;
     let deadline = std::time::Instant::now() + Duration::from_secs(5);
     loop {
-        match lock.try_lock() {
-            Ok(()) => return Ok(Some(lock)),
-            Err(std::fs::TryLockError::WouldBlock) if std::time::Instant::now() < deadline => {
+        match fs4::fs_std::FileExt::try_lock_exclusive(&lock) {
+            Ok(true) => return Ok(Some(lock)),
+            Ok(false) if std::time::Instant::now() < deadline => {
                 tokio::time::sleep(Duration::from_millis(100)).await;
             }
-            Err(std::fs::TryLockError::WouldBlock) => {
+            Ok(false) => {
                 return Err(format!(
                     "the database {} is in use by another rattle process (it holds {}): a \
                      SQLite database belongs to one server; to share jobs between processes \
@@ -273,9 +289,7 @@ async fn lock_sqlite_file(file: &std::path::Path) -> Result<Option<std::fs::File
                     path.display()
                 ));
             }
-            Err(std::fs::TryLockError::Error(e)) => {
-                return Err(format!("cannot lock {}: {e}", path.display()));
-            }
+            Err(e) => return Err(format!("cannot lock {}: {e}", path.display())),
         }
     }
 }

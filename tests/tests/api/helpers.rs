@@ -96,6 +96,11 @@ async fn start(settings: Settings, dir: Arc<TempDir>) -> TestApp {
 }
 
 impl TestApp {
+    /// The database behind the server.
+    pub fn backend(&self) -> rattle_server::jobs::store::Backend {
+        self.server.as_ref().unwrap().app().store.backend()
+    }
+
     /// Graceful shutdown (as on SIGTERM).
     pub async fn shutdown(mut self) -> Restartable {
         let runtime = self.runtime.take().unwrap();

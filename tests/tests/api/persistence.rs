@@ -1,7 +1,7 @@
 //! Nothing accepted is lost: jobs survive a crash and a graceful shutdown, finished results
 //! survive restarts.
 
-use crate::helpers::{JOB_WAIT, config, spawn_app_with};
+use crate::helpers::{JOB_WAIT, config, spawn_app, spawn_app_with};
 use serde_json::{Value, json};
 
 /// A job long enough to be surely caught running by 20-ms polls: 2 s of simulated time take
@@ -88,4 +88,20 @@ async fn graceful_shutdown_puts_running_jobs_back_in_the_queue() {
         assert_eq!(s["attempts"], 1, "{s}");
         assert_eq!(s["interruptions"], 0, "{s}");
     }
+}
+
+#[tokio::test]
+async fn the_suite_runs_on_the_backend_it_is_asked_for() {
+    use rattle_server::jobs::store::Backend;
+    let app = spawn_app().await;
+    let expected = if std::env::var_os("RATTLE_TEST_POSTGRES").is_some() {
+        Backend::Postgres
+    } else {
+        Backend::Sqlite
+    };
+    assert_eq!(app.backend(), expected);
+    assert!(app.settings.database_url().starts_with(match expected {
+        Backend::Postgres => "postgres://",
+        Backend::Sqlite => "sqlite://",
+    }));
 }
