@@ -107,7 +107,9 @@ pub async fn start_jobs(settings: &Settings) -> Result<Jobs, StartError> {
         url: redact(&url),
         source,
     };
-    let store = Store::connect(&url).await.map_err(database)?;
+    let store = Store::connect_with(&url, settings.db_connections)
+        .await
+        .map_err(database)?;
     if backend == Backend::Sqlite {
         match store.recover().await {
             Ok(0) => {}

@@ -24,6 +24,11 @@ pub struct Settings {
     #[arg(long, env = "RATTLE_DATA_DIR", default_value = "data")]
     pub data_dir: PathBuf,
 
+    /// Most database connections this process opens (its pool). With PostgreSQL, the
+    /// servers' and workers' pools together must stay below the server's `max_connections`.
+    #[arg(long, env = "RATTLE_DB_CONNECTIONS", default_value_t = crate::jobs::store::DEFAULT_POOL_SIZE)]
+    pub db_connections: u32,
+
     /// Directory of the stored result artifacts (the Parquet files of every run).
     /// Default: `artifacts` in the data directory.
     #[arg(long, env = "RATTLE_ARTIFACTS_DIR")]
@@ -130,6 +135,7 @@ impl Settings {
             artifacts_max_mb: 4096,
             keep_results: None,
             data_dir: data_dir.into(),
+            db_connections: crate::jobs::store::DEFAULT_POOL_SIZE,
             workers: None,
             lease: crate::jobs::store::DEFAULT_LEASE,
             queue_capacity: 64,
@@ -191,6 +197,11 @@ pub struct WorkerSettings {
     #[arg(long, env = "RATTLE_WORKER_THREADS")]
     pub threads: Option<usize>,
 
+    /// Most database connections this process opens (each running simulation needs one now
+    /// and then, for its heartbeat, plus one that listens for new jobs).
+    #[arg(long, env = "RATTLE_DB_CONNECTIONS", default_value_t = 4)]
+    pub db_connections: u32,
+
     /// Directory of the runs' Parquet files: best the one the servers read (a shared
     /// volume), else the servers compute a run's files again when asked for them.
     #[arg(long, env = "RATTLE_ARTIFACTS_DIR", default_value = "data/artifacts")]
@@ -219,6 +230,7 @@ impl WorkerSettings {
     pub fn as_server(&self) -> Settings {
         let mut s = Settings::new(([127, 0, 0, 1], 0).into(), "data");
         s.database_url = Some(self.database_url.clone());
+        s.db_connections = self.db_connections;
         s.artifacts_dir = Some(self.artifacts_dir.clone());
         s.artifacts_max_mb = self.artifacts_max_mb;
         s.job_timeout = self.job_timeout;

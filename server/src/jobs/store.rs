@@ -298,6 +298,9 @@ async fn lock_sqlite_file(file: &std::path::Path) -> Result<Option<std::fs::File
 /// another worker may take the job over.
 pub const DEFAULT_LEASE: Duration = Duration::from_secs(30);
 
+/// Database connections a process opens at most, by default.
+pub const DEFAULT_POOL_SIZE: u32 = 8;
+
 /// The PostgreSQL channel on which a new job is announced (`LISTEN rattle_jobs`).
 pub const JOBS_CHANNEL: &str = "rattle_jobs";
 
@@ -317,13 +320,19 @@ impl Store {
     /// A SQLite file belongs to one process: its lock file (`rattle.db.lock` beside it) is
     /// taken here, and a second process is refused (with PostgreSQL, any number share it).
     pub async fn connect(url: &str) -> Result<Store, sqlx::Error> {
+        Store::connect_with(url, DEFAULT_POOL_SIZE).await
+    }
+
+    /// [`Store::connect`] with at most `connections` open database connections.
+    pub async fn connect_with(url: &str, connections: u32) -> Result<Store, sqlx::Error> {
         let backend = Backend::of_url(url).map_err(|e| sqlx::Error::Configuration(e.into()))?;
         sqlx::any::install_default_drivers();
+        let connections = connections.max(1);
         match backend {
-            Backend::Sqlite => Store::connect_sqlite(url).await,
+            Backend::Sqlite => Store::connect_sqlite(url, connections).await,
             Backend::Postgres => {
                 let pool = AnyPoolOptions::new()
-                    .max_connections(8)
+                    .max_connections(connections)
                     // A lost database shows as an error within seconds (the worker carries
                     // on and retries) rather than a request hanging for the default 30 s.
                     .acquire_timeout(Duration::from_secs(5))
@@ -339,7 +348,7 @@ impl Store {
         }
     }
 
-    async fn connect_sqlite(url: &str) -> Result<Store, sqlx::Error> {
+    async fn connect_sqlite(url: &str, connections: u32) -> Result<Store, sqlx::Error> {
         let options = SqliteConnectOptions::from_str(url)?
             .create_if_missing(true)
             // WAL is a property of the file: set once here, it holds for every connection.
@@ -357,7 +366,7 @@ impl Store {
         let lock = lock_sqlite_file(&file).await.map_err(config)?;
         options.connect().await?.close().await?;
         let pool = AnyPoolOptions::new()
-            .max_connections(8)
+            .max_connections(connections)
             .after_connect(|conn, _| {
                 Box::pin(async move {
                     for pragma in [
