@@ -140,6 +140,10 @@ impl Store {
             .execute(&mut *tx)
             .await?;
         }
+        if queued > 0 {
+            // Delivered to the listening workers at the commit.
+            self.announce(&mut *tx).await?;
+        }
         tx.commit().await?;
         Ok(InsertedStudy { id, queued, reused })
     }
