@@ -10,8 +10,13 @@
 //!   ([`crate::orders::group_resonances`]); the spectra in the result are max-pooled to at
 //!   most [`MAX_SPECTRUM_POINTS`] points.
 //! - Time-frequency maps (as the paper's wavelets of the housing response, Fig. 7): short-time
-//!   FFT of the shaft accelerations and of the first bearing of each shaft, up to
-//!   [`MAX_MAP_FREQUENCY_HZ`], pooled to at most 128 x 128 cells.
+//!   FFT of the shaft accelerations and of the first bearing of each shaft, over the range of
+//!   the spectra (up to the Nyquist frequency), pooled to at most 128 x 128 cells in the
+//!   result; [`fine_map`] is the same map on a finer grid (hop of an eighth of a frame, every
+//!   bin), computed on demand from a time history.
+//! - Angles about the mean rotation ([`about_mean_rotation`]): a rotation angle minus its
+//!   least-squares straight line, so that a wheel's torsional vibration shows instead of the
+//!   rising line of its rotation.
 
 use crate::orders::{MAX_RESONANCES, Resonance, group_resonances};
 use crate::spectrum::{Peak, PeakOptions, Spectra, SpectrumSettings, spectra};
@@ -34,8 +39,8 @@ pub struct TimeHistories {
 
 /// Largest number of points per spectrum channel in the result.
 pub const MAX_SPECTRUM_POINTS: usize = 8192;
-/// Highest frequency of the time-frequency maps, Hz (the paper's range of interest).
-pub const MAX_MAP_FREQUENCY_HZ: f64 = 3000.0;
+/// Most time columns and frequency rows of a [`fine_map`].
+pub const FINE_MAP_CELLS: usize = 1024;
 
 /// Spectra, peaks and maps of a run.
 #[derive(Debug, Clone, Default)]
@@ -104,14 +109,7 @@ pub fn analyse(
         }
         Err(e) => out.warnings.push(format!("no spectra: {e}")),
     }
-    let window_len = (n / 4).next_power_of_two().clamp(16, 512).min(n);
-    let settings = StftSettings {
-        window_len,
-        hop: (window_len / 4).max(1),
-        max_frequency_hz: Some(MAX_MAP_FREQUENCY_HZ.min(fs / 2.0)),
-        max_times: 128,
-        max_frequencies: 128,
-    };
+    let settings = map_settings(n, false);
     let shafts = ["accel_x1", "accel_y1", "accel_x2", "accel_y2"].map(String::from);
     for name in shafts.iter().chain(map_channels) {
         let Some(x) = histories.channels.get(name) else {
@@ -127,4 +125,104 @@ pub fn analyse(
         }
     }
     out
+}
+
+/// The short-time FFT settings of the maps of a record of `n` samples: frames of a
+/// quarter of the record rounded up to a power of two, 16 to 512 samples, up to the Nyquist
+/// frequency (the range of the spectra). The result's maps (`fine = false`): hop of a quarter
+/// frame, pooled to at most 128 x 128 cells; the fine map: hop of an eighth of a frame, at
+/// most [`FINE_MAP_CELLS`] along each axis (every bin of a 512-sample frame).
+pub fn map_settings(n: usize, fine: bool) -> StftSettings {
+    let window_len = (n / 4).next_power_of_two().clamp(16, 512).min(n.max(1));
+    let (hop, cells) = if fine {
+        ((window_len / 8).max(1), FINE_MAP_CELLS)
+    } else {
+        ((window_len / 4).max(1), 128)
+    };
+    StftSettings {
+        window_len,
+        hop,
+        max_frequency_hz: None,
+        max_times: cells,
+        max_frequencies: cells,
+    }
+}
+
+/// The fine time-frequency map of `signal` sampled at `fs` ([`map_settings`] with `fine`).
+pub fn fine_map(
+    signal: &[f64],
+    fs: f64,
+) -> Result<TimeFrequencyMap, crate::spectrum::SpectrumError> {
+    stft(signal, fs, &map_settings(signal.len(), true))
+}
+
+/// `angle` (sampled at `time_s`) about its mean rotation: minus the least-squares line
+/// `phi0 + omega t` through it (eq: omega = cov(t, phi) / var(t), phi0 = mean(phi) - omega
+/// mean(t)), so a wheel turning at a steady mean speed reads its torsional vibration, of
+/// mean zero. Records of fewer than two samples come back with their mean removed.
+pub fn about_mean_rotation(time_s: &[f64], angle: &[f64]) -> Vec<f64> {
+    let n = time_s.len().min(angle.len());
+    if n == 0 {
+        return Vec::new();
+    }
+    let nf = n as f64;
+    let tm = time_s[..n].iter().sum::<f64>() / nf;
+    let pm = angle[..n].iter().sum::<f64>() / nf;
+    let (mut stp, mut stt) = (0.0, 0.0);
+    for (t, p) in time_s[..n].iter().zip(&angle[..n]) {
+        stp += (t - tm) * (p - pm);
+        stt += (t - tm) * (t - tm);
+    }
+    let omega = if stt > 0.0 { stp / stt } else { 0.0 };
+    time_s[..n]
+        .iter()
+        .zip(&angle[..n])
+        .map(|(t, p)| p - pm - omega * (t - tm))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn an_angle_about_its_mean_rotation_is_its_vibration() {
+        // a wheel turning at 50 rad/s from 3 rad with a 1 mrad vibration at 100 Hz
+        let fs = 12_000.0;
+        let t: Vec<f64> = (0..9601).map(|i| i as f64 / fs).collect();
+        let vib = |t: f64| 1e-3 * (2.0 * PI * 100.0 * t).sin();
+        let phi: Vec<f64> = t.iter().map(|&t| 3.0 + 50.0 * t + vib(t)).collect();
+        let v = about_mean_rotation(&t, &phi);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        assert!(mean.abs() < 1e-12, "mean {mean}");
+        // the vibration is what is left (the line fitted to a whole number of periods, 80,
+        // plus one sample: the fit takes a trace of it, far below its amplitude)
+        let worst = t
+            .iter()
+            .zip(&v)
+            .map(|(&t, &x)| (x - vib(t)).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 2e-5, "largest difference {worst} rad");
+        assert_eq!(about_mean_rotation(&[], &[]), Vec::<f64>::new());
+        assert_eq!(about_mean_rotation(&[0.5], &[2.0]), vec![0.0]);
+    }
+
+    #[test]
+    fn the_fine_map_covers_the_spectra_on_a_finer_grid() {
+        let fs = 12_000.0;
+        let x: Vec<f64> = (0..9601)
+            .map(|i| (2.0 * PI * 4500.0 * i as f64 / fs).sin())
+            .collect();
+        let coarse = stft(&x, fs, &map_settings(x.len(), false)).unwrap();
+        let fine = fine_map(&x, fs).unwrap();
+        assert_eq!(*fine.frequency_hz.last().unwrap(), fs / 2.0);
+        assert!(fine.time_s.len() > coarse.time_s.len());
+        assert!(fine.frequency_hz.len() > coarse.frequency_hz.len());
+        // every bin of a 512-sample frame (23.4 Hz apart), the sine on its ridge
+        assert_eq!(fine.frequency_hz.len(), 257);
+        for f in fine.ridge() {
+            assert!((f - 4500.0).abs() <= fs / 512.0, "ridge at {f} Hz");
+        }
+    }
 }

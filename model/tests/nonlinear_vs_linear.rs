@@ -83,7 +83,13 @@ fn shaft_spectral_peaks_match_the_linearised_shaft_modes() {
             map.magnitude.len() <= 128 && map.magnitude[0].len() <= 128,
             "{name}"
         );
-        assert!(map.frequency_hz.last().unwrap() <= &3000.0);
+        // over the spectra's range: the last row pools the bins up to the Nyquist frequency
+        let top = *map.frequency_hz.last().unwrap();
+        assert!(
+            top > 0.95 * r.time_histories.sample_rate_hz / 2.0
+                && top <= r.time_histories.sample_rate_hz / 2.0 + 1e-9,
+            "{name}: top row at {top} Hz"
+        );
     }
     // The run-mean linearisation is there too, with nothing fitted.
     assert!(r.modal_run_mean.is_some());

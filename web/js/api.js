@@ -285,3 +285,12 @@ export function audioUrl(id, channel, aWeighting = false) {
   const q = new URLSearchParams({ channel, a_weighting: String(!!aWeighting) });
   return `${BASE}/simulations/${encodeURIComponent(id)}/audio.wav?${q}`;
 }
+
+/**
+ * GET /api/v1/simulations/{id}/time-frequency/{name}: the channel's time-frequency map on the
+ * fine grid, as levels in dB re the channel's reference (`{time_s, frequency_hz, level_db,
+ * reference, label, ...}`), computed by the model on demand.
+ */
+export function timeFrequency(id, name, opts) {
+  return request('GET', `simulations/${encodeURIComponent(id)}/time-frequency/${encodeURIComponent(name)}`, opts);
+}

@@ -5,7 +5,7 @@
 // tested) without a browser.
 
 import { fmt } from './dom.js';
-import { ticks, logTicks as heatLogTicks, normaliseMap, colour, indexOf, isLogSpaced } from './heatmap.js';
+import { ticks, logTicks as heatLogTicks, normaliseMap, colour, indexOf, isLogSpaced, relativeDb, refText } from './heatmap.js';
 
 const esc = (s) => String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
 const num = (v) => (Math.round(v * 100) / 100).toString();
@@ -126,8 +126,7 @@ export function heatMapSvg(rawMap, { range = 60, title = '', width = 900, height
   const { rows } = map;
   const t = map.time_s, fr = map.frequency_hz;
   const nt = rows.length, nf = rows[0].length;
-  let max = 0;
-  for (const r of rows) for (const v of r) if (v > max) max = v;
+  const { max, rel } = relativeDb(map);
   const f = { left: 70, top: title ? 30 : 10, width: width - 70 - 90, height: height - (title ? 30 : 10) - 45 };
   const cw = f.width / nt, ch = f.height / nf;
   const rgb = (x) => { const [r, g, b] = colour(x); return `rgb(${r | 0},${g | 0},${b | 0})`; };
@@ -137,8 +136,7 @@ export function heatMapSvg(rawMap, { range = 60, title = '', width = 900, height
   out.push('<g class="cells" shape-rendering="crispEdges">');
   for (let i = 0; i < nt; i++) {
     for (let j = 0; j < nf; j++) {
-      const v = rows[i][j];
-      const db = v > 0 && max > 0 ? 20 * Math.log10(v / max) : -Infinity;
+      const db = rel(rows[i][j]);
       out.push(`<rect x="${num(f.left + i * cw)}" y="${num(f.top + f.height - (j + 1) * ch)}" width="${num(cw + 0.05)}" height="${num(ch + 0.05)}" fill="${rgb(1 + db / range)}"/>`);
     }
   }
@@ -159,7 +157,9 @@ export function heatMapSvg(rawMap, { range = 60, title = '', width = 900, height
   const bx = f.left + f.width + 20;
   out.push(`<defs><linearGradient id="bar" x1="0" x2="0" y1="0" y2="1">${Array.from({ length: 10 }, (_, k) => `<stop offset="${num(k / 9)}" stop-color="${rgb(1 - k / 9)}"/>`).join('')}</linearGradient></defs>`);
   out.push(`<rect class="colour-bar" x="${bx}" y="${f.top}" width="14" height="${f.height}" fill="url(#bar)"/>`);
-  out.push(`<text x="${bx + 18}" y="${f.top + 8}" fill="#222">0 dB</text><text x="${bx + 18}" y="${f.top + f.height}" fill="#222">−${range} dB</text>`);
+  const [top, bottom] = map.levels && Number.isFinite(max) ? [`${max.toFixed(1)} dB`, `${(max - range).toFixed(1)} dB`] : ['0 dB', `−${range} dB`];
+  out.push(`<text x="${bx + 18}" y="${f.top + 8}" fill="#222">${top}</text><text x="${bx + 18}" y="${f.top + f.height}" fill="#222">${bottom}</text>`);
+  if (map.levels) out.push(`<text transform="translate(${bx + 80} ${f.top + f.height / 2}) rotate(-90)" text-anchor="middle" fill="#222">${esc(refText(map))}</text>`);
   out.push('</svg>');
   return out.join('\n');
 }

@@ -1,6 +1,9 @@
-// The time-frequency map as a heat map on a canvas: time across, frequency up, magnitude
-// in dB relative to the map's largest value (viridis colours, 60 dB range by default),
-// with axes, a colour bar and a readout under the pointer or keyboard cursor.
+// The time-frequency map as a heat map on a canvas: time across, frequency up, coloured by
+// its level relative to the map's largest value (viridis colours, 60 dB range by default),
+// with axes, a colour bar and a readout under the pointer or keyboard cursor. A map of levels
+// (`level_db`, dB re `reference`: the fine map of GET .../time-frequency/{name}, computed by
+// the model) is drawn and read out in dB re its reference; a map of magnitudes (the
+// summary's coarse maps) relative to its largest value.
 
 import { fmt } from './dom.js';
 
@@ -23,9 +26,33 @@ export function colour(t) {
  * Returns null when the shape does not fit its axes.
  */
 export function normaliseMap(map) {
-  if (!map || !Array.isArray(map.magnitude) || !map.time_s || !map.frequency_hz) return null;
+  if (!map || !map.time_s || !map.frequency_hz) return null;
+  const levels = Array.isArray(map.level_db);
+  if (!levels && !Array.isArray(map.magnitude)) return null;
   const nt = map.time_s.length, nf = map.frequency_hz.length;
-  const m = map.magnitude;
+  const m = levels ? map.level_db : map.magnitude;
+  const out = normaliseRows(map, m, nt, nf);
+  if (out) out.levels = levels;
+  return out;
+}
+
+/**
+ * Each cell's level relative to the map's largest, dB (−∞ where there is nothing): the
+ * model's levels minus their maximum, or 20 log10 of magnitude over its maximum.
+ */
+export function relativeDb(map) {
+  const { rows } = map;
+  if (map.levels) {
+    let max = -Infinity;
+    for (const r of rows) for (const v of r) if (v != null && v > max) max = v;
+    return { max, rel: (v) => (v == null || !Number.isFinite(max) ? -Infinity : v - max) };
+  }
+  let max = 0;
+  for (const r of rows) for (const v of r) if (v > max) max = v;
+  return { max, rel: (v) => (v > 0 && max > 0 ? 20 * Math.log10(v / max) : -Infinity) };
+}
+
+function normaliseRows(map, m, nt, nf) {
   if (m.length === nt && m[0]?.length === nf) return { ...map, rows: m };
   if (m.length === nf && m[0]?.length === nt) {
     const rows = Array.from({ length: nt }, (_, i) => m.map((r) => r[i]));
@@ -66,14 +93,13 @@ export class HeatMap {
   buildImage() {
     const { rows } = this.map;
     const nt = rows.length, nf = rows[0].length;
-    let max = 0;
-    for (const r of rows) for (const v of r) if (v > max) max = v;
+    const { max, rel } = relativeDb(this.map);
     this.max = max;
+    this.rel = rel;
     const img = new ImageData(nt, nf);
     for (let i = 0; i < nt; i++) {
       for (let j = 0; j < nf; j++) {
-        const v = rows[i][j];
-        const db = v > 0 && max > 0 ? 20 * Math.log10(v / max) : -Infinity;
+        const db = rel(rows[i][j]);
         const [r, g, b] = colour(1 + db / this.range);
         const o = ((nf - 1 - j) * nt + i) * 4; // frequency up
         img.data[o] = r; img.data[o + 1] = g; img.data[o + 2] = b; img.data[o + 3] = 255;
@@ -88,7 +114,9 @@ export class HeatMap {
 
   frame() {
     const w = this.canvas.clientWidth, hgt = this.canvas.clientHeight;
-    return { left: 70, top: 10, width: Math.max(50, w - 70 - 90), height: Math.max(50, hgt - 10 - 45), w, h: hgt };
+    // the right margin holds the colour bar and its labels (with the reference for levels)
+    const right = this.map?.levels ? 150 : 90;
+    return { left: 70, top: 10, width: Math.max(50, w - 70 - right), height: Math.max(50, hgt - 10 - 45), w, h: hgt };
   }
 
   draw() {
@@ -152,8 +180,21 @@ export class HeatMap {
     }
     ctx.fillStyle = fg;
     ctx.textAlign = 'left';
-    ctx.fillText('0 dB', bx + bw + 4, f.top + 4);
-    ctx.fillText(`−${this.range} dB`, bx + bw + 4, f.top + f.height - 4);
+    if (this.map.levels && Number.isFinite(this.max)) {
+      // absolute levels: the top of the bar is the map's largest level, re its reference
+      ctx.fillText(`${this.max.toFixed(1)} dB`, bx + bw + 4, f.top + 4);
+      ctx.fillText(`${(this.max - this.range).toFixed(1)} dB`, bx + bw + 4, f.top + f.height - 4);
+      ctx.save();
+      ctx.translate(bx + bw + 72, f.top + f.height / 2);
+      ctx.rotate(-Math.PI / 2);
+      ctx.textAlign = 'center';
+      ctx.fillText(refText(this.map), 0, 0);
+      ctx.restore();
+    } else {
+      ctx.fillText('0 dB', bx + bw + 4, f.top + 4);
+      ctx.fillText(`−${this.range} dB`, bx + bw + 4, f.top + f.height - 4);
+    }
+    c.dataset.topHz = String(fr[nf - 1]);
     // cursor
     if (this.cursor) {
       const { i, j } = this.cursor;
@@ -162,8 +203,12 @@ export class HeatMap {
       ctx.strokeStyle = '#fff';
       ctx.strokeRect(x - 4, y - 4, 8, 8);
       const v = this.map.rows[i][j];
-      const db = v > 0 && this.max > 0 ? 20 * Math.log10(v / this.max) : -Infinity;
-      this.readout.textContent = `t = ${fmt(t[i], 4)} s, f = ${fmt(fr[j], 5)} Hz: ${fmt(v)} (${Number.isFinite(db) ? db.toFixed(1) : '−∞'} dB)`;
+      const db = this.rel(v);
+      const below = Number.isFinite(db) ? `${(-db).toFixed(1)} dB below the map's largest` : 'nothing';
+      this.readout.textContent = this.map.levels
+        ? `t = ${fmt(t[i], 4)} s, f = ${fmt(fr[j], 5)} Hz: ${v == null ? 'no level (zero)' : `${v.toFixed(2)} ${refText(this.map)}`} (peak, ${below})`
+        : `t = ${fmt(t[i], 4)} s, f = ${fmt(fr[j], 5)} Hz: ${fmt(v)}${this.map.unit ? ` ${this.map.unit.replace(/\^2/g, '²')}` : ''} (${Number.isFinite(db) ? db.toFixed(1) : '−∞'} dB re the map's largest)`;
+      this.readout.dataset.level = v == null ? '' : String(v);
     }
   }
 
@@ -193,6 +238,11 @@ export class HeatMap {
     this.cursor = { i: Math.max(0, Math.min(nt - 1, c.i + m[0])), j: Math.max(0, Math.min(nf - 1, c.j + m[1])) };
     this.draw();
   }
+}
+
+/** "dB re 1e-6 m/s²" of a level map (its `label`, else re its reference). */
+export function refText(map) {
+  return String(map.label ?? `dB re ${map.reference ?? 1}`).replace(/\^2/g, '²');
 }
 
 /** Fractional index of value v in the increasing grid a (linear between grid points). */

@@ -1,121 +1,107 @@
-// The NVH views of a result (issue 13): spectra as levels (dB re the ISO 1683 reference, peak
-// or RMS, A-weighted for accelerations) on a frequency or engine-order axis with the firing
-// comb and the mesh orders marked, the resonances of the firing comb, the impact log as a
-// sortable table linked to the rattle view (a gear inside its backlash), and the run to listen
-// to.
+// The NVH views of a result (issue 13): the 1/3-octave band levels as a bar chart and the
+// resonances of the firing comb (of the channels the Spectra card shows: the spectra
+// themselves, as levels or amplitudes on a frequency or engine-order axis, are drawn there,
+// results.js), the impact log as a sortable table linked to the rattle view (a gear inside
+// its backlash, the compared runs overlaid), and the run to listen to.
 //
-// The page computes nothing of its own here: the references, the A-weighting at each point of
-// the spectra, the order marks and the resonances come from the summary (the model's
-// `levels.rs` and `orders.rs`), the impacts from GET .../impacts and the sound from
-// GET .../audio.wav. The page only converts an amplitude to a level, 20 log10(A / ref)
-// (RMS: A / √2), and adds the summary's A-weighting in dB.
+// The page computes nothing of its own here: the band levels and the resonances come from
+// the summary (the model's `levels.rs` and `orders.rs`), the impacts from GET .../impacts
+// and the sound from GET .../audio.wav.
 
-import { h, fmt } from './dom.js';
+import { h, svg, fmt } from './dom.js';
 import { LinePlot, PALETTE } from './plots.js';
 import * as api from './api.js';
 
-const GROUPS = [
-  { key: 'shaft-accel', label: 'Shaft accelerations', match: (n) => /^accel_[xy][12]$/.test(n) },
-  { key: 'accel', label: 'Wheel accelerations', match: (n) => n.startsWith('accel_phi') },
-  { key: 'bearing', label: 'Bearing forces', match: (n) => n.startsWith('bearing_') },
-  { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', match: (n) => /^[xy][12]$/.test(n) },
-];
-
-/** Level in dB of a peak amplitude `a` against `ref` (RMS: of a / √2); null for a ≤ 0. */
-export function levelDb(a, ref, rms = false) {
-  if (!(a > 0) || !(ref > 0)) return null;
-  return 20 * Math.log10((rms ? a / Math.SQRT2 : a) / ref);
-}
-
 /** Renders the NVH cards of `result` (job `meta.id`) into `root`. */
 export function renderNvh(root, result, meta) {
-  const levels = h('div', { class: 'card-body' });
+  const bands = h('div', { class: 'card-body' });
   const impacts = h('div', { class: 'card-body' });
   const listen = h('div', { class: 'card-body' });
   root.replaceChildren(
-    h('section', { class: 'card', 'aria-labelledby': 'h-levels' }, h('h3', { id: 'h-levels' }, 'Levels and engine orders'), levels),
+    h('section', { class: 'card', 'aria-labelledby': 'h-bands' }, h('h3', { id: 'h-bands' }, '1/3-octave band levels and resonances'), bands),
     h('section', { class: 'card', 'aria-labelledby': 'h-impacts' }, h('h3', { id: 'h-impacts' }, 'Impact log and rattle view'), impacts),
     h('section', { class: 'card', 'aria-labelledby': 'h-listen' }, h('h3', { id: 'h-listen' }, 'Listen'), listen));
-  const view = { result, meta };
-  renderLevels(levels, view);
+  const view = { result, meta, compared: [] };
+  view.drawBands = (opts) => drawBands(bands, view, opts);
+  /** Overlays the compared runs ([{id, label, colour, dash, result}], the open one first) on the rattle view. */
+  view.setCompared = (runs) => { view.compared = runs; view.redrawRattle?.(); };
   renderImpacts(impacts, view);
   renderListen(listen, view);
   return view;
 }
 
-// ---- levels and orders ----------------------------------------------------------------
+// ---- 1/3-octave bands and resonances -----------------------------------------------------
 
-function renderLevels(box, view) {
+/**
+ * Draws the 1/3-octave band levels and the resonances of the channels shown in the Spectra
+ * card (`opts`: {names, ref, aWeighting, group}; null: nothing to show), which owns the
+ * choice of channels and of A-weighting: one set of controls for both.
+ */
+function drawBands(box, view, opts) {
   const r = view.result;
-  const sp = r?.spectra;
-  if (!sp?.frequency_hz || !sp.channels) {
-    box.replaceChildren(h('p', { class: 'not-available' }, 'Spectra: not available in this result.'));
+  if (!opts?.names?.length) {
+    box.replaceChildren(h('p', { class: 'not-available' }, '1/3-octave band levels: not available for these spectra.'));
     return;
   }
-  const refs = r.levels?.references ?? {};
-  const aw = Array.isArray(r.levels?.a_weighting_db) ? r.levels.a_weighting_db : null;
-  const orders = r.orders;
-  const st = view.levelState ??= { group: 'accel', scale: refs && Object.keys(refs).length ? 'db' : 'linear', amplitude: 'peak', aWeighting: false, axis: 'hz', logX: false };
-  const groups = GROUPS.filter((g) => Object.keys(sp.channels).some(g.match));
-  if (!groups.some((g) => g.key === st.group)) st.group = groups[0]?.key;
-  const group = groups.find((g) => g.key === st.group);
-  const names = Object.keys(sp.channels).filter(group.match).sort();
-  const ref = refs[names[0]];
-  const canDb = names.every((n) => refs[n]?.reference > 0 && refs[n].reference === ref?.reference);
-  const canA = canDb && !!aw && names.every((n) => refs[n]?.a_weighting);
-  if (!canDb) st.scale = 'linear';
-  const aOn = st.scale === 'db' && st.aWeighting && canA;
-  const unit = (ref?.unit ?? r.channels?.find?.((c) => c.name === names[0])?.unit ?? '').replace(/\^2/g, '²');
-  const engineHz = orders?.engine_frequency_hz;
-  const byOrder = st.axis === 'order' && engineHz > 0;
-  const rerender = () => renderLevels(box, view);
-  const select = (id, label, value, options, onchange, disabled = false) => h('label', {}, `${label} `, h('select', { id, disabled, onchange: (e) => { onchange(e.target.value); rerender(); } },
-    options.map(([v, t]) => h('option', { value: v, selected: v === value }, t))));
-  const controls = h('div', { class: 'controls' },
-    select('nvh-group', 'Channels', st.group, groups.map((g) => [g.key, g.label]), (v) => { st.group = v; }),
-    select('nvh-scale', 'Scale', st.scale, [['linear', 'linear amplitude'], ['db', `level in dB${ref ? ` (re ${fmtRef(ref)})` : ''}`]], (v) => { st.scale = v; }, !canDb),
-    select('nvh-amplitude', 'Amplitude', st.amplitude, [['peak', 'peak'], ['rms', 'RMS (peak / √2)']], (v) => { st.amplitude = v; }),
-    h('label', { class: 'check' }, h('input', { type: 'checkbox', id: 'nvh-aweighting', checked: aOn, disabled: !(canA && st.scale === 'db'), onchange: (e) => { st.aWeighting = e.target.checked; rerender(); } }), 'A-weighting (IEC 61672-1)'),
-    select('nvh-axis', 'x axis', byOrder ? 'order' : 'hz', [['hz', 'frequency (Hz)'], ['order', 'engine order']], (v) => { st.axis = v; }, !(engineHz > 0)),
-    h('label', { class: 'check' }, h('input', { type: 'checkbox', id: 'nvh-logx', checked: st.logX, onchange: (e) => { st.logX = e.target.checked; rerender(); } }), 'Log x'));
+  const { names, ref, aWeighting } = opts;
+  box.replaceChildren(
+    h('p', { class: 'hint' }, `The channels and the A-weighting chosen in the Spectra card (${opts.group}).`),
+    bandChart(r, names, ref, aWeighting) ?? h('p', { class: 'not-available' }, '1/3-octave band levels: no common level reference for these channels.'),
+    bandTable(r, names, ref, aWeighting),
+    resonanceTable(r, names));
+}
 
-  const rms = st.amplitude === 'rms';
-  const x = byOrder ? sp.frequency_hz.map((f) => f / engineHz) : sp.frequency_hz;
-  const conv = (values) => (st.scale === 'db'
-    ? values.map((a, i) => {
-      const l = levelDb(a, ref.reference, rms);
-      if (l == null) return null;
-      if (!aOn) return l;
-      return aw[i] == null ? null : l + aw[i];
-    })
-    : (rms ? values.map((a) => a / Math.SQRT2) : values));
-  const tables = [{ x, series: names.map((n, i) => ({ label: n, values: conv(sp.channels[n]), stroke: PALETTE[i % PALETTE.length] })) }];
-  const kind = rms ? 'RMS' : 'peak';
-  const yLabel = st.scale === 'db'
-    ? `level, ${kind}, ${aOn ? 'A-weighted, dB(A)' : 'dB'} re ${fmtRef(ref)}`
-    : `amplitude, ${kind} (${unit})`;
-  const xLabel = byOrder ? `engine order (1 = ${fmt(orders.engine_speed_rpm, 4)} rpm = ${fmt(engineHz, 4)} Hz)` : 'frequency (Hz)';
-  const markers = [];
-  const at = (f, o) => (byOrder ? o : f);
-  for (const m of orders?.firing_harmonics ?? []) markers.push({ x: at(m.frequency_hz, m.order), label: m.label, color: '#0b5d1e', dash: [2, 3], row: 0 });
-  for (const m of orders?.mesh ?? []) markers.push({ x: at(m.frequency_hz, m.order), label: `mesh ${m.label}`, color: '#8a4f00', dash: [8, 3], row: 1 });
-  const plotBox = h('div', { id: 'nvh-plot', 'aria-label': `Spectra of ${group.label} as ${st.scale === 'db' ? 'levels' : 'amplitudes'}; keys: + and − zoom, arrows pan, 0 resets` });
-  plotBox.dataset.scale = st.scale;
-  plotBox.dataset.axis = byOrder ? 'order' : 'hz';
-  plotBox.__markers = markers; // read by the browser test
-  const firing = orders ? `Firing order ${fmt(orders.firing_order)} (${fmt(orders.firing_frequency_hz, 4)} Hz at ${fmt(orders.engine_speed_rpm, 4)} rpm; ${orders.firing_order_source}): its harmonics are marked EOk; mesh orders below them, one mark per mesh frequency.` : 'No engine orders in this result.';
-  box.replaceChildren(controls,
-    h('p', { class: 'hint', id: 'nvh-note' }, `The spectra are ${r.levels?.amplitude ?? 'peak'} amplitudes of one Hann-windowed segment (a sine of amplitude A reads A; equivalent noise bandwidth ${fmt(r.levels?.enbw_bins ?? 1.5)} bins); RMS is peak / √2 (for the lines of a sine). ${ref ? `Reference: ${fmtRef(ref)} (${ref.source ?? 'ISO 1683'}).` : ''} ${aOn ? 'A-weighting: the model\'s IEC 61672-1 values at each frequency.' : ''} ${firing}`),
-    plotBox,
-    resonanceTable(r, names),
-    bandTable(r, names, ref, aOn));
-  view.levelPlot?.destroy();
-  view.levelPlot = new LinePlot(plotBox, { xLabel, yLabel, logX: st.logX, logY: st.scale === 'linear', markers });
-  view.levelPlot.setTables(tables);
+/**
+ * The summary's 1/3-octave band levels as a bar chart (an SVG): the bands at their IEC
+ * 61260-1 centre frequencies on a logarithmic axis, each band a bar per channel spanning the
+ * band's width, from the chart's floor up to the band level. Each bar carries its band,
+ * channel and level (`data-*`) and a tooltip.
+ */
+function bandChart(r, names, ref, aOn) {
+  const t = r.levels?.third_octave;
+  if (!Array.isArray(t?.bands) || !t.channels || !ref) return null;
+  const shown = names.filter((n) => t.channels[n]);
+  const key = aOn ? 'a_weighted_level_db' : 'level_db';
+  if (!shown.length || !shown.every((n) => Array.isArray(t.channels[n][key]))) return null;
+  const all = shown.flatMap((n) => t.channels[n][key]).filter((v) => v != null);
+  if (!all.length) return null;
+  const top = Math.ceil(Math.max(...all) / 10) * 10;
+  // the floor: 60 dB below the top, or the lowest level, whichever is higher
+  const floor = Math.max(top - 60, Math.floor(Math.min(...all) / 10) * 10);
+  const W = 860, H = 300, L = 64, R = 12, T = 12, B = 46;
+  const lo = Math.log10(t.bands[0].lower_hz), hi = Math.log10(t.bands.at(-1).upper_hz);
+  const xOf = (f) => L + ((Math.log10(f) - lo) / (hi - lo)) * (W - L - R);
+  const yOf = (v) => T + (1 - (Math.min(top, Math.max(floor, v)) - floor) / (top - floor)) * (H - T - B);
+  const dbText = `${aOn ? 'dB(A)' : 'dB'} re ${fmtRef(ref)}`;
+  const el = svg('svg', { viewBox: `0 0 ${W} ${H}`, class: 'band-chart', id: 'band-chart', role: 'img', 'aria-label': `1/3-octave band levels, RMS, ${dbText}, of ${shown.join(', ')}; the values are in the table below`, 'data-key': key, 'data-floor': floor, 'data-top': top });
+  for (let v = floor; v <= top; v += 10) {
+    el.append(svg('line', { x1: L, x2: W - R, y1: yOf(v), y2: yOf(v), stroke: 'currentColor', 'stroke-opacity': 0.15 }));
+    el.append(svg('text', { x: L - 6, y: yOf(v) + 4, 'text-anchor': 'end', 'font-size': 11, fill: 'currentColor' }, String(v)));
+  }
+  t.bands.forEach((b, i) => {
+    const x0 = xOf(b.lower_hz), x1 = xOf(b.upper_hz);
+    const w = (x1 - x0) / shown.length;
+    shown.forEach((n, j) => {
+      const v = t.channels[n][key][i];
+      if (v == null) return;
+      const y = yOf(v);
+      el.append(svg('rect', {
+        x: x0 + j * w + 0.5, width: Math.max(0.5, w - 1), y, height: Math.max(0, yOf(floor) - y), fill: PALETTE[j % PALETTE.length],
+        'data-band': b.nominal_hz, 'data-centre': b.centre_hz, 'data-channel': n, 'data-level': v,
+      }, svg('title', {}, `${n}, ${b.label} Hz band (${fmt(b.lower_hz, 4)} – ${fmt(b.upper_hz, 4)} Hz): ${v.toFixed(2)} ${dbText}`)));
+    });
+    // a label every other band (every band is in the table)
+    if (i % 2 === 0) el.append(svg('text', { x: (x0 + x1) / 2, y: H - B + 14, 'text-anchor': 'middle', 'font-size': 10, fill: 'currentColor' }, b.label));
+  });
+  el.append(svg('line', { x1: L, x2: W - R, y1: yOf(floor), y2: yOf(floor), stroke: 'currentColor' }));
+  el.append(svg('text', { x: (L + W - R) / 2, y: H - 8, 'text-anchor': 'middle', 'font-size': 12, fill: 'currentColor' }, '1/3-octave band, nominal centre frequency (Hz, IEC 61260-1)'));
+  el.append(svg('text', { transform: `translate(14 ${(T + H - B) / 2}) rotate(-90)`, 'text-anchor': 'middle', 'font-size': 12, fill: 'currentColor' }, `band level, RMS, ${dbText}`));
+  const legend = h('p', { class: 'legend' }, shown.map((n, j) => h('span', { class: 'legend-item' }, h('span', { class: 'swatch', style: { background: PALETTE[j % PALETTE.length] } }), n)));
+  return h('figure', { class: 'band-figure' }, el, legend);
 }
 
 /** "1e-6 m/s²" from a reference entry. */
-function fmtRef(ref) {
+export function fmtRef(ref) {
   if (!ref) return '';
   const label = String(ref.label ?? '');
   const m = label.match(/re\s+(.*)$/);
@@ -263,67 +249,95 @@ function showRattle(box, view, gear, centre, gearList) {
   // the whole record, or its first 100 000 samples for a long run (the films come as samples)
   const window = centre == null ? { min: th.start_s, max: Math.min(th.end_s, th.start_s + 1e5 / th.sample_rate_hz) }
     : { min: Math.max(th.start_s, centre - 0.01), max: Math.min(th.end_s, centre + 0.01) };
-  const plotBox = h('div', { id: 'rattle-plot', 'aria-label': `Rattle view of the ${gear} gear; keys: + and − zoom, arrows pan, 0 resets` });
+  // the compared runs (the open one first) that have this gear's films; none: the open run
+  const compared = (view.compared?.length ? view.compared : [{ id: view.meta.id, result: view.result }])
+    .filter((run) => (run.result?.channels ?? []).some((c) => c.name === `film_${gear}_drive`) && run.result?.time_histories);
+  const many = compared.length > 1;
+  view.redrawRattle = () => showRattle(box, view, gear, centre);
+  const plotBox = h('div', { id: 'rattle-plot', 'aria-label': `Rattle view of the ${gear} gear${many ? `, ${compared.length} runs overlaid` : ''}; keys: + and − zoom, arrows pan, 0 resets` });
   plotBox.dataset.gear = gear;
+  plotBox.dataset.runs = String(compared.length);
   if (centre != null) plotBox.dataset.centre = String(centre);
   box.replaceChildren(
     h('div', { class: 'controls' }, h('label', {}, 'Gear ', h('select', {
       id: 'rattle-gear', onchange: (e) => showRattle(box, view, e.target.value, null),
     }, gears.map((g) => h('option', { value: g, selected: g === gear }, g))))),
-    h('p', { class: 'hint', id: 'rattle-note' }, `The ${gear} wheel's position along the line of action inside the backlash, x = (h_c − h_d) / 2 from the drive film h_d and the coast film h_c (the middle of the backlash is 0); the flanks are where a film closes: drive at +(h_d + h_c)/2, coast at −(h_d + h_c)/2 (±j/2 when the shafts are centred). Triangles: the impacts of the log.`),
+    h('p', { class: 'hint', id: 'rattle-note' }, `The ${gear} wheel's position along the line of action inside the backlash, x = (h_c − h_d) / 2 from the drive film h_d and the coast film h_c (the middle of the backlash is 0); the flanks are where a film closes: drive at +(h_d + h_c)/2, coast at −(h_d + h_c)/2 (±j/2 when the shafts are centred). Triangles: the impacts of the log${many ? ' (of the open run)' : ''}.${many ? ` ${compared.length} runs overlaid, each in its colour and line style: its position (thick) and its flanks (thin), on its own time axis.` : ''}`),
     plotBox);
   view.rattlePlot?.destroy();
+  const spans = compared.map((run) => run.result.time_histories);
   const plot = new LinePlot(plotBox, {
-    xLabel: 'time (s)', yLabel: 'position in the backlash (µm)', domain: { min: th.start_s, max: th.end_s },
+    xLabel: 'time (s)', yLabel: 'position in the backlash (µm)', domain: { min: Math.min(...spans.map((t) => t.start_s)), max: Math.max(...spans.map((t) => t.end_s)) },
     emptyText: 'Loading…', onViewChange: (v) => load(v),
   });
   view.rattlePlot = plot;
   plot.view = { ...window };
   let abort = null;
-  const load = async (v) => {
-    abort?.abort();
-    abort = new AbortController();
-    const signal = abort.signal;
-    // raw samples: the position is a difference of two films, which a min/max envelope of
-    // each cannot give; 2 x points samples are sent as they are
-    const n = Math.ceil((v.max - v.min) * th.sample_rate_hz) + 2;
+  // one run's position and flanks in [v.min, v.max] (raw samples: the position is a
+  // difference of two films, which a min/max envelope of each cannot give; 2 x points
+  // samples are sent as they are)
+  const fetchRun = async (run, v, signal) => {
+    const t = run.result.time_histories;
+    const from = Math.max(t.start_s, v.min), to = Math.min(t.end_s, v.max);
+    if (!(to > from)) return null;
+    const n = Math.ceil((to - from) * t.sample_rate_hz) + 2;
     const points = Math.min(100000, Math.max(100, Math.ceil(n / 2) + 1));
-    let d, c;
-    try {
-      [d, c] = await Promise.all(['drive', 'coast'].map((f) => api.channel(view.meta.id, `film_${gear}_${f}`, { from: v.min, to: v.max, points, signal })));
-    } catch (err) {
-      if (err.name !== 'AbortError') plotBox.dataset.error = err.message;
-      return;
-    }
-    if (signal.aborted || view.rattlePlot !== plot) return;
+    const [d, c] = await Promise.all(['drive', 'coast'].map((f) => api.channel(run.id, `film_${gear}_${f}`, { from, to, points, signal })));
     const pair = (a) => (a.envelope ? a.min.map((m, i) => (m + a.max[i]) / 2) : a.values);
     const hd = pair(d), hc = pair(c);
     const um = 1e6;
     const pos = hd.map((x, i) => ((hc[i] - x) / 2) * um);
     const drive = hd.map((x, i) => ((hc[i] + x) / 2) * um);
-    const coast = drive.map((x) => -x);
-    const t = d.time_s;
+    return { t: d.time_s, pos, drive, coast: drive.map((x) => -x) };
+  };
+  const load = async (v) => {
+    abort?.abort();
+    abort = new AbortController();
+    const signal = abort.signal;
+    let answers;
+    try {
+      answers = await Promise.all(compared.map((run) => fetchRun(run, v, signal)));
+    } catch (err) {
+      if (err.name !== 'AbortError') plotBox.dataset.error = err.message;
+      return;
+    }
+    if (signal.aborted || view.rattlePlot !== plot) return;
+    const own = answers[0];
     const nearest = (time) => {
+      const t = own.t;
       let lo = 0, hi = t.length - 1;
       while (hi - lo > 1) { const m = (lo + hi) >> 1; if (t[m] < time) lo = m; else hi = m; }
       return Math.abs(t[lo] - time) < Math.abs(t[hi] - time) ? lo : hi;
     };
-    plot.options.points = (view.impacts ?? []).filter((imp) => imp.gear === gear && imp.time_s >= v.min && imp.time_s <= v.max)
+    plot.options.points = own ? (view.impacts ?? []).filter((imp) => imp.gear === gear && imp.time_s >= v.min && imp.time_s <= v.max)
       .map((imp) => {
         const i = nearest(imp.time_s);
-        return { x: imp.time_s, y: imp.flank === 'drive' ? drive[i] : coast[i], series: `${imp.flank} flank` };
-      });
-    plot.setTables([{ x: t, series: [
-      { label: 'position x', values: pos, stroke: PALETTE[0], width: 1.5 },
-      { label: 'drive flank', values: drive, stroke: PALETTE[1], dash: [6, 3] },
-      { label: 'coast flank', values: coast, stroke: PALETTE[2], dash: [6, 3] },
-    ] }], { keepView: true });
+        return { x: imp.time_s, y: imp.flank === 'drive' ? own.drive[i] : own.coast[i], series: `${imp.flank} flank${many ? ` · ${compared[0].label}` : ''}` };
+      }) : [];
+    const tables = answers.map((a, k) => {
+      if (!a) return null;
+      const run = compared[k];
+      const name = (label) => (many ? `${label} · ${run.label}` : label);
+      if (!many) {
+        return { x: a.t, series: [
+          { label: 'position x', values: a.pos, stroke: PALETTE[0], width: 1.5 },
+          { label: 'drive flank', values: a.drive, stroke: PALETTE[1], dash: [6, 3] },
+          { label: 'coast flank', values: a.coast, stroke: PALETTE[2], dash: [6, 3] },
+        ] };
+      }
+      return { x: a.t, series: [
+        { label: name('position x'), values: a.pos, stroke: run.colour, dash: run.dash, width: 1.75 },
+        { label: name('drive flank'), values: a.drive, stroke: run.colour, dash: run.dash, width: 0.75 },
+        { label: name('coast flank'), values: a.coast, stroke: run.colour, dash: run.dash, width: 0.75 },
+      ] };
+    }).filter(Boolean);
+    plot.setTables(tables, { keepView: true });
     plotBox.dataset.from = String(plot.view.min);
     plotBox.dataset.to = String(plot.view.max);
     plotBox.dataset.loaded = String(Number(plotBox.dataset.loaded ?? 0) + 1);
   };
   load(window);
-  box.scrollIntoView?.({ block: 'nearest' });
+  if (centre != null) box.scrollIntoView?.({ block: 'nearest' });
 }
 
 // ---- listen -----------------------------------------------------------------------------

@@ -9,13 +9,13 @@
 
 import { h, svg, fmt, download } from './dom.js';
 import { LinePlot, PALETTE } from './plots.js';
-import { HeatMap } from './heatmap.js';
+import { HeatMap, refText } from './heatmap.js';
 import * as api from './api.js';
 import { GEARS } from './form.js';
 import { unitsText } from './explain.js';
 import { compareCard, runLabels, RUN_DASH, RUN_COLOURS } from './compare.js';
 import { canvasPng, fileName, heatMapSvg } from './export.js';
-import { renderNvh } from './nvh.js';
+import { renderNvh, fmtRef } from './nvh.js';
 
 const SPECTRUM_GROUPS = [
   { key: 'displacement', label: 'Shaft displacements x1, y1, x2, y2', unit: 'm', match: (n) => /^[xy][12]$/.test(n) },
@@ -31,7 +31,10 @@ const HISTORY_GROUPS = [
   { key: 'shaft-accel', label: 'Shaft accelerations', unit: 'm/s²', match: (n) => /^accel_[xy][12]$/.test(n) },
   { key: 'load', label: 'Mesh loads per flank', unit: 'N', match: (n) => n.startsWith('load_'), firstShown: 2 },
   { key: 'bearing', label: 'Bearing forces', unit: 'N', match: (n) => n.startsWith('bearing_') },
-  { key: 'angle', label: 'Wheel angles', unit: 'rad', match: (n) => n.startsWith('phi_') },
+  // the angles about their mean rotation (the server's derived channels vibration:phi_*,
+  // model::analysis::about_mean_rotation), in mrad; the rising angles themselves after them
+  { key: 'vibration', label: 'Wheel angles about the mean rotation', unit: 'mrad', match: (n) => n.startsWith('vibration:phi_'), scale: 1e3 },
+  { key: 'angle', label: 'Wheel angles (total rotation)', unit: 'rad', match: (n) => n.startsWith('phi_') },
   // the model records the input speed in rad/s; engineers read shaft speeds in rpm
   { key: 'speed', label: 'Input-shaft speed', unit: 'rpm', match: (n) => n === 'speed_in', scale: 60 / (2 * Math.PI) },
 ];
@@ -74,6 +77,7 @@ export class ResultView {
 
   /** Shows a result (`meta`: {id, name}). */
   show(result, meta) {
+    this.fineMaps = new Map();
     this.result = result;
     this.meta = meta;
     this.compared = [];
@@ -93,6 +97,7 @@ export class ResultView {
     this.renderCompare();
     this.renderSpectra();
     this.renderHistories();
+    this.nvh?.setCompared(this.compared.length ? this.compareRuns() : []);
   }
 
   /** The series labels of a channel: its name, or one per compared run (`x1 · name`). */
@@ -230,53 +235,93 @@ export class ResultView {
     return out;
   }
 
+  /**
+   * The level scale of a group's spectra: their common reference (the summary's
+   * `levels.references`, ISO 1683; angular quantities as `model::levels` decides) and
+   * whether A-weighting applies (accelerations); null when the group has no common one.
+   */
+  levelScaleOf(result, names) {
+    const refs = result?.levels?.references ?? {};
+    const db = result?.levels?.spectra_db ?? {};
+    const ref = refs[names[0]];
+    if (!(ref?.reference > 0) || !names.every((n) => refs[n]?.reference === ref.reference && Array.isArray(db[n]))) return null;
+    return { ref, aWeighting: names.every((n) => refs[n]?.a_weighting) && Array.isArray(result.levels.a_weighting_db) };
+  }
+
+  /**
+   * One spectrum as drawn: linear amplitudes (peak, or RMS = peak / √2), or levels in dB:
+   * the summary's peak level of each point (`levels.spectra_db`, computed by model::levels),
+   * plus the model's RMS offset and A-weighting at that point when chosen. The page adds
+   * the model's numbers; it computes no level of its own.
+   */
+  spectrumValues(result, name, st) {
+    const rms = st.amplitude === 'rms';
+    if (st.scale !== 'db') {
+      const a = result.spectra.channels[name];
+      return rms ? a.map((v) => v / Math.SQRT2) : a;
+    }
+    const lv = result.levels;
+    const offset = rms ? lv.rms_offset_db : 0;
+    const aw = st.aWeighting ? lv.a_weighting_db : null;
+    return lv.spectra_db[name].map((l, i) => (l == null || (aw && aw[i] == null) ? null : l + offset + (aw ? aw[i] : 0)));
+  }
+
   renderSpectra() {
     const box = this.spectraBox;
     if (!box) return;
     const r = this.result;
-    this.spectrumState ??= { group: 'displacement', logX: false, logY: true, hidden: new Set(), marks: { natural: true, mesh: true, peaks: true } };
+    this.spectrumState ??= { group: 'displacement', logX: false, logY: true, scale: 'linear', amplitude: 'peak', aWeighting: false, axis: 'hz', hidden: new Set(), marks: { natural: true, mesh: true, firing: true, peaks: true } };
     const st = this.spectrumState;
     const group = SPECTRUM_GROUPS.find((g) => g.key === st.group);
     const sp = this.spectraOf(r, group);
+    const names = sp ? Object.keys(sp.channels) : [];
+    const scale = sp ? this.levelScaleOf(r, names) : null;
+    if (!scale) st.scale = 'linear';
+    const aOn = st.scale === 'db' && st.aWeighting && !!scale?.aWeighting;
+    const orders = r?.orders;
+    const engineHz = orders?.engine_frequency_hz;
+    const byOrder = st.axis === 'order' && engineHz > 0;
+    const again = () => this.renderSpectra();
+    const select = (id, label, value, options, onchange, disabled = false) => h('label', {}, `${label} `, h('select', {
+      id, disabled, onchange: (e) => { onchange(e.target.value); again(); },
+    }, options.map(([v, t]) => h('option', { value: v, selected: v === value }, t))));
+    const check = (id, label, checked, onchange, disabled = false) => h('label', { class: 'check' }, h('input', {
+      type: 'checkbox', id, checked, disabled, onchange: (e) => onchange(e.target.checked),
+    }), label);
+    const refText = scale ? fmtRef(scale.ref) : '';
     const controls = h('div', { class: 'controls' },
-      h('label', {}, 'Channels ',
-        h('select', {
-          id: 'spectrum-group',
-          onchange: (e) => { st.group = e.target.value; this.renderSpectra(); },
-        }, SPECTRUM_GROUPS.map((g) => h('option', { value: g.key, selected: g.key === st.group }, g.label)))),
-      h('label', { class: 'check' }, h('input', {
-        type: 'checkbox', id: 'spectrum-logx', checked: st.logX,
-        onchange: (e) => { st.logX = e.target.checked; this.plot?.setOptions({ logX: st.logX }); },
-      }), 'Log frequency'),
-      h('label', { class: 'check' }, h('input', {
-        type: 'checkbox', id: 'spectrum-logy', checked: st.logY,
-        onchange: (e) => { st.logY = e.target.checked; this.plot?.setOptions({ logY: st.logY }); },
-      }), 'Log amplitude'),
-      ['natural', 'mesh', 'peaks'].map((k) => h('label', { class: 'check' }, h('input', {
-        type: 'checkbox', checked: st.marks[k],
-        onchange: (e) => { st.marks[k] = e.target.checked; this.renderSpectra(); },
-      }), { natural: 'Natural frequencies', mesh: 'Mesh frequencies', peaks: 'Peaks' }[k])),
+      select('spectrum-group', 'Channels', st.group, SPECTRUM_GROUPS.map((g) => [g.key, g.label]), (v) => { st.group = v; }),
+      select('spectrum-scale', 'Scale', st.scale, [['linear', 'linear amplitude'], ['db', `level in dB${scale ? ` re ${refText}` : ''}`]], (v) => { st.scale = v; }, !scale),
+      select('spectrum-amplitude', 'Amplitude', st.amplitude, [['peak', 'peak'], ['rms', 'RMS (peak / √2)']], (v) => { st.amplitude = v; }),
+      check('spectrum-aweighting', 'A-weighting (IEC 61672-1)', aOn, (on) => { st.aWeighting = on; again(); }, !(scale?.aWeighting && st.scale === 'db')),
+      select('spectrum-axis', 'x axis', byOrder ? 'order' : 'hz', [['hz', 'frequency (Hz)'], ['order', 'engine order']], (v) => { st.axis = v; }, !(engineHz > 0)),
+      check('spectrum-logx', byOrder ? 'Log order' : 'Log frequency', st.logX, (on) => { st.logX = on; this.plot?.setOptions({ logX: on }); }),
+      st.scale === 'linear' ? check('spectrum-logy', 'Log amplitude', st.logY, (on) => { st.logY = on; this.plot?.setOptions({ logY: on }); }) : null,
+      ['natural', 'mesh', 'firing', 'peaks'].map((k) => check(null, { natural: 'Natural frequencies', mesh: 'Mesh orders', firing: 'Firing harmonics', peaks: 'Peaks' }[k], st.marks[k], (on) => { st.marks[k] = on; again(); })),
     );
     if (!sp) {
       box.replaceChildren(controls, notAvailable(`Spectra of ${group.label.toLowerCase()}`));
       this.plot = null;
+      this.nvh?.drawBands(null);
       return;
     }
-    const names = Object.keys(sp.channels);
     const colourOf = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
-    // one table per compared run (each its own frequency grid), the open run first
+    const toX = (f) => (byOrder ? f / engineHz : f);
+    // one table per compared run (each its own frequency grid), the open run first; a
+    // compared run without the levels of this scale is left out of a level plot
     const runs = this.compared.length ? this.compareRuns() : [{ result: r }];
     const tables = [];
     runs.forEach((run, i) => {
       const osp = i === 0 ? sp : this.spectraOf(run.result, group);
       if (!osp) return;
       const own = Object.keys(osp.channels).filter((n) => names.includes(n));
+      if (st.scale === 'db' && this.levelScaleOf(run.result, own)?.ref.reference !== scale.ref.reference) return;
       tables.push({
-        x: osp.frequency_hz,
-        series: own.map((n) => ({ label: this.seriesLabels(n)[i], values: osp.channels[n], stroke: run.colour ?? colourOf(n), dash: run.dash, width: i ? 1.5 : 1.25, show: !st.hidden.has(n) })),
+        x: byOrder ? osp.frequency_hz.map(toX) : osp.frequency_hz,
+        series: own.map((n) => ({ label: this.seriesLabels(n)[i], values: this.spectrumValues(run.result, n, { ...st, aWeighting: aOn }), stroke: run.colour ?? colourOf(n), dash: run.dash, width: i ? 1.5 : 1.25, show: !st.hidden.has(n) })),
       });
     });
-    // peaks: the result's, else the largest local maxima here
+    // peaks: the result's, drawn on the curve as plotted (the nearest plotted point)
     const peaks = [];
     for (const n of names) {
       const list = Array.isArray(r.peaks?.[n]) ? r.peaks[n] : [];
@@ -284,10 +329,25 @@ export class ResultView {
     }
     const markers = [];
     const natural = naturalFrequencies(this.modalOf(r));
-    if (st.marks.natural) natural.forEach((m, i) => markers.push({ x: m.frequency_hz, label: `f${i + 1}`, color: '#555', dash: [2, 3], row: 0 }));
+    if (st.marks.natural) natural.forEach((m, i) => markers.push({ x: toX(m.frequency_hz), label: `f${i + 1}`, color: '#555', dash: [2, 3], row: 0 }));
     const mesh = meshFrequencies(r);
-    if (st.marks.mesh) Object.entries(mesh).forEach(([g, f]) => markers.push({ x: f, label: g === 'reverse' ? 'rev' : g, color: '#8a4f00', dash: [8, 3], row: 1 }));
-    const points = st.marks.peaks ? peaks.map((p) => ({ x: p.frequency_hz, y: p.amplitude, series: this.seriesLabels(p.channel)[0] })) : [];
+    // mesh marks: the model's deduplicated mesh orders (one mark per frequency, pairs that
+    // share one named together), else one per pair
+    const meshMarks = Array.isArray(orders?.mesh) ? orders.mesh.map((m) => ({ f: m.frequency_hz, label: `mesh ${m.label}` }))
+      : Object.entries(mesh).map(([g, f]) => ({ f, label: g === 'reverse' ? 'rev' : g }));
+    if (st.marks.mesh) meshMarks.forEach((m) => markers.push({ x: toX(m.f), label: m.label, color: '#8a4f00', dash: [8, 3], row: 1 }));
+    if (st.marks.firing) (orders?.firing_harmonics ?? []).forEach((m) => markers.push({ x: toX(m.frequency_hz), label: m.label, color: '#0b5d1e', dash: [2, 3], row: 2 }));
+    const first = tables[0];
+    const nearest = (f) => {
+      const x = sp.frequency_hz;
+      let lo = 0, hi = x.length - 1;
+      while (hi - lo > 1) { const m = (lo + hi) >> 1; if (x[m] < f) lo = m; else hi = m; }
+      return Math.abs(x[lo] - f) <= Math.abs(x[hi] - f) ? lo : hi;
+    };
+    const points = st.marks.peaks && first ? peaks.map((p) => {
+      const s = first.series.find((x) => x.label === this.seriesLabels(p.channel)[0]);
+      return { x: toX(p.frequency_hz), y: s ? s.values[nearest(p.frequency_hz)] : null, series: this.seriesLabels(p.channel)[0] };
+    }).filter((p) => p.y != null) : [];
 
     const toggles = h('fieldset', { class: 'toggles' }, h('legend', {}, 'Show channels'),
       names.map((n) => h('label', { class: 'check' },
@@ -299,20 +359,33 @@ export class ResultView {
           },
         }),
         h('span', { class: 'swatch', style: { background: colourOf(n) } }), n)));
-    const plotBox = h('div', { id: 'spectrum-plot', 'aria-label': `Amplitude spectra of ${group.label}; keys: + and − zoom, arrows pan, 0 resets` });
+    const kind = st.amplitude === 'rms' ? 'RMS' : 'peak';
+    const yLabel = st.scale === 'db'
+      ? `level, ${kind}, ${aOn ? 'A-weighted, dB(A)' : 'dB'} re ${refText}`
+      : `amplitude, ${kind} (${group.unit})`;
+    const xLabel = byOrder ? `engine order (1 = ${fmt(orders.engine_speed_rpm, 4)} rpm = ${fmt(engineHz, 4)} Hz)` : 'frequency (Hz)';
+    const plotBox = h('div', { id: 'spectrum-plot', 'aria-label': `Spectra of ${group.label} as ${st.scale === 'db' ? 'levels in dB' : 'amplitudes'}; keys: + and − zoom, arrows pan, 0 resets` });
+    plotBox.dataset.scale = st.scale;
+    plotBox.dataset.axis = byOrder ? 'order' : 'hz';
+    plotBox.__markers = markers; // read by the browser test
     const bins = r.spectra?.bins;
     const source = bins > sp.frequency_hz.length ? ` Drawn at plot resolution: ${sp.frequency_hz.length.toLocaleString('en')} points, each the largest of its ${Math.ceil(bins / sp.frequency_hz.length)} bins; the full spectra are in the downloads.` : '';
+    const lv = r.levels;
+    const levelsNote = st.scale === 'db'
+      ? ` Levels: 20 log10(A / ref) of each point by the model (dB re ${refText}, ${scale.ref.source ?? 'ISO 1683'})${st.amplitude === 'rms' ? `, RMS ${fmt(Math.abs(lv.rms_offset_db), 4)} dB below peak` : ''}${aOn ? ', plus the IEC 61672-1 A-weighting at the point\'s frequency' : ''}.`
+      : '';
+    const firing = orders?.firing_order != null ? ` Firing order ${fmt(orders.firing_order)} (${fmt(orders.firing_frequency_hz, 4)} Hz at ${fmt(orders.engine_speed_rpm, 4)} rpm; ${orders.firing_order_source}): its harmonics are marked EOk; mesh orders one mark per mesh frequency.` : '';
     box.replaceChildren(controls, toggles,
-      h('p', { class: 'hint', id: 'spectrum-hint' }, `Amplitude (${group.unit}) against frequency. Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
+      h('p', { class: 'hint', id: 'spectrum-hint' }, `The spectra are ${lv?.amplitude ?? 'peak'} amplitudes of one Hann-windowed segment (a sine of amplitude A reads A; equivalent noise bandwidth ${fmt(lv?.enbw_bins ?? 1.5)} bins); RMS is peak / √2 (for the lines of a sine).${levelsNote}${firing} Drag to zoom, double-click or 0 to reset; with the plot focused + / − zoom and arrows pan.${source}`),
       plotBox,
       zoomButtons(() => this.plot, () => `spectra ${group.label}`),
       this.peaksTable(peaks, group.unit, natural, mesh));
     this.plot?.destroy();
     this.plot = new LinePlot(plotBox, {
-      xLabel: 'frequency (Hz)', yLabel: `amplitude (${group.unit})`,
-      logX: st.logX, logY: st.logY, markers, points,
+      xLabel, yLabel, logX: st.logX, logY: st.scale === 'linear' && st.logY, markers, points,
     });
     this.plot.setTables(tables);
+    this.nvh?.drawBands({ names, ref: scale?.ref ?? null, aWeighting: aOn, group: group.label });
   }
 
   peaksTable(peaks, unit, natural, mesh) {
@@ -466,11 +539,40 @@ export class ResultView {
     this.tfChannel = channels.includes(this.tfChannel) ? this.tfChannel : channels.find((c) => c.startsWith('accel_')) ?? channels[0];
     const readout = h('p', { class: 'readout', 'aria-live': 'polite' }, 'Point at the map, or focus it and use the arrow keys, to read a value.');
     const canvas = h('canvas', { id: 'tf-canvas', class: 'heatmap', 'aria-label': 'Time-frequency map; arrow keys move the readout cursor' });
-    const method = h('p', { class: 'hint' });
-    const load = () => {
-      const map = maps[this.tfChannel];
-      method.textContent = map?.method ? `Method: ${map.method}.` : '';
-      this.heat.setMap(map, this.tfChannel);
+    const method = h('p', { class: 'hint', id: 'tf-method' });
+    // the summary's coarse map at once, then the fine map of GET .../time-frequency/{name}
+    // (levels in dB re the channel's reference, computed by the model on demand)
+    this.fineMaps ??= new Map();
+    const describe = (map, fine) => {
+      const grid = `${map.time_s.length} × ${map.frequency_hz.length} cells, 0 – ${fmt(map.frequency_hz.at(-1), 5)} Hz`;
+      method.textContent = fine
+        ? `Method: ${map.method} (Hann frames of ${map.window_len} samples, ${fmt(map.resolution_hz, 4)} Hz apart, every ${map.hop} samples), ${grid}; levels of the peak amplitude in ${refText(map)} (${map.reference_source ?? 'ISO 1683'}), coloured from the map's largest level down.`
+        : `${map.method ? `Method: ${map.method}, ` : ''}coarse overview (${grid}, relative to its largest value)${this.meta?.id ? '; loading the fine map…' : '.'}`;
+      canvas.dataset.fine = String(fine);
+    };
+    const load = async () => {
+      const channel = this.tfChannel;
+      const coarse = maps[channel];
+      const cached = this.fineMaps.get(channel);
+      if (cached) {
+        describe(cached, true);
+        this.heat.setMap(cached, channel);
+        return;
+      }
+      describe(coarse, false);
+      this.heat.setMap(coarse, channel);
+      if (!this.meta?.id) return;
+      let fine;
+      try {
+        fine = await api.timeFrequency(this.meta.id, channel);
+      } catch (err) {
+        method.textContent = `${method.textContent.replace(/; loading the fine map…$/, '.')} The fine map cannot be loaded: ${err.message}`;
+        return;
+      }
+      this.fineMaps.set(channel, fine);
+      if (this.tfChannel !== channel || this.heat.canvas !== canvas) return;
+      describe(fine, true);
+      this.heat.setMap(fine, channel);
     };
     box.replaceChildren(
       h('div', { class: 'controls' },
@@ -489,7 +591,7 @@ export class ResultView {
         }, 'PNG'),
         h('button', {
           type: 'button', class: 'small', id: 'tf-svg',
-          onclick: () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.svg`, heatMapSvg(maps[this.tfChannel], { range: this.heat.range, title: `Time-frequency map, ${this.tfChannel}` }), 'image/svg+xml'),
+          onclick: () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.svg`, heatMapSvg(this.fineMaps.get(this.tfChannel) ?? maps[this.tfChannel], { range: this.heat.range, title: `Time-frequency map, ${this.tfChannel}` }), 'image/svg+xml'),
         }, 'SVG')),
       readout, method);
     this.heat = new HeatMap(canvas, readout);

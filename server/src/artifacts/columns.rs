@@ -192,6 +192,17 @@ impl TableFile {
         ))
     }
 
+    /// A key-value entry of the file metadata (`rattle.sample_rate_hz`).
+    pub fn key_value(&self, key: &str) -> Option<String> {
+        self.meta
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()?
+            .iter()
+            .find(|kv| kv.key == key)
+            .and_then(|kv| kv.value.clone())
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.meta.metadata().file_metadata().num_rows().max(0) as usize

@@ -10,12 +10,19 @@
 //! - `spectra`: every spectrum at plot resolution, max-pooled to at most
 //!   [`SPECTRUM_POINTS`] points (each point the largest bin of its group, so no peak is lost)
 //!   and rounded to [`SIGNIFICANT_DIGITS`] significant digits;
-//! - `time_frequency`: the maps max-pooled to at most [`MAP_CELLS`] x [`MAP_CELLS`] cells,
-//!   rounded likewise, with the magnitude's `unit` and its level `reference` and `label`;
+//! - `time_frequency`: the maps, over the spectra's range, max-pooled to at most
+//!   [`MAP_CELLS`] x [`MAP_CELLS`] cells (a coarse overview: the fine map is served on demand
+//!   by `GET .../time-frequency/{name}`), rounded likewise, with the magnitude's `unit` and
+//!   its level `reference` and `label`;
 //! - `levels` ([`levels`]): what the page needs to draw every spectrum as a level in dB: the
-//!   ISO 1683 reference of each spectrum channel, the A-weighting at each plot frequency, and
-//!   the 1/3-octave band levels (IEC 61260-1) of every spectrum, A-weighted too for
-//!   accelerations, all computed by `model::levels` from the full-resolution spectra.
+//!   ISO 1683 reference of each spectrum channel, each plot-resolution spectrum as a peak
+//!   level in dB re that reference (`spectra_db`), the RMS offset (`rms_offset_db`), the
+//!   A-weighting at each plot frequency, and the 1/3-octave band levels (IEC 61260-1) of
+//!   every spectrum, A-weighted too for accelerations, all computed by `model::levels`
+//!   (the band levels from the full-resolution spectra);
+//! - in `channels`, besides the stored channels, the derived ones the channel endpoint
+//!   computes: `vibration:phi_*`, each wheel angle about its mean rotation
+//!   (`model::analysis::about_mean_rotation`).
 //!
 //! The model's `orders` (order axis, firing harmonics, deduplicated mesh orders) and
 //! `resonances` (the firing comb grouped per spectrum) come with the small sections.
@@ -31,15 +38,28 @@ use std::ops::Range;
 pub const SUMMARY_FORMAT: u32 = 1;
 /// Most points per spectrum in the summary.
 pub const SPECTRUM_POINTS: usize = 1024;
-/// Most cells along each axis of a time-frequency map in the summary.
-pub const MAP_CELLS: usize = 64;
+/// Most cells along each axis of a time-frequency map in the summary: a coarse overview
+/// (the page draws the fine map of `GET .../time-frequency/{name}`, about 37 000 cells a
+/// channel for the reference run, too large for a summary of at most 500 kB).
+pub const MAP_CELLS: usize = 32;
 /// Significant digits of the plot-resolution numbers (the pooled spectra and maps).
 pub const SIGNIFICANT_DIGITS: usize = 5;
 /// Prefix of spectrum channel names in the index (`spectrum:x1`).
 pub const SPECTRUM_PREFIX: &str = "spectrum:";
+/// Prefix of the derived channels of the angles about their mean rotation (`vibration:phi_3`).
+pub const VIBRATION_PREFIX: &str = "vibration:";
+
+/// The stored angle a derived channel name refers to (`vibration:phi_3` -> `phi_3`).
+pub fn vibration_of(name: &str) -> Option<&str> {
+    name.strip_prefix(VIBRATION_PREFIX)
+        .filter(|n| n.starts_with("phi_"))
+}
 
 /// The group a channel belongs to, from its name (the page's plot groups).
 pub fn group_of(name: &str) -> &'static str {
+    if vibration_of(name).is_some() {
+        return "angle_vibration";
+    }
     let name = name.strip_prefix(SPECTRUM_PREFIX).unwrap_or(name);
     if matches!(name, "x1" | "y1" | "x2" | "y2") {
         "displacement"
@@ -128,12 +148,14 @@ fn db(x: Option<f64>) -> Value {
 pub fn levels(
     full: &Spectra,
     units: &std::collections::BTreeMap<String, String>,
+    pooled: &Spectra,
     pooled_hz: &[f64],
 ) -> Value {
     let last = full.frequency_hz.last().copied().unwrap_or(0.0);
     let bands = levels::third_octaves_up_to(last);
     let mut references = Map::new();
     let mut third = Map::new();
+    let mut spectra_db = Map::new();
     for (name, a) in &full.channels {
         let Some(q) = units.get(name).and_then(|u| Quantity::from_unit(u)) else {
             continue;
@@ -153,6 +175,15 @@ pub fn levels(
         let band_db = |bands: &[levels::BandLevel]| -> Vec<Value> {
             bands.iter().map(|b| db(b.level_db(reference))).collect()
         };
+        // the plot-resolution spectrum as shown, each point's level: the level of the
+        // largest bin of its group (a level is monotonic in the amplitude)
+        if let Some(p) = pooled.channels.get(name) {
+            let peak = p.iter().map(|&v| {
+                let v = round_sig(v, SIGNIFICANT_DIGITS);
+                db((v > 0.0).then(|| levels::level_db(v, reference, Amplitude::Peak)))
+            });
+            spectra_db.insert(name.clone(), Value::Array(peak.collect()));
+        }
         let plain = levels::third_octave_levels(&full.frequency_hz, a, false);
         let mut entry = Map::new();
         entry.insert("level_db".into(), json!(band_db(&plain)));
@@ -171,6 +202,8 @@ pub fn levels(
         "window": "hann",
         "enbw_bins": levels::HANN_ENBW_BINS,
         "references": references,
+        "spectra_db": spectra_db,
+        "rms_offset_db": levels::level_db(1.0, 1.0, Amplitude::Rms),
         "a_weighting_db": pooled_hz
             .iter()
             .map(|&f| db((f > 0.0).then(|| levels::a_weighting_db(f))))
@@ -224,6 +257,26 @@ pub fn summary(data: &RunData) -> Value {
             })
         })
         .collect();
+    // each wheel angle about its mean rotation, computed by the channel endpoint
+    channels.extend(
+        th.channels
+            .keys()
+            .filter(|n| n.starts_with("phi_"))
+            .map(|name| {
+                json!({
+                    "name": format!("{VIBRATION_PREFIX}{name}"),
+                    "unit": th.units.get(name).cloned().unwrap_or_default(),
+                    "kind": "time_history",
+                    "group": "angle_vibration",
+                    "derived_from": name,
+                    "axis": "time_s",
+                    "sample_rate_hz": th.sample_rate_hz,
+                    "sample_count": n,
+                    "first": first,
+                    "last": last,
+                })
+            }),
+    );
     let sp = &data.spectra;
     let bins = sp.frequency_hz.len();
     let resolution = if bins > 1 {
@@ -248,7 +301,7 @@ pub fn summary(data: &RunData) -> Value {
     if bins > 0 {
         let pooled = sp.decimated(SPECTRUM_POINTS, f64::INFINITY);
         let pooled_hz = rounded(pooled.frequency_hz.iter().copied());
-        out.insert("levels".into(), levels(sp, &th.units, &pooled_hz));
+        out.insert("levels".into(), levels(sp, &th.units, &pooled, &pooled_hz));
         out.insert(
             "spectra".into(),
             json!({

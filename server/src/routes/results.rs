@@ -8,7 +8,7 @@
 
 use crate::app::AppState;
 use crate::artifacts::columns::{self, ColumnsError};
-use crate::artifacts::summary::SPECTRUM_PREFIX;
+use crate::artifacts::summary::{SIGNIFICANT_DIGITS, SPECTRUM_PREFIX, round_sig, vibration_of};
 use crate::artifacts::{
     PARQUET_MEDIA_TYPE, RunData, SPECTRA, TIME_HISTORIES, Written, csv, gunzip,
 };
@@ -41,6 +41,7 @@ pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(result))
         .routes(routes!(channel))
+        .routes(routes!(time_frequency))
         .routes(routes!(download))
 }
 
@@ -222,6 +223,8 @@ async fn result(
 struct ChannelRef {
     file: &'static str,
     column: String,
+    /// A derived channel: the angle `column` about its mean rotation.
+    about_mean_rotation: bool,
     axis: &'static str,
     from_key: &'static str,
     to_key: &'static str,
@@ -233,6 +236,7 @@ fn channel_ref(name: &str) -> ChannelRef {
         Some(column) => ChannelRef {
             file: SPECTRA,
             column: column.to_string(),
+            about_mean_rotation: false,
             axis: "frequency_hz",
             from_key: "from_hz",
             to_key: "to_hz",
@@ -240,7 +244,8 @@ fn channel_ref(name: &str) -> ChannelRef {
         },
         None => ChannelRef {
             file: TIME_HISTORIES,
-            column: name.to_string(),
+            column: vibration_of(name).unwrap_or(name).to_string(),
+            about_mean_rotation: vibration_of(name).is_some(),
             axis: "time_s",
             from_key: "from_s",
             to_key: "to_s",
@@ -407,6 +412,137 @@ async fn channel(
     Ok(answer)
 }
 
+/// The time-frequency map of one time-history channel on the fine grid, computed on demand
+/// by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
+/// frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
+/// bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
+/// reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
+/// unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
+/// too large for it (about 37 000 cells a channel for the reference run).
+#[utoipa::path(
+    get,
+    path = "/api/v1/simulations/{id}/time-frequency/{name}",
+    tag = "results",
+    params(
+        ("id" = String, Path, description = "Job id"),
+        ("name" = String, Path, description = "Time-history channel, e.g. `accel_x1`"),
+    ),
+    responses(
+        (status = OK, description = "The map: JSON `{channel, unit, method, window_len, hop, \
+            resolution_hz, time_s, frequency_hz, level_db, max_level_db, reference, label, \
+            reference_source, amplitude}`; `level_db[time][frequency]` in dB re `reference` \
+            (peak amplitude of each frame's Hann spectrum, 0.01 dB, null where it is zero); \
+            `time_s` from the first sample of the record", body = Object),
+        (status = BAD_REQUEST, description = "A query parameter (this endpoint has none)",
+            body = Problem, content_type = "application/problem+json"),
+        (status = NOT_FOUND, description = "No such job or channel", body = Problem,
+            content_type = "application/problem+json"),
+        (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
+            content_type = "application/problem+json"),
+    )
+)]
+async fn time_frequency(
+    State(state): State<AppState>,
+    Path((id, name)): Path<(String, String)>,
+    query: Result<Query<HashMap<String, String>>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    let Query(raw) = query?;
+    if !raw.is_empty() {
+        let mut keys: Vec<&String> = raw.keys().collect();
+        keys.sort();
+        return Err(ApiError::BadParameters(
+            keys.into_iter()
+                .map(|k| FieldError {
+                    field: k.clone(),
+                    message: "is not a parameter of the time-frequency map; it has none".into(),
+                })
+                .collect(),
+        ));
+    }
+    let path = artifact(&state, &id, TIME_HISTORIES).await?;
+    let body = blocking(move || fine_map_of(&path, &name)).await?;
+    Ok(json_response(&body))
+}
+
+fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
+    use model::levels::{Amplitude, Quantity, level_db};
+    let table = columns::TableFile::open(path).map_err(columns_error)?;
+    let names = table.names();
+    if !names.iter().skip(1).any(|n| n == name) {
+        return Err(ApiError::NotFound(format!(
+            "no time-history channel {name:?} in this result; the channels are: {}",
+            names[1..].join(", ")
+        )));
+    }
+    let axis = table.axis("time_s").map_err(columns_error)?;
+    let fs = table
+        .key_value("rattle.sample_rate_hz")
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .unwrap_or(1.0 / axis.step);
+    let mut x = Vec::with_capacity(axis.count);
+    table
+        .for_each_in_window("time_s", name, 0..axis.count, |_, v| x.extend_from_slice(v))
+        .map_err(columns_error)?;
+    let map = model::analysis::fine_map(&x, fs).map_err(|e| {
+        ApiError::BadParameters(vec![FieldError {
+            field: "name".into(),
+            message: format!("{name}: no time-frequency map ({e})"),
+        }])
+    })?;
+    let unit = table.unit(name).unwrap_or_default();
+    let quantity = Quantity::from_unit(&unit);
+    let (reference, label, source) = match quantity {
+        Some(q) => (q.reference(), q.label(), q.reference_source().to_string()),
+        None => (
+            1.0,
+            format!("dB re 1 {unit}"),
+            "no ISO 1683 reference for this unit: re 1 of the unit".to_string(),
+        ),
+    };
+    let centi = |v: f64| (v * 100.0).round() / 100.0;
+    let mut max = f64::NEG_INFINITY;
+    let level: Vec<Vec<Value>> = map
+        .magnitude
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&m| {
+                    if m > 0.0 && m.is_finite() {
+                        let l = centi(level_db(m, reference, Amplitude::Peak));
+                        max = max.max(l);
+                        json!(l)
+                    } else {
+                        Value::Null
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let settings = model::analysis::map_settings(x.len(), true);
+    let sig = |v: &[f64]| -> Vec<f64> {
+        v.iter()
+            .map(|&t| round_sig(t, SIGNIFICANT_DIGITS + 2))
+            .collect()
+    };
+    Ok(json!({
+        "channel": name,
+        "unit": unit,
+        "method": map.method,
+        "amplitude": Amplitude::Peak,
+        "window_len": settings.window_len,
+        "hop": settings.hop,
+        "resolution_hz": fs / settings.window_len as f64,
+        "time_s": sig(&map.time_s),
+        "frequency_hz": sig(&map.frequency_hz),
+        "level_db": level,
+        "max_level_db": if max.is_finite() { json!(max) } else { Value::Null },
+        "reference": reference,
+        "label": label,
+        "reference_source": source,
+    }))
+}
+
 fn columns_error(e: ColumnsError) -> ApiError {
     ApiError::internal(e)
 }
@@ -480,22 +616,40 @@ fn read_channel(
         axis: Vec::new(),
         values: Vec::new(),
     };
-    table
-        .for_each_in_window(r.axis, &r.column, rows, |a, v| match &mut envelope_rows {
-            Some((builder, starts)) => {
-                for (x, y) in a.iter().zip(v) {
-                    builder.push(*y);
-                    if builder.buckets() > starts.len() {
-                        starts.push(*x);
-                    }
+    let mut take = |a: &[f64], v: &[f64]| match &mut envelope_rows {
+        Some((builder, starts)) => {
+            for (x, y) in a.iter().zip(v) {
+                builder.push(*y);
+                if builder.buckets() > starts.len() {
+                    starts.push(*x);
                 }
             }
-            None => {
-                window.axis.extend_from_slice(a);
-                window.values.extend_from_slice(v);
-            }
-        })
-        .map_err(columns_error)?;
+        }
+        None => {
+            window.axis.extend_from_slice(a);
+            window.values.extend_from_slice(v);
+        }
+    };
+    if r.about_mean_rotation {
+        // the line is fitted to the whole record (the same for every window), then the
+        // window is taken from the angle about it
+        let (mut t, mut phi) = (
+            Vec::with_capacity(axis.count),
+            Vec::with_capacity(axis.count),
+        );
+        table
+            .for_each_in_window(r.axis, &r.column, 0..axis.count, |a, v| {
+                t.extend_from_slice(a);
+                phi.extend_from_slice(v);
+            })
+            .map_err(columns_error)?;
+        let vibration = model::analysis::about_mean_rotation(&t, &phi);
+        take(&t[rows.clone()], &vibration[rows]);
+    } else {
+        table
+            .for_each_in_window(r.axis, &r.column, rows, take)
+            .map_err(columns_error)?;
+    }
     let axis_start = match &envelope_rows {
         Some((_, starts)) => starts.first().copied(),
         None => window.axis.first().copied(),
