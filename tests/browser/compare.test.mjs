@@ -1,6 +1,7 @@
 // Compare and export (issue 13): three short runs with different names compared on one
 // page (added by link and from the recent runs, one removed again), the legends named by the
-// configurations' names, the difference table equal to the API's summaries (absolute and
+// configurations' names, the rattle view with the three runs overlaid (each run's position
+// from its own films), the difference table equal to the API's summaries (absolute and
 // %), each plot downloaded as PNG (a valid PNG) and SVG (parses, one path per series), and the
 // printable report with the metrics and the plot images.
 
@@ -104,6 +105,42 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   });
   for (const s of drawn.filter((d) => /^x1 /.test(d.label))) assert.ok(s.n > 100, `${s.label} has data (${s.n})`);
 
+  // the rattle view: the three runs overlaid, each run's position from its own films
+  await page.locator('#h-impacts').scrollIntoViewIfNeeded();
+  await page.waitForSelector('#rattle-plot[data-runs="3"][data-loaded]');
+  const rattle = await page.$eval('#rattle-plot', (el) => ({
+    gear: el.dataset.gear, data: el.__plot.data.map((a) => Array.from(a)), labels: el.__plot.series.map((x) => x.label),
+  }));
+  for (const n of names) {
+    for (const what of ['position x', 'drive flank', 'coast flank']) assert.ok(rattle.labels.includes(`${what} · ${n}`), `rattle legend has ${what} · ${n}: ${rattle.labels}`);
+  }
+  // each run's drawn position is (h_c − h_d) / 2 of its own film channels, in µm
+  for (const [k, r] of runs.entries()) {
+    const col = rattle.labels.indexOf(`position x · ${names[k]}`);
+    const th = r.result.time_histories;
+    const film = async (flank) => (await (await context.request.get(`${base}/api/v1/simulations/${r.id}/channels/film_${rattle.gear}_${flank}?from_s=${th.start_s}&to_s=${th.end_s}`)).json());
+    const [hd, hc] = [await film('drive'), await film('coast')];
+    // (the page's times are rebuilt from the binary answer's start and step: the sample
+    // nearest, within a quarter of a sample)
+    const sampleAt = (t) => Math.round((t - hd.time_s[0]) * th.sample_rate_hz);
+    let checked = 0;
+    rattle.data[0].forEach((t, i) => {
+      const v = rattle.data[col][i];
+      const j = sampleAt(t);
+      if (v == null || !(Math.abs(hd.time_s[j] - t) < 0.25 / th.sample_rate_hz)) return;
+      const want = ((hc.values[j] - hd.values[j]) / 2) * 1e6;
+      assert.ok(Math.abs(v - want) < 1e-3, `${names[k]} at ${t} s: drawn ${v} µm, films ${want} µm`);
+      checked++;
+    });
+    assert.ok(checked > 100, `${names[k]}: ${checked} positions checked`);
+  }
+  const spreads = runs.map((r, k) => {
+    const v = rattle.data[rattle.labels.indexOf(`drive flank · ${names[k]}`)].filter((x) => x != null);
+    return v.reduce((a, b) => a + b, 0) / v.length;
+  });
+  assert.ok(spreads[1] < 0.75 * spreads[0], `the tight backlash's drive flank is nearer the middle (${spreads.map((x) => x.toFixed(1)).join(', ')} µm)`);
+  await page.locator('#nvh-views section').nth(1).screenshot({ path: join(shots, 'compare-rattle.png') });
+
   // the difference table: every metric of each run against the first, as the API gives it
   const cells = await page.$$eval('#compare-table tbody tr[data-metric]', (rows) => rows.map((tr) => ({
     metric: tr.dataset.metric,
@@ -177,7 +214,9 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   assert.deepEqual([...tf.bytes.subarray(0, 8)], PNG_MAGIC, 'the heat map as PNG');
   const tfSvg = await downloaded(page, '#tf-svg');
   const tfChannel = await page.inputValue('#tf-channel');
-  const tfMap = runs[0].result.time_frequency[tfChannel];
+  // the map drawn: the fine one of the endpoint once loaded, else the summary's overview
+  const fineShown = (await page.getAttribute('#tf-canvas', 'data-fine')) === 'true';
+  const tfMap = fineShown ? await (await context.request.get(`${base}/api/v1/simulations/${runs[0].id}/time-frequency/${tfChannel}`)).json() : runs[0].result.time_frequency[tfChannel];
   const tfParsed = await page.evaluate((text) => {
     const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
     return { error: doc.querySelector('parsererror')?.textContent ?? null, cells: doc.querySelectorAll('g.cells rect').length };
