@@ -1,5 +1,6 @@
 //! Issue 13, the service's part: the impact log (JSON and CSV), the audio of a channel as a
-//! WAV file, and the levels, orders and resonances of the summary.
+//! WAV file, the levels, orders and resonances of the summary, the fine time-frequency map
+//! and the wheel angles about their mean rotation.
 
 use crate::helpers::{JOB_WAIT, TestApp, config, spawn_app};
 use reqwest::StatusCode;
@@ -125,6 +126,175 @@ async fn the_summary_carries_levels_orders_and_resonances() {
     let map = &s["time_frequency"]["accel_x1"];
     assert_eq!(map["unit"], "m/s^2");
     assert_eq!(map["label"], "dB re 1e-6 m/s^2");
+    // each plot point as a peak level: 20 log10(A / ref) of the summary's amplitude
+    let rms = levels["rms_offset_db"].as_f64().unwrap();
+    assert!((rms + 20.0 * 2f64.sqrt().log10()).abs() < 1e-12, "{rms}");
+    for (name, reference) in [("x1", 1e-12), ("bearing_a_x", 1e-6), ("accel_phi_3", 1e-6)] {
+        let a = s["spectra"]["channels"][name].as_array().unwrap();
+        let db = levels["spectra_db"][name].as_array().unwrap();
+        assert_eq!(db.len(), a.len(), "{name}");
+        let mut checked = 0;
+        for (a, l) in a.iter().zip(db) {
+            let a = a.as_f64().unwrap();
+            match l.as_f64() {
+                Some(l) => {
+                    let want = 20.0 * (a / reference).log10();
+                    assert!((l - want).abs() <= 0.005 + 1e-9, "{name}: {l} dB for {a}");
+                    checked += 1;
+                }
+                None => assert_eq!(a, 0.0, "{name}: no level only for nothing"),
+            }
+        }
+        assert!(checked > 100, "{name}: {checked}");
+    }
+}
+
+#[tokio::test]
+async fn the_fine_time_frequency_map_covers_the_spectra_in_levels_re_the_reference() {
+    let app = spawn_app().await;
+    let id = finished(&app, "fine map").await;
+    let s = app
+        .get_json(&format!("/api/v1/simulations/{id}/result"))
+        .await;
+    let m = app
+        .get_json(&format!("/api/v1/simulations/{id}/time-frequency/accel_x1"))
+        .await;
+    assert_eq!(m["label"], "dB re 1e-6 m/s^2");
+    assert_eq!(m["reference"], 1e-6);
+    let f: Vec<f64> = m["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let fs = s["time_histories"]["sample_rate_hz"].as_f64().unwrap();
+    // every bin of the frames up to the Nyquist frequency, where the spectra end too
+    let window = m["window_len"].as_u64().unwrap() as usize;
+    assert_eq!(f.len(), window / 2 + 1);
+    assert_eq!(*f.last().unwrap(), fs / 2.0);
+    let spectrum = s["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "spectrum:x1")
+        .unwrap();
+    let last = spectrum["last"].as_f64().unwrap();
+    assert!(fs / 2.0 - last <= spectrum["resolution_hz"].as_f64().unwrap() + 1e-9);
+    // finer than the summary's overview, and its largest level at least the overview's
+    let coarse = &s["time_frequency"]["accel_x1"];
+    let rows = m["level_db"].as_array().unwrap();
+    assert_eq!(rows.len(), m["time_s"].as_array().unwrap().len());
+    assert!(rows.len() >= 2 * coarse["time_s"].as_array().unwrap().len());
+    assert!(f.len() > 4 * coarse["frequency_hz"].as_array().unwrap().len());
+    let coarse_max = coarse["magnitude"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r.as_array().unwrap())
+        .map(|v| v.as_f64().unwrap())
+        .fold(0.0, f64::max);
+    let max = m["max_level_db"].as_f64().unwrap();
+    assert!(max >= 20.0 * (coarse_max / 1e-6).log10() - 0.01, "{max}");
+    let largest = rows
+        .iter()
+        .flat_map(|r| r.as_array().unwrap())
+        .filter_map(Value::as_f64)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(largest, max);
+    // bad requests: a parameter (it takes none), a channel that is not there
+    let r = app
+        .get(&format!(
+            "/api/v1/simulations/{id}/time-frequency/x1?points=5"
+        ))
+        .await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["errors"][0]["field"], "points", "{body}");
+    let r = app
+        .get(&format!("/api/v1/simulations/{id}/time-frequency/nope"))
+        .await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    let body: Value = r.json().await.unwrap();
+    assert!(
+        body["detail"].as_str().unwrap().contains("accel_x1"),
+        "{body}"
+    );
+}
+
+#[tokio::test]
+async fn a_wheel_angle_about_its_mean_rotation_is_the_angle_minus_its_line() {
+    let app = spawn_app().await;
+    let id = finished(&app, "angles").await;
+    let s = app
+        .get_json(&format!("/api/v1/simulations/{id}/result"))
+        .await;
+    let entry = s["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "vibration:phi_3")
+        .expect("the derived channel is in the index");
+    assert_eq!(entry["derived_from"], "phi_3");
+    assert_eq!(entry["group"], "angle_vibration");
+    let floats = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let raw = app
+        .get_json(&format!("/api/v1/simulations/{id}/channels/phi_3"))
+        .await;
+    let vib = app
+        .get_json(&format!(
+            "/api/v1/simulations/{id}/channels/vibration:phi_3"
+        ))
+        .await;
+    let (t, phi, v) = (
+        floats(&raw["time_s"]),
+        floats(&raw["values"]),
+        floats(&vib["values"]),
+    );
+    assert_eq!(floats(&vib["time_s"]), t);
+    let n = t.len() as f64;
+    let (tm, pm) = (t.iter().sum::<f64>() / n, phi.iter().sum::<f64>() / n);
+    let (mut stp, mut stt) = (0.0, 0.0);
+    for (t, p) in t.iter().zip(&phi) {
+        stp += (t - tm) * (p - pm);
+        stt += (t - tm) * (t - tm);
+    }
+    let omega = stp / stt;
+    for i in 0..t.len() {
+        let want = phi[i] - pm - omega * (t[i] - tm);
+        assert!(
+            (v[i] - want).abs() < 1e-9,
+            "sample {i}: {} against {want}",
+            v[i]
+        );
+    }
+    // the angle rises by far more than it vibrates; its vibration has mean 0
+    let span = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - v.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(
+        (phi[phi.len() - 1] - phi[0]).abs() > 100.0 * span,
+        "rise against {span}"
+    );
+    assert!((v.iter().sum::<f64>() / n).abs() < 1e-9 * span.max(1.0));
+    // a window is the window of the whole record's vibration, not a new fit
+    let from = t[500];
+    let to = t[900];
+    let w = app
+        .get_json(&format!(
+            "/api/v1/simulations/{id}/channels/vibration:phi_3?from_s={from}&to_s={to}"
+        ))
+        .await;
+    assert_eq!(floats(&w["values"]), v[500..=900].to_vec());
+    // only angles have one
+    let r = app
+        .get(&format!("/api/v1/simulations/{id}/channels/vibration:x1"))
+        .await;
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
 }
 
 /// Reads a WAV file with Python's `wave` module: (channels, sample width, rate, frames).
@@ -223,6 +393,7 @@ async fn the_new_endpoints_are_in_the_openapi_document_with_their_query_paramete
             "/api/v1/simulations/{id}/audio.wav",
             &["channel", "a_weighting", "rate_hz"][..],
         ),
+        ("/api/v1/simulations/{id}/time-frequency/{name}", &[][..]),
     ] {
         let op = &spec["paths"][path]["get"];
         let listed = op["parameters"]

@@ -82,6 +82,7 @@ from .study_member_parameters import StudyMemberParameters
 from .study_spec import StudySpec
 from .study_summary import StudySummary
 from .submit_body import SubmitBody
+from .time_frequency_response_200 import TimeFrequencyResponse200
 
 __all__ = (
     "ChannelResponse200",
@@ -140,4 +141,5 @@ __all__ = (
     "StudySpec",
     "StudySummary",
     "SubmitBody",
+    "TimeFrequencyResponse200",
 )

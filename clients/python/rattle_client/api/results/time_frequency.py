@@ -1,0 +1,214 @@
+from http import HTTPStatus
+from typing import Any
+from urllib.parse import quote
+
+import httpx
+
+from ... import errors
+from ...client import AuthenticatedClient, Client
+from ...models.problem import Problem
+from ...models.time_frequency_response_200 import TimeFrequencyResponse200
+from ...types import Response
+
+
+def _get_kwargs(
+    id: str,
+    name: str,
+) -> dict[str, Any]:
+
+    _kwargs: dict[str, Any] = {
+        "method": "get",
+        "url": "/api/v1/simulations/{id}/time-frequency/{name}".format(
+            id=quote(str(id), safe=""),
+            name=quote(str(name), safe=""),
+        ),
+    }
+
+    return _kwargs
+
+
+def _parse_response(
+    *, client: AuthenticatedClient | Client, response: httpx.Response
+) -> Problem | TimeFrequencyResponse200 | None:
+    if response.status_code == 200:
+        response_200 = TimeFrequencyResponse200.from_dict(response.json())
+
+        return response_200
+
+    if response.status_code == 400:
+        response_400 = Problem.from_dict(response.json())
+
+        return response_400
+
+    if response.status_code == 404:
+        response_404 = Problem.from_dict(response.json())
+
+        return response_404
+
+    if response.status_code == 409:
+        response_409 = Problem.from_dict(response.json())
+
+        return response_409
+
+    if response.status_code == 414:
+        response_414 = Problem.from_dict(response.json())
+
+        return response_414
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(
+    *, client: AuthenticatedClient | Client, response: httpx.Response
+) -> Response[Problem | TimeFrequencyResponse200]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    id: str,
+    name: str,
+    *,
+    client: AuthenticatedClient | Client,
+) -> Response[Problem | TimeFrequencyResponse200]:
+    """The time-frequency map of one time-history channel on the fine grid, computed on demand
+    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
+    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
+    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
+    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
+    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
+    too large for it (about 37 000 cells a channel for the reference run).
+
+    Args:
+        id (str):
+        name (str):
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[Problem | TimeFrequencyResponse200]
+    """
+
+    kwargs = _get_kwargs(
+        id=id,
+        name=name,
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+
+def sync(
+    id: str,
+    name: str,
+    *,
+    client: AuthenticatedClient | Client,
+) -> Problem | TimeFrequencyResponse200 | None:
+    """The time-frequency map of one time-history channel on the fine grid, computed on demand
+    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
+    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
+    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
+    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
+    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
+    too large for it (about 37 000 cells a channel for the reference run).
+
+    Args:
+        id (str):
+        name (str):
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Problem | TimeFrequencyResponse200
+    """
+
+    return sync_detailed(
+        id=id,
+        name=name,
+        client=client,
+    ).parsed
+
+
+async def asyncio_detailed(
+    id: str,
+    name: str,
+    *,
+    client: AuthenticatedClient | Client,
+) -> Response[Problem | TimeFrequencyResponse200]:
+    """The time-frequency map of one time-history channel on the fine grid, computed on demand
+    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
+    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
+    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
+    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
+    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
+    too large for it (about 37 000 cells a channel for the reference run).
+
+    Args:
+        id (str):
+        name (str):
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[Problem | TimeFrequencyResponse200]
+    """
+
+    kwargs = _get_kwargs(
+        id=id,
+        name=name,
+    )
+
+    response = await client.get_async_httpx_client().request(**kwargs)
+
+    return _build_response(client=client, response=response)
+
+
+async def asyncio(
+    id: str,
+    name: str,
+    *,
+    client: AuthenticatedClient | Client,
+) -> Problem | TimeFrequencyResponse200 | None:
+    """The time-frequency map of one time-history channel on the fine grid, computed on demand
+    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
+    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
+    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
+    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
+    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
+    too large for it (about 37 000 cells a channel for the reference run).
+
+    Args:
+        id (str):
+        name (str):
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Problem | TimeFrequencyResponse200
+    """
+
+    return (
+        await asyncio_detailed(
+            id=id,
+            name=name,
+            client=client,
+        )
+    ).parsed
