@@ -39,6 +39,9 @@ const HISTORY_GROUPS = [
   { key: 'speed', label: 'Input-shaft speed', unit: 'rpm', match: (n) => n === 'speed_in', scale: 60 / (2 * Math.PI) },
 ];
 
+/** Kinds of the summary's channel index drawn as time histories. */
+const HISTORY_KINDS = new Set(['time_history', 'derived_time_history']);
+
 const ORDER = ['x1', 'y1', 'x2', 'y2'];
 function channelOrder(a, b) {
   const ia = ORDER.indexOf(a), ib = ORDER.indexOf(b);
@@ -408,7 +411,8 @@ export class ResultView {
   renderHistories() {
     const box = this.historyBox;
     const th = this.result?.time_histories;
-    const index = (Array.isArray(this.result?.channels) ? this.result.channels : []).filter((c) => c.kind === 'time_history');
+    // the stored time histories and the server's derived ones (the angles about the mean rotation)
+    const index = (Array.isArray(this.result?.channels) ? this.result.channels : []).filter((c) => HISTORY_KINDS.has(c.kind));
     if (!index.length || !(th?.end_s > th?.start_s) || !this.meta?.id) {
       box.replaceChildren(notAvailable('Time histories'));
       return;
@@ -492,7 +496,7 @@ export class ResultView {
       const th = run.result?.time_histories;
       const from = Math.max(th?.start_s, view.min), to = Math.min(th?.end_s, view.max);
       if (!(to > from)) return;
-      const has = new Set((run.result.channels ?? []).filter((c) => c.kind === 'time_history').map((c) => c.name));
+      const has = new Set((run.result.channels ?? []).filter((c) => HISTORY_KINDS.has(c.kind)).map((c) => c.name));
       for (const n of shown) if (has.has(n)) asks.push({ run: i, id: run.id, n, from, to });
     });
     let done = 0;

@@ -266,7 +266,7 @@ pub fn summary(data: &RunData) -> Value {
                 json!({
                     "name": format!("{VIBRATION_PREFIX}{name}"),
                     "unit": th.units.get(name).cloned().unwrap_or_default(),
-                    "kind": "time_history",
+                    "kind": "derived_time_history",
                     "group": "angle_vibration",
                     "derived_from": name,
                     "axis": "time_s",

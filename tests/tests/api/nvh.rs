@@ -235,6 +235,7 @@ async fn a_wheel_angle_about_its_mean_rotation_is_the_angle_minus_its_line() {
         .find(|c| c["name"] == "vibration:phi_3")
         .expect("the derived channel is in the index");
     assert_eq!(entry["derived_from"], "phi_3");
+    assert_eq!(entry["kind"], "derived_time_history");
     assert_eq!(entry["group"], "angle_vibration");
     let floats = |v: &Value| -> Vec<f64> {
         v.as_array()

@@ -15,12 +15,12 @@ class ResultSummary:
     `modal_run_mean`, `warnings` as in the full result of `rattle simulate`; `time_histories` (`sample_rate_hz`,
     `sample_count`, `start_s`, `end_s`); `channels` (the index of `/channels/{name}`: `name`, `unit`, `kind`, `group`,
     `axis`, `sample_rate_hz` or `resolution_hz`, `sample_count`, `first`, `last`; the derived `vibration:phi_*` too,
-    each angle about its mean rotation); `spectra` (`frequency_hz`, `channels`: max-pooled to at most 1024 points, 5
-    significant digits) and `time_frequency` (coarse maps over the spectra's range, max-pooled to at most 32 x 32; the
-    fine map is `/time-frequency/{name}`); `orders` (engine speed, firing order and harmonics, mesh orders one mark per
-    distinct frequency), `resonances` (per spectrum, the firing comb grouped into resonances) and `levels` (ISO 1683
-    references, each plot spectrum as peak levels `spectra_db`, `rms_offset_db`, A-weighting at each plot frequency,
-    1/3-octave band levels). See docs/service.md.
+    kind `derived_time_history`, each angle about its mean rotation); `spectra` (`frequency_hz`, `channels`: max-pooled
+    to at most 1024 points, 5 significant digits) and `time_frequency` (coarse maps over the spectra's range, max-pooled
+    to at most 32 x 32; the fine map is `/time-frequency/{name}`); `orders` (engine speed, firing order and harmonics,
+    mesh orders one mark per distinct frequency), `resonances` (per spectrum, the firing comb grouped into resonances)
+    and `levels` (ISO 1683 references, each plot spectrum as peak levels `spectra_db`, `rms_offset_db`, A-weighting at
+    each plot frequency, 1/3-octave band levels). See docs/service.md.
 
     """
 
