@@ -155,9 +155,17 @@ test('configure, run a short reference run, read the spectra, share the link', {
   await page.click('#tab-result');
   await page.waitForURL(`**/r/${job.id}`);
   await page.screenshot({ path: join(artifacts, 'result-1440.png'), fullPage: true });
-  await page.setViewportSize({ width: 1280, height: 720 });
+  // a new width re-fetches the time histories at that width, and a newer request aborts an
+  // older one (by design): each size waits for its own fetch, so none is cut off (an aborted
+  // request counts as a failed one here)
+  const resized = async (viewport) => {
+    const loaded = Number(await page.getAttribute('#history-plot', 'data-loaded'));
+    await page.setViewportSize(viewport);
+    await page.waitForFunction((n) => Number(document.querySelector('#history-plot').dataset.loaded) > n, loaded);
+  };
+  await resized({ width: 1280, height: 720 });
   await page.screenshot({ path: join(artifacts, 'result-laptop-1280.png'), fullPage: false });
-  await page.setViewportSize({ width: 2560, height: 1440 });
+  await resized({ width: 2560, height: 1440 });
   await page.waitForTimeout(300);
   await page.screenshot({ path: join(artifacts, 'result-monitor-2560.png'), fullPage: true });
 

@@ -65,3 +65,12 @@ export function announce(text) {
     requestAnimationFrame(() => (region.textContent = text));
   }
 }
+
+/** Calls `f` once, when `el` first comes into view (the page fetches only what it shows). */
+export function whenVisible(el, f) {
+  if (typeof IntersectionObserver !== 'function') { f(); return; }
+  const io = new IntersectionObserver((entries) => {
+    if (entries.some((e) => e.isIntersecting)) { io.disconnect(); f(); }
+  }, { rootMargin: '200px' });
+  io.observe(el);
+}

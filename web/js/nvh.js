@@ -8,7 +8,7 @@
 // the summary (the model's `levels.rs` and `orders.rs`), the impacts from GET .../impacts
 // and the sound from GET .../audio.wav.
 
-import { h, svg, fmt } from './dom.js';
+import { h, svg, fmt, whenVisible } from './dom.js';
 import { LinePlot, PALETTE } from './plots.js';
 import * as api from './api.js';
 
@@ -169,15 +169,6 @@ const IMPACT_COLUMNS = [
   ['peak_load_n', 'Load peak (N)', (v) => fmt(v)],
 ];
 
-/** Calls `f` once, when `el` first comes into view (the page fetches only what it shows). */
-function whenVisible(el, f) {
-  if (typeof IntersectionObserver !== 'function') { f(); return; }
-  const io = new IntersectionObserver((entries) => {
-    if (entries.some((e) => e.isIntersecting)) { io.disconnect(); f(); }
-  }, { rootMargin: '200px' });
-  io.observe(el);
-}
-
 function renderImpacts(box, view) {
   // the log is detected on the film channels: a result without them has none
   const films = (view.result?.channels ?? []).some((c) => c.name?.startsWith?.('film_'));
@@ -290,16 +281,24 @@ function showRattle(box, view, gear, centre, gearList) {
     const drive = hd.map((x, i) => ((hc[i] + x) / 2) * um);
     return { t: d.time_s, pos, drive, coast: drive.map((x) => -x) };
   };
+  // the window being fetched: asked again for the same window (the plot settling to its
+  // width; the samples do not depend on it), the request in flight is kept
+  let pending = null;
   const load = async (v) => {
+    if (pending && pending.min === v.min && pending.max === v.max) return;
     abort?.abort();
     abort = new AbortController();
     const signal = abort.signal;
+    const mine = { min: v.min, max: v.max };
+    pending = mine;
     let answers;
     try {
       answers = await Promise.all(compared.map((run) => fetchRun(run, v, signal)));
     } catch (err) {
       if (err.name !== 'AbortError') plotBox.dataset.error = err.message;
       return;
+    } finally {
+      if (pending === mine) pending = null;
     }
     if (signal.aborted || view.rattlePlot !== plot) return;
     const own = answers[0];

@@ -7,7 +7,7 @@
 // view the shown channels of the shown group, again for each zoom or pan. Sections the
 // summary does not carry are shown as "not available".
 
-import { h, svg, fmt, download } from './dom.js';
+import { h, svg, fmt, download, whenVisible } from './dom.js';
 import { LinePlot, PALETTE } from './plots.js';
 import { HeatMap, refText } from './heatmap.js';
 import * as api from './api.js';
@@ -81,6 +81,7 @@ export class ResultView {
   /** Shows a result (`meta`: {id, name}). */
   show(result, meta) {
     this.fineMaps = new Map();
+    this.tfSeen = false;
     this.result = result;
     this.meta = meta;
     this.compared = [];
@@ -474,6 +475,14 @@ export class ResultView {
    * draws them; a newer request (zoom, pan, toggle) supersedes an older one.
    */
   fetchHistories(view) {
+    // the same window of the same plot while it is being fetched (a new width: the page
+    // settling, or a resize): the request in flight finishes and the window is asked again
+    // at the new width after it; any other window aborts it
+    const pending = this.historyPending;
+    if (pending && pending.plot === this.historyPlot && !pending.abort.signal.aborted && pending.min === view.min && pending.max === view.max) {
+      pending.again = true;
+      return;
+    }
     clearTimeout(this.historyTimer);
     this.historyAbort?.abort();
     const abort = new AbortController();
@@ -485,6 +494,19 @@ export class ResultView {
 
   async loadHistories(view, abort) {
     const plot = this.historyPlot;
+    const pending = { plot, abort, min: view.min, max: view.max, again: false };
+    this.historyPending = pending;
+    try {
+      await this.loadHistoryWindow(view, abort, plot);
+    } finally {
+      if (this.historyPending === pending) {
+        this.historyPending = null;
+        if (pending.again && plot === this.historyPlot && !abort.signal.aborted) this.fetchHistories(plot.view);
+      }
+    }
+  }
+
+  async loadHistoryWindow(view, abort, plot) {
     const { names, hidden, colourOf, scale } = this.history;
     const shown = names.filter((n) => !hidden.has(n));
     const points = Math.max(100, Math.round(plot.width()));
@@ -566,6 +588,12 @@ export class ResultView {
       describe(coarse, false);
       this.heat.setMap(coarse, channel);
       if (!this.meta?.id) return;
+      // the fine map once the card is in view (it is below the first screen)
+      if (!this.tfSeen) {
+        await new Promise((resolve) => whenVisible(canvas, resolve));
+        this.tfSeen = true;
+        if (this.tfChannel !== channel || this.heat.canvas !== canvas) return;
+      }
       let fine;
       try {
         fine = await api.timeFrequency(this.meta.id, channel);
