@@ -14,7 +14,7 @@
 //!   [`MAP_CELLS`] x [`MAP_CELLS`] cells (a coarse overview: the fine map is served on demand
 //!   by `GET .../time-frequency/{name}`), rounded likewise, with the magnitude's `unit` and
 //!   its level `reference` and `label`;
-//! - `levels` ([`levels`]): what the page needs to draw every spectrum as a level in dB: the
+//! - `levels` ([`levels()`]): what the page needs to draw every spectrum as a level in dB: the
 //!   ISO 1683 reference of each spectrum channel, each plot-resolution spectrum as a peak
 //!   level in dB re that reference (`spectra_db`), the RMS offset (`rms_offset_db`), the
 //!   A-weighting at each plot frequency, and the 1/3-octave band levels (IEC 61260-1) of
