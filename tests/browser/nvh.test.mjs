@@ -339,9 +339,13 @@ test('levels, orders, bands, resonances, time-frequency map, angles, impact log,
 
   // ---- accessibility of the three cards, everything loaded (axe-core, as a11y.test.mjs)
   await page.addScriptTag({ path: createRequire(import.meta.url).resolve('axe-core/axe.min.js') });
-  const found = await page.evaluate(async () => (await window.axe.run('#nvh-views', { resultTypes: ['violations'] })).violations
+  // (the Spectra card in dB with A-weighting, the fine map and the angles about the mean rotation)
+  await page.selectOption('#spectrum-scale', 'db');
+  await page.check('#spectrum-aweighting');
+  await page.selectOption('#history-group', 'vibration');
+  const found = await page.evaluate(async () => (await window.axe.run({ include: [['#nvh-views'], ['section[aria-labelledby="h-spectra"]'], ['section[aria-labelledby="h-tf"]'], ['section[aria-labelledby="h-history"]']] }, { resultTypes: ['violations'] })).violations
     .filter((v) => ['serious', 'critical'].includes(v.impact)).map((v) => `${v.impact} ${v.id} at ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`));
-  assert.deepEqual(found, [], 'axe: nothing serious or critical in the NVH cards');
+  assert.deepEqual(found, [], 'axe: nothing serious or critical in the NVH cards, the spectra in dB, the map and the angles');
   assert.deepEqual(problems, []);
   await context.close();
 });
