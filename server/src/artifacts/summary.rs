@@ -1,5 +1,5 @@
 //! The summary of a run: what a person reads first, small enough to load at once (about
-//! 300 kB of JSON for the reference run, against 14 MB for the full result).
+//! 412 kB of JSON for the reference run, at most 500 kB, against 14 MB for the full result).
 //!
 //! It holds the result's small sections unchanged (`model_version`, `metrics`, `solver`,
 //! `geometry`, `peaks`, `modal`, `modal_run_mean`, `warnings`), and instead of the sampled
