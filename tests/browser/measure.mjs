@@ -6,6 +6,9 @@
 //   cargo build --release -p rattle-server
 //   RATTLE_BIN=target/release/rattle node tests/browser/measure.mjs [repeats]
 //
+// TIMELINE=1 prints each response's time after the click; PROFILE=1 the page's main-thread
+// time by function.
+//
 // (after `npm ci` in web/ and tests/browser/, as tests/browser/run.sh does).
 
 import { spawn } from 'node:child_process';
@@ -56,6 +59,11 @@ async function scenario(label, duration, name) {
   const db0 = dbBytes();
   const timeline = [];
   page.on('response', (r) => timeline.push(`${Date.now() - t0} ${new URL(r.url()).pathname.replace(/^\/api\/v1\/simulations\/[0-9a-f]{32}/, '…')}`));
+  if (process.env.PROFILE) {
+    await cdp.send('Profiler.enable');
+    await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
+    await cdp.send('Profiler.start');
+  }
   const t0 = Date.now();
   await page.click('#run-button');
   await page.waitForSelector('#result-view[data-first-view-ms]', { timeout: 300_000 });
@@ -68,9 +76,39 @@ async function scenario(label, duration, name) {
   const page_ms = await page.evaluate(() => ({ first_view: Number(document.getElementById('result-view').dataset.firstViewMs), render: Number(document.getElementById('result-view').dataset.renderMs), fetch: Number(document.getElementById('history-plot').dataset.fetchMs) }));
   const out = { label, click_to_plots_ms: ms, page_ms, compute_ms: computeMs, transferred_bytes: bytes, requests, db_growth_bytes: dbBytes() - db0, files_bytes: sizeOf(join(data, 'artifacts', id)) };
   console.log(JSON.stringify(out));
+  if (process.env.PROFILE) printProfile((await cdp.send('Profiler.stop')).profile);
   if (process.env.TIMELINE) console.log(timeline.filter((l) => !l.endsWith('…') || true).join('\n'));
   await context.close();
   return out;
+}
+
+// PROFILE=1: the page's main-thread time from the click to the plots, by function (self
+// time, the 25 largest), from the V8 sampling profiler.
+function printProfile(profile) {
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const self = new Map();
+  const dt = profile.timeDeltas;
+  profile.samples.forEach((id, i) => {
+    const f = byId.get(id).callFrame;
+    const key = `${f.functionName || '(anonymous)'} ${f.url.split('/').pop()}:${f.lineNumber + 1}`;
+    self.set(key, (self.get(key) ?? 0) + (dt[i + 1] ?? 0) / 1000);
+  });
+  if (process.env.PROFILE_STACK) {
+    const parent = new Map();
+    for (const n of profile.nodes) for (const c of n.children ?? []) parent.set(c, n.id);
+    const stacks = new Map();
+    profile.samples.forEach((id, i) => {
+      if (byId.get(id).callFrame.functionName !== process.env.PROFILE_STACK) return;
+      const chain = [];
+      for (let p = parent.get(id); p && chain.length < 6; p = parent.get(p)) chain.push(`${byId.get(p).callFrame.functionName}:${byId.get(p).callFrame.lineNumber + 1}`);
+      const key = chain.join(' < ');
+      stacks.set(key, (stacks.get(key) ?? 0) + (dt[i + 1] ?? 0) / 1000);
+    });
+    for (const [k, ms] of stacks) console.log(`  ${process.env.PROFILE_STACK} ${ms.toFixed(1)} ms from ${k}`);
+  }
+  const total = [...self.values()].reduce((a, b) => a + b, 0);
+  console.log(`profile: ${total.toFixed(0)} ms sampled`);
+  for (const [k, ms] of [...self].sort((a, b) => b[1] - a[1]).slice(0, 25)) console.log(`  ${ms.toFixed(1).padStart(7)} ms  ${k}`);
 }
 
 const results = [];
