@@ -64,6 +64,7 @@ async function scenario(label, duration, name) {
     await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
     await cdp.send('Profiler.start');
   }
+  await page.evaluate(() => document.getElementById('run-button').addEventListener('click', () => { window.clickedAt = performance.now(); }, { once: true, capture: true }));
   const t0 = Date.now();
   await page.click('#run-button');
   await page.waitForSelector('#result-view[data-first-view-ms]', { timeout: 300_000 });
@@ -73,7 +74,7 @@ async function scenario(label, duration, name) {
   const id = await page.evaluate(() => document.body.dataset.resultId);
   const job = await (await context.request.get(`${base}/api/v1/simulations/${id}`)).json();
   const computeMs = new Date(job.finished_at) - new Date(job.started_at);
-  const page_ms = await page.evaluate(() => ({ first_view: Number(document.getElementById('result-view').dataset.firstViewMs), render: Number(document.getElementById('result-view').dataset.renderMs), fetch: Number(document.getElementById('history-plot').dataset.fetchMs) }));
+  const page_ms = await page.evaluate(() => ({ click_to_first_view: Math.round(Number(document.getElementById('result-view').dataset.firstViewAt) - window.clickedAt), first_view: Number(document.getElementById('result-view').dataset.firstViewMs), render: Number(document.getElementById('result-view').dataset.renderMs), fetch: Number(document.getElementById('history-plot').dataset.fetchMs) }));
   const out = { label, click_to_plots_ms: ms, page_ms, compute_ms: computeMs, transferred_bytes: bytes, requests, db_growth_bytes: dbBytes() - db0, files_bytes: sizeOf(join(data, 'artifacts', id)) };
   console.log(JSON.stringify(out));
   if (process.env.PROFILE) printProfile((await cdp.send('Profiler.stop')).profile);

@@ -3,7 +3,7 @@
 // `/s/{id}` a study).
 
 import * as api from './api.js';
-import { h, fmt, download, announce } from './dom.js';
+import { h, fmt, download, announce, holdLazyLoads, afterNextPaint } from './dom.js';
 import { ConfigForm } from './form.js';
 import { ResultView, modesTable } from './results.js';
 import { renderShareBar } from './share.js';
@@ -633,9 +633,16 @@ async function openResult(id, { push, job: known = null }) {
   const t0 = performance.now();
   const viewBox = $('result-view');
   delete viewBox.dataset.firstViewMs;
+  delete viewBox.dataset.firstViewAt;
   // the first view is complete when the time histories (the one section fetched apart) are in
+  const releaseLazyLoads = holdLazyLoads();
   resultView.onHistoriesDrawn = () => {
-    viewBox.dataset.firstViewMs ??= String(Math.round(performance.now() - t0));
+    // measured once the drawn first view is on the screen (the next frame painted)
+    afterNextPaint((now) => {
+      viewBox.dataset.firstViewAt ??= String(Math.round(now));
+      viewBox.dataset.firstViewMs ??= String(Math.round(now - t0));
+      releaseLazyLoads();
+    });
   };
   resultView.show(result, { id, name, config });
   document.body.dataset.resultId = id;

@@ -66,11 +66,31 @@ export function announce(text) {
   }
 }
 
-/** Calls `f` once, when `el` first comes into view (the page fetches only what it shows). */
+// While a result's first view loads, the sections below it wait (their fetches and drawing
+// would compete with it for the one main thread): `holdLazyLoads` closes the gate until the
+// returned function is called (or 3 s have passed), `whenVisible` waits for it.
+let gate = Promise.resolve();
+
+/** Holds `whenVisible` callbacks back until the returned function is called (at most 3 s). */
+export function holdLazyLoads() {
+  let release;
+  gate = new Promise((resolve) => { release = resolve; setTimeout(resolve, 3000); });
+  return release;
+}
+
+/**
+ * Calls `f` once, when `el` first comes into view (the page fetches only what it shows), and
+ * not before the first view of a result is drawn (`holdLazyLoads`).
+ */
 export function whenVisible(el, f) {
-  if (typeof IntersectionObserver !== 'function') { f(); return; }
+  if (typeof IntersectionObserver !== 'function') { gate.then(f); return; }
   const io = new IntersectionObserver((entries) => {
-    if (entries.some((e) => e.isIntersecting)) { io.disconnect(); f(); }
+    if (entries.some((e) => e.isIntersecting)) { io.disconnect(); gate.then(f); }
   }, { rootMargin: '200px' });
   io.observe(el);
+}
+
+/** Calls `f` with the time just after the next frame is painted. */
+export function afterNextPaint(f) {
+  requestAnimationFrame(() => setTimeout(() => f(performance.now()), 0));
 }
