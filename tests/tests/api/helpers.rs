@@ -262,3 +262,32 @@ pub fn config(name: &str, duration_s: f64) -> Value {
 
 /// Generous limit for a short job in a debug build on a busy machine.
 pub const JOB_WAIT: Duration = Duration::from_secs(120);
+
+/// Panics at the first array that mixes numbers with `null`: serde_json writes a NaN or an
+/// infinity as `null`, so a non-finite value in a series shows as exactly that. The one
+/// exception is the levels in dB (`levels.*`), where `null` is the documented level of a
+/// zero amplitude and the A-weighting at 0 Hz (minus infinity; docs/service.md). Returns the
+/// number of numbers seen (so that a caller can check the walk found the data).
+pub fn assert_series_finite(v: &Value, path: &str) -> usize {
+    match v {
+        Value::Number(_) => 1,
+        Value::Array(items) => {
+            let numbers = items.iter().filter(|x| x.is_number()).count();
+            if numbers > 0 && !path.contains(".levels.") {
+                if let Some(i) = items.iter().position(Value::is_null) {
+                    panic!("{path}[{i}] is null among numbers: a non-finite value");
+                }
+            }
+            items
+                .iter()
+                .enumerate()
+                .map(|(i, x)| assert_series_finite(x, &format!("{path}[{i}]")))
+                .sum()
+        }
+        Value::Object(map) => map
+            .iter()
+            .map(|(k, x)| assert_series_finite(x, &format!("{path}.{k}")))
+            .sum(),
+        _ => 0,
+    }
+}

@@ -1,7 +1,7 @@
 //! Simulation jobs end to end: submit, poll, result, reuse, idempotency, cancel, queue
 //! limits, time limit, load.
 
-use crate::helpers::{JOB_WAIT, config, spawn_app, spawn_app_with};
+use crate::helpers::{JOB_WAIT, assert_series_finite, config, spawn_app, spawn_app_with};
 use reqwest::StatusCode;
 use serde_json::Value;
 use std::time::{Duration, Instant};
@@ -66,9 +66,10 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
             .unwrap()
             .contains("immutable")
     );
-    let text = r.text().await.unwrap();
-    assert!(!text.contains("NaN"));
-    let summary: Value = serde_json::from_str(&text).unwrap();
+    let summary: Value = r.json().await.unwrap();
+    // Every series finite (a NaN would be a `null` among numbers), and the walk saw the data.
+    let numbers = assert_series_finite(&summary, "summary");
+    assert!(numbers > 1_000, "{numbers} numbers in the summary");
     assert_eq!(summary["model_version"], model::MODEL_VERSION);
     assert_eq!(summary["summary_format"], 1);
     let rate = summary["time_histories"]["sample_rate_hz"]
