@@ -134,7 +134,19 @@ pub async fn start_jobs(settings: &Settings) -> Result<Jobs, StartError> {
         })
         .collect();
     if backend == Backend::Postgres && workers > 0 {
+        // Counted by /healthz from the start.
+        let me = runner.worker_id(0);
+        store
+            .worker_seen(me.trim_end_matches("/0"), workers)
+            .await
+            .map_err(database)?;
         tasks.push(tokio::spawn(listen_for_jobs(url, runner.clone())));
+        tasks.push(tokio::spawn(announce_workers(
+            store.clone(),
+            runner.clone(),
+            workers,
+            settings.lease,
+        )));
     }
     Ok(Jobs {
         store,
@@ -142,6 +154,23 @@ pub async fn start_jobs(settings: &Settings) -> Result<Jobs, StartError> {
         artifacts,
         tasks,
     })
+}
+
+/// Tells the database, every third of a lease, that this process runs `threads` simulations
+/// at a time (`/healthz` of every server counts them); at shutdown, that it stops.
+async fn announce_workers(store: Store, runner: Arc<Runner>, threads: usize, lease: Duration) {
+    let id = runner.worker_id(0);
+    let id = id.trim_end_matches("/0");
+    loop {
+        tokio::select! {
+            () = tokio::time::sleep(lease / 3) => {}
+            () = runner.shutdown_requested() => break,
+        }
+        if let Err(e) = store.worker_seen(id, threads).await {
+            tracing::warn!(error = %e, "cannot announce this process's workers");
+        }
+    }
+    let _ = store.worker_gone(id).await;
 }
 
 /// Wakes the workers on every `NOTIFY rattle_jobs` (a job queued by any process) until

@@ -204,6 +204,16 @@ async fn a_study_runs_on_two_worker_processes_and_killing_one_loses_no_member() 
     let (_second, second_id) = Rattle::worker(&db, &artifacts);
     assert_ne!(first_id, second_id);
     let pool = AnyPool::connect(&db).await.unwrap();
+    // The server without workers counts the workers of the two processes.
+    wait_for(
+        "/healthz to count two workers",
+        Duration::from_secs(20),
+        || {
+            let url = url.clone();
+            async move { (get(&format!("{url}/healthz")).await["workers"] == 2).then_some(()) }
+        },
+    )
+    .await;
 
     let speeds: Vec<f64> = (0..40).map(|i| 600.0 + 10.0 * f64::from(i)).collect();
     let study = post(
@@ -251,6 +261,16 @@ async fn a_study_runs_on_two_worker_processes_and_killing_one_loses_no_member() 
     .await;
     assert_eq!(s["status"], "succeeded", "{s}");
     assert_eq!(s["progress"]["done"], 40, "{s}");
+    // The killed process is no longer counted once its announcement is a lease old.
+    wait_for(
+        "/healthz to count one worker",
+        Duration::from_secs(20),
+        || {
+            let url = url.clone();
+            async move { (get(&format!("{url}/healthz")).await["workers"] == 1).then_some(()) }
+        },
+    )
+    .await;
 
     let all = jobs(&pool).await;
     assert_eq!(all.len(), 40);

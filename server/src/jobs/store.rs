@@ -610,6 +610,48 @@ impl Store {
         Ok(updated.rows_affected() == 1)
     }
 
+    /// Says that the process `id` runs `threads` simulations at a time, now.
+    pub async fn worker_seen(&self, id: &str, threads: usize) -> Result<(), sqlx::Error> {
+        sqlx::query(
+            "INSERT INTO workers (id, threads, seen_at) VALUES ($1, $2, $3) \
+             ON CONFLICT (id) DO UPDATE SET threads = excluded.threads, seen_at = excluded.seen_at",
+        )
+        .bind(id)
+        .bind(threads as i64)
+        .bind(now_ms())
+        .execute(&self.pool)
+        .await
+        .map(|_| ())
+    }
+
+    /// The process `id` stops (graceful shutdown): it no longer counts.
+    pub async fn worker_gone(&self, id: &str) -> Result<(), sqlx::Error> {
+        sqlx::query("DELETE FROM workers WHERE id = $1")
+            .bind(id)
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
+    }
+
+    /// Simulations that the processes seen within `within` run at a time, together (and
+    /// the rows of processes not seen for ten times that are deleted).
+    pub async fn workers_alive(&self, within: Duration) -> Result<u64, sqlx::Error> {
+        let now = now_ms();
+        let window = within.as_millis() as i64;
+        sqlx::query("DELETE FROM workers WHERE seen_at < $1")
+            .bind(now - 10 * window)
+            .execute(&self.pool)
+            .await?;
+        // SUM of BIGINT is NUMERIC in PostgreSQL: cast back for the `Any` driver.
+        let (n,): (i64,) = sqlx::query_as(
+            "SELECT CAST(COALESCE(SUM(threads), 0) AS BIGINT) FROM workers WHERE seen_at >= $1",
+        )
+        .bind(now - window)
+        .fetch_one(&self.pool)
+        .await?;
+        Ok(n.max(0) as u64)
+    }
+
     /// Stores the summary of a running job's result and marks it succeeded (its Parquet
     /// files are written before). Returns false (and stores nothing) if the job is no longer
     /// running, e.g. cancelled meanwhile.

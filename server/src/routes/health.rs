@@ -3,6 +3,7 @@
 use crate::app::AppState;
 use crate::error::{ApiError, Problem};
 use crate::jobs::Status;
+use crate::jobs::store::Backend;
 use axum::Json;
 use axum::extract::State;
 use serde::Serialize;
@@ -24,9 +25,12 @@ pub struct Health {
     pub model_version: String,
     /// Jobs waiting.
     pub queued: u64,
-    /// Jobs running in this process.
+    /// Jobs running: in this process (SQLite), or in every process sharing the database
+    /// (PostgreSQL).
     pub running: usize,
-    /// Number of workers (simulations at the same time).
+    /// Simulations run at the same time: by this process (SQLite), or by every process
+    /// sharing the database that was seen within a lease (PostgreSQL: servers and `rattle
+    /// worker` processes; 0 when none runs jobs).
     pub workers: usize,
     /// Capacity of the queue.
     pub queue_capacity: usize,
@@ -44,16 +48,36 @@ pub struct Health {
     )
 )]
 async fn health(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
-    let queued = state.store.count(Status::Queued).await.map_err(|e| {
+    let unavailable = |e: sqlx::Error| {
         tracing::error!(error = %e, "health check: database unavailable");
         ApiError::Unavailable("the database does not answer".to_string())
-    })?;
+    };
+    let queued = state
+        .store
+        .count(Status::Queued)
+        .await
+        .map_err(unavailable)?;
+    let (running, workers) = match state.store.backend() {
+        Backend::Sqlite => (state.runner.running_count(), state.settings.worker_count()),
+        Backend::Postgres => (
+            state
+                .store
+                .count(Status::Running)
+                .await
+                .map_err(unavailable)? as usize,
+            state
+                .store
+                .workers_alive(state.settings.lease)
+                .await
+                .map_err(unavailable)? as usize,
+        ),
+    };
     Ok(Json(Health {
         status: "ok".to_string(),
         model_version: model::MODEL_VERSION.to_string(),
         queued,
-        running: state.runner.running_count(),
-        workers: state.settings.worker_count(),
+        running,
+        workers,
         queue_capacity: state.settings.queue_capacity,
     }))
 }

@@ -17,9 +17,12 @@ class Health:
         model_version (str): Version of the model that computes results.
         queue_capacity (int): Capacity of the queue.
         queued (int): Jobs waiting.
-        running (int): Jobs running in this process.
+        running (int): Jobs running: in this process (SQLite), or in every process sharing the database
+            (PostgreSQL).
         status (str): Always `ok` (otherwise the answer is a 503 problem).
-        workers (int): Number of workers (simulations at the same time).
+        workers (int): Simulations run at the same time: by this process (SQLite), or by every process
+            sharing the database that was seen within a lease (PostgreSQL: servers and `rattle
+            worker` processes; 0 when none runs jobs).
     """
 
     model_version: str
