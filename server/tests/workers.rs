@@ -511,3 +511,69 @@ async fn two_servers_on_one_database_answer_the_same_views_and_share_links() {
         get(&format!("{b}/api/v1/simulations")).await
     );
 }
+
+#[tokio::test(flavor = "multi_thread")]
+#[ignore = "needs PostgreSQL: scripts/with-postgres.sh cargo test -p rattle-server --test workers -- --ignored"]
+async fn progress_and_cancel_reach_across_processes() {
+    let db = fresh_database().await;
+    let dir = tempfile::tempdir().unwrap();
+    let (_server, url) = Rattle::serve(&db, 0, &dir.path().join("server"));
+    let (_worker, worker_id) = Rattle::worker(&db, &dir.path().join("artifacts"));
+    let pool = AnyPool::connect(&db).await.unwrap();
+    let long = post(&format!("{url}/api/v1/simulations"), &config("long", 20.0)).await;
+    let id = long["id"].as_str().unwrap().to_string();
+    // The server, which runs nothing, shows the worker's progress as it grows.
+    let first: f64 = wait_for("progress above 5 %", Duration::from_secs(60), || {
+        let (url, id) = (url.clone(), id.clone());
+        async move {
+            let s = get(&format!("{url}/api/v1/simulations/{id}")).await;
+            let p = s["progress"].as_f64().unwrap();
+            (s["status"] == "running" && p > 0.05).then_some(p)
+        }
+    })
+    .await;
+    wait_for("the progress to grow", Duration::from_secs(60), || {
+        let (url, id) = (url.clone(), id.clone());
+        async move {
+            let p = get(&format!("{url}/api/v1/simulations/{id}")).await["progress"]
+                .as_f64()
+                .unwrap();
+            (p > first).then_some(())
+        }
+    })
+    .await;
+    // Cancelled on the server: the worker stops the run (its next renewal is refused) and
+    // is free for the next job at once, long before the cancelled run would have ended.
+    let r = reqwest::Client::new()
+        .post(format!("{url}/api/v1/simulations/{id}/cancel"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let cancelled_at = Instant::now();
+    let next = post(&format!("{url}/api/v1/simulations"), &config("next", 0.05)).await;
+    let next_id = next["id"].as_str().unwrap().to_string();
+    wait_for(
+        "the next job to run on the same worker",
+        Duration::from_secs(60),
+        || {
+            let pool = pool.clone();
+            let (next_id, worker_id) = (next_id.clone(), worker_id.clone());
+            async move {
+                jobs(&pool).await.into_iter().find(|j| {
+                    j.0 == next_id
+                        && j.1 == "succeeded"
+                        && j.2.as_deref().is_some_and(|w| w.starts_with(&worker_id))
+                })
+            }
+        },
+    )
+    .await;
+    let status = get(&format!("{url}/api/v1/simulations/{id}")).await;
+    assert_eq!(status["status"], "cancelled", "{status}");
+    assert_eq!(count(&pool, "SELECT COUNT(*) FROM summaries").await, 1);
+    println!(
+        "cancelled run stopped and the next job done {:.1} s after the cancel",
+        cancelled_at.elapsed().as_secs_f64()
+    );
+}
