@@ -180,13 +180,35 @@ where
 }
 
 /// (status, worker_id, attempts, interruptions) of every simulation.
-async fn jobs(pool: &AnyPool) -> Vec<(String, String, Option<String>, i64, i64)> {
+async fn jobs(pool: &AnyPool) -> Vec<JobRow> {
     sqlx::query_as(
         "SELECT id, status, worker_id, attempts, interruptions FROM simulations ORDER BY id",
     )
     .fetch_all(pool)
     .await
     .unwrap()
+}
+
+/// A job as the tests read it: (id, status, worker_id, attempts, interruptions).
+type JobRow = (String, String, Option<String>, i64, i64);
+
+/// Whether `job` was (last) claimed by a worker of the process `process`.
+fn run_by(job: &JobRow, process: &str) -> bool {
+    job.2.as_deref().is_some_and(|w| w.starts_with(process))
+}
+
+/// Polls the jobs until one satisfies `pred`; that one.
+async fn wait_for_job(
+    pool: &AnyPool,
+    what: &str,
+    timeout: Duration,
+    pred: impl Fn(&JobRow) -> bool,
+) -> JobRow {
+    let pred = &pred;
+    wait_for(what, timeout, || async move {
+        jobs(pool).await.into_iter().find(pred)
+    })
+    .await
 }
 
 async fn count(pool: &AnyPool, sql: &str) -> i64 {
@@ -235,14 +257,12 @@ async fn a_study_runs_on_two_worker_processes_and_killing_one_loses_no_member() 
                 let done = jobs(&pool)
                     .await
                     .into_iter()
-                    .filter(|j| {
-                        j.1 == "succeeded"
-                            && j.2.as_deref().is_some_and(|w| w.starts_with(&first_id))
-                    })
+                    .filter(|j| j.1 == "succeeded" && run_by(j, &first_id))
                     .count();
-                let running = jobs(&pool).await.into_iter().find(|j| {
-                    j.1 == "running" && j.2.as_deref().is_some_and(|w| w.starts_with(&first_id))
-                });
+                let running = jobs(&pool)
+                    .await
+                    .into_iter()
+                    .find(|j| j.1 == "running" && run_by(j, &first_id));
                 running.filter(|_| done >= 2).map(|j| j.0)
             }
         },
@@ -358,20 +378,11 @@ async fn a_worker_cut_off_from_the_database_for_10_s_gives_its_job_up_and_carrie
     // A job long enough to be running when the connection goes.
     let job = post(&format!("{url}/api/v1/simulations"), &config("long", 1.5)).await;
     let id = job["id"].as_str().unwrap().to_string();
-    wait_for(
+    wait_for_job(
+        &pool,
         "the worker behind the proxy to run the job",
         Duration::from_secs(60),
-        || {
-            let pool = pool.clone();
-            let (id, cut_id) = (id.clone(), cut_id.clone());
-            async move {
-                jobs(&pool).await.into_iter().find(|j| {
-                    j.0 == id
-                        && j.1 == "running"
-                        && j.2.as_deref().is_some_and(|w| w.starts_with(&cut_id))
-                })
-            }
-        },
+        |j| j.0 == id && j.1 == "running" && run_by(j, &cut_id),
     )
     .await;
     proxy.cut.store(true, Ordering::SeqCst);
@@ -380,19 +391,11 @@ async fn a_worker_cut_off_from_the_database_for_10_s_gives_its_job_up_and_carrie
 
     // Within the 10 s: the lease (2 s) expires and the other worker takes the job over; no
     // job stays `running` under an expired lease for longer than a poll of the workers.
-    let taken = wait_for(
+    let taken = wait_for_job(
+        &pool,
         "the other worker to take the job over",
         Duration::from_secs(10),
-        || {
-            let pool = pool.clone();
-            let (id, other_id) = (id.clone(), other_id.clone());
-            async move {
-                jobs(&pool)
-                    .await
-                    .into_iter()
-                    .find(|j| j.0 == id && j.2.as_deref().is_some_and(|w| w.starts_with(&other_id)))
-            }
-        },
+        |j| j.0 == id && run_by(j, &other_id),
     )
     .await;
     assert_eq!(taken.4, 1, "taken over after an expired lease: {taken:?}");
@@ -413,15 +416,8 @@ async fn a_worker_cut_off_from_the_database_for_10_s_gives_its_job_up_and_carrie
     }
     proxy.cut.store(false, Ordering::SeqCst);
 
-    let done = wait_for("the job to succeed", Duration::from_secs(120), || {
-        let pool = pool.clone();
-        let id = id.clone();
-        async move {
-            jobs(&pool)
-                .await
-                .into_iter()
-                .find(|j| j.0 == id && j.1 == "succeeded")
-        }
+    let done = wait_for_job(&pool, "the job to succeed", Duration::from_secs(120), |j| {
+        j.0 == id && j.1 == "succeeded"
     })
     .await;
     assert!(
@@ -448,18 +444,11 @@ async fn a_worker_cut_off_from_the_database_for_10_s_gives_its_job_up_and_carrie
         )
         .await;
     }
-    wait_for(
+    wait_for_job(
+        &pool,
         "the cut-off worker to run a job again",
         Duration::from_secs(120),
-        || {
-            let pool = pool.clone();
-            let cut_id = cut_id.clone();
-            async move {
-                jobs(&pool).await.into_iter().find(|j| {
-                    j.1 == "succeeded" && j.2.as_deref().is_some_and(|w| w.starts_with(&cut_id))
-                })
-            }
-        },
+        |j| j.1 == "succeeded" && run_by(j, &cut_id),
     )
     .await;
 }
@@ -553,20 +542,11 @@ async fn progress_and_cancel_reach_across_processes() {
     let cancelled_at = Instant::now();
     let next = post(&format!("{url}/api/v1/simulations"), &config("next", 0.05)).await;
     let next_id = next["id"].as_str().unwrap().to_string();
-    wait_for(
+    wait_for_job(
+        &pool,
         "the next job to run on the same worker",
         Duration::from_secs(60),
-        || {
-            let pool = pool.clone();
-            let (next_id, worker_id) = (next_id.clone(), worker_id.clone());
-            async move {
-                jobs(&pool).await.into_iter().find(|j| {
-                    j.0 == next_id
-                        && j.1 == "succeeded"
-                        && j.2.as_deref().is_some_and(|w| w.starts_with(&worker_id))
-                })
-            }
-        },
+        |j| j.0 == next_id && j.1 == "succeeded" && run_by(j, &worker_id),
     )
     .await;
     let status = get(&format!("{url}/api/v1/simulations/{id}")).await;
