@@ -66,26 +66,15 @@ fn gearbox(setting: Setting, duration: f64, discard: f64, sample_rate: f64) -> G
     c.validate().expect("valid benchmark configuration")
 }
 
-/// CPU time of this process so far (all its threads, from the scheduler's run-time
-/// counters in `/proc/self/task/*/schedstat`, ns resolution), s; None where /proc is missing.
+/// CPU time (user + system) of this process so far, all its threads, exited ones included
+/// (`CLOCK_PROCESS_CPUTIME_ID` through the `cpu-time` crate, ns resolution), s.
 fn cpu_time() -> Option<f64> {
-    let mut total = 0u64;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let path = task.ok()?.path().join("schedstat");
-        let text = std::fs::read_to_string(path).ok()?;
-        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total as f64 * 1e-9)
-}
-
-/// CPU time (user + system) of the whole process, exited threads included, from
-/// `/proc/self/stat` (10 ms resolution), s.
-fn process_cpu_time() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let rest = &stat[stat.rfind(')')? + 2..];
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
+    Some(
+        cpu_time::ProcessTime::try_now()
+            .ok()?
+            .as_duration()
+            .as_secs_f64(),
+    )
 }
 
 struct Timed {
@@ -274,10 +263,10 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     );
     let mut base = None;
     for threads in [1, 2] {
-        let (c0, start) = (process_cpu_time(), Instant::now());
+        let (c0, start) = (cpu_time(), Instant::now());
         let results = simulate_batch(&batch, threads);
         let wall = start.elapsed().as_secs_f64();
-        let cpu = process_cpu_time().zip(c0).map(|(a, b)| a - b);
+        let cpu = cpu_time().zip(c0).map(|(a, b)| a - b);
         if let Some(e) = results.iter().find_map(|r| r.as_ref().err()) {
             return Err(format!("batch run failed: {e}"));
         }
