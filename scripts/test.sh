@@ -18,4 +18,5 @@ cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
 cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
 bash clients/python/check.sh   # the generated Python client is current and works
+bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
 bash tests/browser/run.sh

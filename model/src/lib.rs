@@ -42,6 +42,7 @@ pub mod levels;
 pub mod metrics;
 pub mod modal;
 pub mod orders;
+pub mod ranges;
 pub mod reference;
 pub mod resample;
 pub mod simulate;

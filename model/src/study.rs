@@ -167,7 +167,13 @@ impl Distribution {
                 standard.cdf((low - mean) / sd),
                 standard.cdf((high - mean) / sd),
             );
-            (mean + sd * standard.inverse_cdf(a + u * (b - a))).clamp(low, high)
+            let p = a + u * (b - a);
+            if p.is_nan() {
+                // A window too narrow for its sd to be a number (`plus_minus` = 5e-324 gives
+                // sd = 0 and 0/0): the distribution is the point it sits on.
+                return mean.clamp(low, high);
+            }
+            (mean + sd * standard.inverse_cdf(p.clamp(0.0, 1.0))).clamp(low, high)
         };
         match *self {
             Distribution::Uniform { low, high } => low + u * (high - low),
@@ -386,13 +392,16 @@ impl StudySpec {
         }
     }
 
-    /// Number of members, or the problems of the design (not of the configurations).
-    pub fn member_count(&self) -> Result<usize, StudyError> {
-        Ok(self.design()?.len())
+    /// Number of members, or the problems of the design (not of the configurations); more
+    /// than `limit` is `TooManyMembers` (counted, not built).
+    pub fn member_count(&self, limit: usize) -> Result<usize, StudyError> {
+        Ok(self.design(limit)?.len())
     }
 
-    /// The parameter values of every member, checked for form.
-    fn design(&self) -> Result<Vec<Vec<f64>>, StudyError> {
+    /// The parameter values of every member, checked for form; refused with
+    /// `TooManyMembers` before any member is built when there would be more than `limit`
+    /// (a grid of 8 parameters of 1000 values each has 1e24 members).
+    fn design(&self, limit: usize) -> Result<Vec<Vec<f64>>, StudyError> {
         let mut errors = Vec::new();
         let paths = self.paths();
         if paths.is_empty() || paths.len() > MAX_PARAMETERS {
@@ -424,7 +433,16 @@ impl StudySpec {
                 if !errors.is_empty() {
                     return Err(StudyError::Spec(errors));
                 }
-                let total: usize = axes.iter().map(Vec::len).product();
+                let total = axes
+                    .iter()
+                    .try_fold(1usize, |n, axis| n.checked_mul(axis.len()))
+                    .unwrap_or(usize::MAX);
+                if total > limit {
+                    return Err(StudyError::TooManyMembers {
+                        members: total,
+                        limit,
+                    });
+                }
                 let mut design = Vec::with_capacity(total);
                 for k in 0..total {
                     // Row-major: the first parameter varies slowest.
@@ -462,6 +480,12 @@ impl StudySpec {
                 if !errors.is_empty() {
                     return Err(StudyError::Spec(errors));
                 }
+                if *samples > limit {
+                    return Err(StudyError::TooManyMembers {
+                        members: *samples,
+                        limit,
+                    });
+                }
                 draw(parameters, *samples, *seed, *sampling)
             }
         };
@@ -474,13 +498,7 @@ impl StudySpec {
 
     /// Every member, each validated; refused when there are more than `limit`.
     pub fn members(&self, limit: usize) -> Result<Vec<Member>, StudyError> {
-        let design = self.design()?;
-        if design.len() > limit {
-            return Err(StudyError::TooManyMembers {
-                members: design.len(),
-                limit,
-            });
-        }
+        let design = self.design(limit)?;
         let base = self.base();
         if let Err(e) = GearboxConfig::from_json(&base.to_string()).and_then(|c| c.validate()) {
             return Err(StudyError::Spec(

@@ -9,27 +9,11 @@ use crate::config::{
     LubricantConfig, MAX_OUTPUT_SAMPLES, MeshId, OutputShaftConfig, PhysicsOptions, ReferenceFilm,
     SimulationConfig, ValidationErrors,
 };
-
-/// The range a numeric field is checked against: what validation's range checks allow,
-/// recorded as they run (so the OpenAPI schema's ranges are validation's own).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FieldRange {
-    /// Field path, e.g. `simulation.duration_s`.
-    pub field: String,
-    /// Smallest value allowed (excluded when `min_exclusive`).
-    pub min: f64,
-    /// Whether `min` itself is refused.
-    pub min_exclusive: bool,
-    /// Largest value allowed.
-    pub max: f64,
-    /// Unit as validation states it (`s`, `um`, empty).
-    pub unit: String,
-}
+use crate::ranges::{self as t, Kind, Range};
 
 #[derive(Default)]
 struct Checker {
     errors: Vec<FieldError>,
-    ranges: Vec<FieldRange>,
 }
 
 impl Checker {
@@ -40,37 +24,26 @@ impl Checker {
         });
     }
 
-    fn record(&mut self, field: &str, min: f64, min_exclusive: bool, max: f64, unit: &str) {
-        self.ranges.push(FieldRange {
-            field: field.to_string(),
-            min,
-            min_exclusive,
-            max,
-            unit: unit.trim().to_string(),
-        });
-    }
-
-    /// Checks `min <= value <= max` (and finiteness); returns whether it holds.
-    fn range(&mut self, field: &str, value: f64, min: f64, max: f64, unit: &str) -> bool {
-        self.record(field, min, false, max, unit);
-        let ok = value.is_finite() && value >= min && value <= max;
+    /// Checks `value` against its row of the range table; returns whether it holds.
+    fn range(&mut self, field: &str, value: f64, r: &Range) -> bool {
+        let ok = r.contains(value);
         if !ok {
+            let what = match r.kind {
+                Kind::Integer => "a whole number",
+                _ => "a finite number",
+            };
             self.push(
                 field,
-                format!("must be a finite number from {min} to {max}{unit}, got {value}"),
+                format!("must be {what} {}, got {value}", r.describe()),
             );
         }
         ok
     }
 
-    /// Checks `min < value <= max`.
-    fn positive_range(&mut self, field: &str, value: f64, min: f64, max: f64, unit: &str) {
-        self.record(field, min, true, max, unit);
-        if !(value.is_finite() && value > min && value <= max) {
-            self.push(
-                field,
-                format!("must be a finite number above {min} and at most {max}{unit}, got {value}"),
-            );
+    /// Checks a list's length or a name's against its row.
+    fn count(&mut self, field: &str, n: usize, r: &Range, message: impl FnOnce() -> String) {
+        if !r.contains(n as f64) {
+            self.push(field, message());
         }
     }
 }
@@ -85,15 +58,6 @@ impl GearboxConfig {
             _ => Err(ValidationErrors(c.errors)),
         }
     }
-
-    /// The range checks validation makes of this configuration's numeric fields, in the
-    /// order it makes them (a range that depends on other fields is the one for this
-    /// configuration's values).
-    pub fn field_ranges(&self) -> Vec<FieldRange> {
-        let mut c = Checker::default();
-        check_all(&mut c, self);
-        c.ranges
-    }
 }
 
 /// Every check of `validate`; the viscosity at the inlet when the lubricant is valid.
@@ -102,12 +66,10 @@ fn check_all(c: &mut Checker, cfg: &GearboxConfig) -> Option<f64> {
         check_pair(c, id, cfg.gear_pairs.get(id));
     }
     check_layout(c, &cfg.gear_pairs);
-    c.positive_range(
+    c.range(
         "input_shaft.inertia_kg_m2",
         cfg.input_shaft.inertia_kg_m2,
-        0.0,
-        10.0,
-        " kg m^2",
+        &t::INPUT_INERTIA,
     );
     for (key, shaft) in [
         ("shaft_1", &cfg.output_shafts.shaft_1),
@@ -138,62 +100,49 @@ fn check_all(c: &mut Checker, cfg: &GearboxConfig) -> Option<f64> {
 
 fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
     let f = |name: &str| format!("gear_pairs.{id}.{name}");
-    c.range(&f("normal_module_mm"), p.normal_module_mm, 0.5, 10.0, " mm");
-    for (name, z) in [
-        ("pinion_teeth", p.pinion_teeth),
-        ("wheel_teeth", p.wheel_teeth),
-    ] {
-        if !(8..=200).contains(&z) {
-            c.push(
-                f(name),
-                format!("must be a whole number from 8 to 200, got {z}"),
-            );
-        }
-    }
+    c.range(
+        &f("normal_module_mm"),
+        p.normal_module_mm,
+        &t::NORMAL_MODULE,
+    );
+    c.range(
+        &f("pinion_teeth"),
+        f64::from(p.pinion_teeth),
+        &t::PINION_TEETH,
+    );
+    c.range(&f("wheel_teeth"), f64::from(p.wheel_teeth), &t::WHEEL_TEETH);
     c.range(
         &f("normal_pressure_angle_deg"),
         p.normal_pressure_angle_deg,
-        10.0,
-        30.0,
-        " deg",
+        &t::PRESSURE_ANGLE,
     );
-    c.range(&f("helix_angle_deg"), p.helix_angle_deg, 0.0, 45.0, " deg");
-    c.range(&f("face_width_mm"), p.face_width_mm, 2.0, 100.0, " mm");
+    c.range(&f("helix_angle_deg"), p.helix_angle_deg, &t::HELIX_ANGLE);
+    c.range(&f("face_width_mm"), p.face_width_mm, &t::FACE_WIDTH);
     c.range(
         &f("pinion_profile_shift"),
         p.pinion_profile_shift,
-        -1.0,
-        1.5,
-        "",
+        &t::PINION_SHIFT,
     );
     c.range(
         &f("wheel_profile_shift"),
         p.wheel_profile_shift,
-        -1.0,
-        1.5,
-        "",
+        &t::WHEEL_SHIFT,
     );
     c.range(
         &f("addendum_coefficient"),
         p.addendum_coefficient,
-        0.5,
-        1.5,
-        "",
+        &t::ADDENDUM,
     );
     c.range(
         &f("centre_distance_mm"),
         p.centre_distance_mm,
-        10.0,
-        1000.0,
-        " mm",
+        &t::CENTRE_DISTANCE,
     );
-    c.positive_range(&f("backlash_um"), p.backlash_um, 0.0, 2000.0, " um");
-    c.positive_range(
+    c.range(&f("backlash_um"), p.backlash_um, &t::BACKLASH);
+    c.range(
         &f("wheel_inertia_kg_m2"),
         p.wheel_inertia_kg_m2,
-        0.0,
-        1.0,
-        " kg m^2",
+        &t::WHEEL_INERTIA,
     );
     match (id, p.pinion_inertia_kg_m2) {
         (MeshId::Reverse, None) => c.push(
@@ -201,37 +150,37 @@ fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
             "is required for the reverse pair (the reverse pinion turns with wheel 1), \
              above 0 and at most 1 kg m^2",
         ),
-        (_, Some(i)) => c.positive_range(&f("pinion_inertia_kg_m2"), i, 0.0, 1.0, " kg m^2"),
+        (_, Some(i)) => {
+            c.range(&f("pinion_inertia_kg_m2"), i, &t::PINION_INERTIA);
+        }
         _ => {}
     }
     let n = &p.needle_bearing;
-    c.positive_range(
+    c.range(
         &f("needle_bearing.shaft_radius_mm"),
         n.shaft_radius_mm,
-        0.0,
-        200.0,
-        " mm",
+        &t::NEEDLE_RADIUS,
     );
-    c.positive_range(
+    c.range(
         &f("needle_bearing.length_mm"),
         n.length_mm,
-        0.0,
-        200.0,
-        " mm",
+        &t::NEEDLE_LENGTH,
     );
-    c.positive_range(
+    c.range(
         &f("needle_bearing.radial_clearance_um"),
         n.radial_clearance_um,
-        0.0,
-        1000.0,
-        " um",
+        &t::NEEDLE_CLEARANCE,
     );
-    for (name, film) in [
-        ("reference_film_um", p.reference_film_um),
-        ("reference_coast_film_um", p.reference_coast_film_um),
+    for (name, film, row) in [
+        ("reference_film_um", p.reference_film_um, &t::REFERENCE_FILM),
+        (
+            "reference_coast_film_um",
+            p.reference_coast_film_um,
+            &t::REFERENCE_COAST_FILM,
+        ),
     ] {
         let Some(h) = film else { continue };
-        c.range(&f(name), h, 0.01, 1000.0, " um");
+        c.range(&f(name), h, row);
         // Only against a valid backlash: an invalid one is reported on its own field.
         if h.is_finite() && p.backlash_um.is_finite() && p.backlash_um > 0.0 && h >= p.backlash_um {
             c.push(
@@ -260,7 +209,7 @@ fn check_pair(c: &mut Checker, id: MeshId, p: &GearPairConfig) {
             ),
         ),
         (_, Some(x)) => {
-            c.range(&f("pinion_clocking_deg"), x, -360.0, 360.0, " deg");
+            c.range(&f("pinion_clocking_deg"), x, &t::PINION_CLOCKING);
         }
         _ => {}
     }
@@ -348,30 +297,30 @@ fn check_layout(c: &mut Checker, pairs: &GearPairs) {
 }
 
 fn check_shaft(c: &mut Checker, path: &str, s: &OutputShaftConfig) {
-    c.positive_range(&format!("{path}.mass_kg"), s.mass_kg, 0.0, 1000.0, " kg");
-    if s.bearings.is_empty() || s.bearings.len() > 4 {
-        c.push(
-            format!("{path}.bearings"),
-            format!("must list 1 to 4 bearings, got {}", s.bearings.len()),
-        );
-    }
+    c.range(&format!("{path}.mass_kg"), s.mass_kg, &t::SHAFT_MASS);
+    let n = s.bearings.len();
+    c.count(&format!("{path}.bearings"), n, &t::BEARINGS, || {
+        format!("must list 1 to 4 bearings, got {n}")
+    });
     for (i, b) in s.bearings.iter().enumerate() {
-        if b.name.is_empty() || b.name.len() > 16 {
-            c.push(
-                format!("{path}.bearings[{i}].name"),
-                "must be 1 to 16 characters",
-            );
-        }
+        c.count(
+            &format!("{path}.bearings[{i}].name"),
+            b.name.chars().count(),
+            &t::BEARING_NAME,
+            || format!("must be 1 to 16 characters, got {}", b.name.chars().count()),
+        );
         for (axis, a) in [("x", &b.x), ("y", &b.y)] {
             let p = format!("{path}.bearings[{i}].{axis}");
-            c.positive_range(&format!("{p}.stiffness"), a.stiffness, 0.0, 1e13, " N/m^n");
-            c.range(&format!("{p}.exponent"), a.exponent, 1.0, 2.0, "");
+            c.range(
+                &format!("{p}.stiffness"),
+                a.stiffness,
+                &t::BEARING_STIFFNESS,
+            );
+            c.range(&format!("{p}.exponent"), a.exponent, &t::BEARING_EXPONENT);
             c.range(
                 &format!("{p}.clearance_um"),
                 a.clearance_um,
-                -500.0,
-                500.0,
-                " um",
+                &t::BEARING_CLEARANCE,
             );
         }
     }
@@ -381,7 +330,7 @@ fn check_shaft(c: &mut Checker, path: &str, s: &OutputShaftConfig) {
 fn check_lubricant(c: &mut Checker, l: &LubricantConfig) -> Option<f64> {
     match (&l.viscosity_pa_s, &l.viscosity_temperature) {
         (Some(eta), None) => c
-            .range("lubricant.viscosity_pa_s", *eta, 1e-4, 10.0, " Pa s")
+            .range("lubricant.viscosity_pa_s", *eta, &t::VISCOSITY)
             .then_some(*eta),
         (None, Some(vt)) => {
             let mut ok = true;
@@ -390,31 +339,23 @@ fn check_lubricant(c: &mut Checker, l: &LubricantConfig) -> Option<f64> {
                 ok &= c.range(
                     &format!("{f}.temperature_c"),
                     p.temperature_c,
-                    -60.0,
-                    250.0,
-                    " C",
+                    &t::VT_TEMPERATURE,
                 );
                 ok &= c.range(
                     &format!("{f}.kinematic_viscosity_cst"),
                     p.kinematic_viscosity_cst,
-                    1.0,
-                    1e5,
-                    " cSt",
+                    &t::VT_VISCOSITY,
                 );
             }
             c.range(
                 "lubricant.viscosity_temperature.density_kg_m3",
                 vt.density_kg_m3,
-                500.0,
-                1500.0,
-                " kg/m^3",
+                &t::VT_DENSITY,
             );
             ok &= c.range(
                 "lubricant.viscosity_temperature.oil_temperature_c",
                 vt.oil_temperature_c,
-                -60.0,
-                250.0,
-                " C",
+                &t::VT_OIL_TEMPERATURE,
             );
             if !ok {
                 return None;
@@ -462,41 +403,22 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
             mean_speed_rpm,
             orders,
         } => {
-            c.range(
-                "excitation.mean_speed_rpm",
-                *mean_speed_rpm,
-                100.0,
-                10_000.0,
-                " rpm",
-            );
-            if orders.len() > 32 {
-                c.push(
-                    "excitation.orders",
-                    format!("at most 32 orders, got {}", orders.len()),
-                );
-            }
+            c.range("excitation.mean_speed_rpm", *mean_speed_rpm, &t::MEAN_SPEED);
+            c.count("excitation.orders", orders.len(), &t::ORDERS, || {
+                format!("at most 32 orders, got {}", orders.len())
+            });
             let mut total = 0.0;
             for (i, o) in orders.iter().enumerate() {
-                c.range(
-                    &format!("excitation.orders[{i}].order"),
-                    o.order,
-                    0.5,
-                    24.0,
-                    "",
-                );
+                c.range(&format!("excitation.orders[{i}].order"), o.order, &t::ORDER);
                 c.range(
                     &format!("excitation.orders[{i}].amplitude_rpm"),
                     o.amplitude_rpm,
-                    0.0,
-                    5000.0,
-                    " rpm",
+                    &t::ORDER_AMPLITUDE,
                 );
                 c.range(
                     &format!("excitation.orders[{i}].phase_deg"),
                     o.phase_deg,
-                    -3600.0,
-                    3600.0,
-                    " deg",
+                    &t::ORDER_PHASE,
                 );
                 total += o.amplitude_rpm.abs();
             }
@@ -516,12 +438,9 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
             angle_rad,
         } => {
             let n = time_s.len();
-            if !(4..=1_000_000).contains(&n) {
-                c.push(
-                    "excitation.time_s",
-                    format!("needs 4 to 1000000 samples, got {n}"),
-                );
-            }
+            c.count("excitation.time_s", n, &t::MEASURED_SAMPLES, || {
+                format!("needs 4 to 1000000 samples, got {n}")
+            });
             for (i, w) in time_s.windows(2).enumerate() {
                 if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)
                     || !w[1].is_finite()
@@ -556,7 +475,7 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                     c.push(format!("excitation.{name}[{i}]"), "must be a finite number");
                 }
                 if name == "speed_rpm" {
-                    if let Some(i) = v.iter().position(|&x| !(x > 0.0 && x <= 10_000.0)) {
+                    if let Some(i) = v.iter().position(|&x| !t::MEASURED_SPEED.contains(x)) {
                         c.push(
                             format!("excitation.speed_rpm[{i}]"),
                             format!("must be above 0 and at most 10000 rpm, got {}", v[i]),
@@ -594,21 +513,13 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
 }
 
 fn check_physics(c: &mut Checker, p: &PhysicsOptions) {
-    c.range("physics.film_floor_nm", p.film_floor_nm, 0.01, 100.0, " nm");
+    c.range("physics.film_floor_nm", p.film_floor_nm, &t::FILM_FLOOR);
     let a = c.range(
         "physics.impact_level_um",
         p.impact_level_um,
-        0.01,
-        1000.0,
-        " um",
+        &t::IMPACT_LEVEL,
     );
-    let b = c.range(
-        "physics.rearm_level_um",
-        p.rearm_level_um,
-        0.01,
-        1000.0,
-        " um",
-    );
+    let b = c.range("physics.rearm_level_um", p.rearm_level_um, &t::REARM_LEVEL);
     if a && b && p.rearm_level_um <= p.impact_level_um {
         c.push(
             "physics.rearm_level_um",
@@ -621,16 +532,13 @@ fn check_physics(c: &mut Checker, p: &PhysicsOptions) {
 }
 
 fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
-    let d = c.range("simulation.duration_s", s.duration_s, 1e-3, 60.0, " s");
+    let d = c.range("simulation.duration_s", s.duration_s, &t::DURATION);
     let r = c.range(
         "simulation.sample_rate_hz",
         s.sample_rate_hz,
-        100.0,
-        1e6,
-        " Hz",
+        &t::SAMPLE_RATE,
     );
-    if d && c.range("simulation.discard_s", s.discard_s, 0.0, 60.0, " s")
-        && s.discard_s >= s.duration_s
+    if d && c.range("simulation.discard_s", s.discard_s, &t::DISCARD) && s.discard_s >= s.duration_s
     {
         c.push(
             "simulation.discard_s",
@@ -652,13 +560,11 @@ fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
             );
         }
     }
-    c.range("simulation.step_s", s.step_s, 1e-9, 1e-4, " s");
-    c.range("simulation.tolerance", s.tolerance, 1e-12, 1e-2, "");
+    c.range("simulation.step_s", s.step_s, &t::STEP);
+    c.range("simulation.tolerance", s.tolerance, &t::TOLERANCE);
     c.range(
         "simulation.max_film_change",
         s.max_film_change,
-        1e-3,
-        0.9,
-        "",
+        &t::MAX_FILM_CHANGE,
     );
 }

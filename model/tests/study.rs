@@ -309,3 +309,61 @@ fn more_needle_bearing_drag_lowers_the_rattle_ratio() {
     // The other gears do not see the 3rd wheel's bearing.
     assert_eq!(m[0][&model::MeshId::Second], m[3][&model::MeshId::Second]);
 }
+
+/// Regression (found by scripts/fuzz.sh): a grid of 8 parameters of 1000 values each has
+/// 1e24 members; the members were listed before they were counted against the limit, and
+/// the server aborted allocating 80 GB. Now it is refused with the count, nothing built; so
+/// is a Monte Carlo study of 1e15 samples.
+#[test]
+fn a_huge_study_is_refused_before_its_members_are_built() {
+    let base = base();
+    let paths = [
+        "input_shaft.inertia_kg_m2",
+        "output_shafts.shaft_1.mass_kg",
+        "output_shafts.shaft_2.mass_kg",
+        "lubricant.viscosity_pa_s",
+        "gear_pairs.1st.face_width_mm",
+        "gear_pairs.2nd.face_width_mm",
+        "gear_pairs.3rd.face_width_mm",
+        "simulation.tolerance",
+    ];
+    let parameters: Vec<_> = paths
+        .iter()
+        .map(|p| json!({"path": p, "start": 0.1, "stop": 0.2, "count": 1000}))
+        .collect();
+    let grid: StudySpec = serde_json::from_value(json!({
+        "kind": "grid", "base": base, "parameters": parameters}))
+    .unwrap();
+    match grid.members(4) {
+        Err(StudyError::TooManyMembers { members, limit }) => {
+            assert_eq!((members, limit), (usize::MAX, 4), "1e24 saturates");
+        }
+        other => panic!("{other:?}"),
+    }
+    let mc: StudySpec = serde_json::from_value(json!({
+        "kind": "monte_carlo", "base": base, "samples": 1_000_000_000_000_000u64,
+        "parameters": [{"path": paths[0], "distribution": {"uniform": {"low": 0.1, "high": 0.2}}}]}))
+    .unwrap();
+    match mc.members(4) {
+        Err(StudyError::TooManyMembers { members, .. }) => {
+            assert_eq!(members, 1_000_000_000_000_000)
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Regression (found by scripts/fuzz.sh): a tolerance of 5e-324 has sd = 5e-324 / 3 = 0, the
+/// standard score 0/0 = NaN, and the normal's inverse panicked ("x must be in [0, 1]"), a 500.
+/// Such a window is its nominal value.
+#[test]
+fn a_tolerance_too_narrow_for_an_sd_draws_its_nominal() {
+    let s = spec(json!({
+        "kind": "monte_carlo", "base": base(), "samples": 3,
+        "parameters": [{"path": "excitation.mean_speed_rpm",
+                        "distribution": {"tolerance": {"nominal": 800.0, "plus_minus": 5e-324}}}]
+    }));
+    let members = s.members(10).unwrap();
+    for m in &members {
+        assert_eq!(m.parameters["excitation.mean_speed_rpm"], 800.0);
+    }
+}

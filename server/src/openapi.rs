@@ -59,31 +59,16 @@ impl Modify for BearerAuth {
 /// Schema of `model::GearboxConfig`, field by field, from the model itself: the fields and
 /// their types from the reference configuration, which fields may be left out and their
 /// defaults from the deserializer (the reference parsed without each field in turn), and the
-/// numeric ranges and units from validation's own range checks
-/// (`GearboxConfig::field_ranges`). Relations between fields (a film inside its backlash,
-/// the output size) are validation's alone and answered as `422`.
+/// ranges, lengths, choices and units from the range table validation checks against
+/// (`model::ranges`). Relations between fields (a film inside its backlash, the meshing
+/// geometry, the output size) are validation's alone and answered as `422`.
 pub struct GearboxConfigSchema;
 
 impl PartialSchema for GearboxConfigSchema {
     fn schema() -> RefOr<Schema> {
         let reference = model::reference_config();
-        let mut ranges: std::collections::HashMap<String, model::validate::FieldRange> =
-            std::collections::HashMap::new();
-        for r in reference.field_ranges() {
-            // A field checked twice must pass both checks.
-            ranges
-                .entry(r.field.clone())
-                .and_modify(|e| {
-                    if r.min > e.min || (r.min == e.min && r.min_exclusive) {
-                        e.min = r.min;
-                        e.min_exclusive = r.min_exclusive;
-                    }
-                    e.max = e.max.min(r.max);
-                })
-                .or_insert(r);
-        }
         let root = serde_json::to_value(&reference).unwrap_or_default();
-        let mut schema = field_schema(&root, &root, &mut Vec::new(), &ranges);
+        let mut schema = field_schema(&root, &root, &mut Vec::new());
         if let Schema::Object(object) = &mut schema {
             object.description = Some(
                 "A gearbox configuration, as `GET /api/v1/reference-config` returns it and \
@@ -102,17 +87,21 @@ fn field_schema(
     root: &serde_json::Value,
     value: &serde_json::Value,
     path: &mut Vec<String>,
-    ranges: &std::collections::HashMap<String, model::validate::FieldRange>,
 ) -> Schema {
+    use model::ranges::{Kind, choices, lookup};
     use serde_json::Value;
-    use utoipa::openapi::schema::{ArrayBuilder, SchemaType, Type};
+    use utoipa::openapi::schema::{AdditionalProperties, ArrayBuilder, SchemaType, Type};
     let field = path.join(".");
+    let row = lookup(&field);
     match value {
         Value::Object(map) => {
-            let mut object = ObjectBuilder::new().schema_type(SchemaType::new(Type::Object));
+            let mut object = ObjectBuilder::new()
+                .schema_type(SchemaType::new(Type::Object))
+                // Every configuration type refuses unknown fields.
+                .additional_properties(Some(AdditionalProperties::FreeForm(false)));
             for (key, child) in map {
                 path.push(key.clone());
-                let mut schema = field_schema(root, child, path, ranges);
+                let mut schema = field_schema(root, child, path);
                 match default_of(root, path) {
                     None => object = object.required(key),
                     Some(default) => {
@@ -129,13 +118,17 @@ fn field_schema(
         Value::Array(items) => {
             let item = items.first().map_or_else(
                 || Schema::Object(ObjectBuilder::new().build()),
-                |first| field_schema(root, first, &mut vec![format!("{field}[]")], ranges),
+                |first| field_schema(root, first, &mut vec![format!("{field}[]")]),
             );
-            ArrayBuilder::new()
-                .items(utoipa::openapi::schema::ArrayItems::RefOrSchema(Box::new(
-                    RefOr::T(item),
-                )))
-                .into()
+            let mut array = ArrayBuilder::new().items(
+                utoipa::openapi::schema::ArrayItems::RefOrSchema(Box::new(RefOr::T(item))),
+            );
+            if let Some(r) = row.filter(|r| r.kind == Kind::Items) {
+                array = array
+                    .min_items(Some(r.min as usize))
+                    .max_items(Some(r.max as usize));
+            }
+            array.into()
         }
         Value::Number(n) => {
             let kind = if n.is_f64() {
@@ -144,7 +137,7 @@ fn field_schema(
                 Type::Integer
             };
             let mut number = ObjectBuilder::new().schema_type(SchemaType::new(kind));
-            if let Some(r) = ranges.get(&field) {
+            if let Some(r) = row {
                 number = if r.min_exclusive {
                     number.exclusive_minimum(Some(r.min))
                 } else {
@@ -160,9 +153,22 @@ fn field_schema(
         Value::Bool(_) => ObjectBuilder::new()
             .schema_type(SchemaType::new(Type::Boolean))
             .into(),
-        Value::String(_) => ObjectBuilder::new()
-            .schema_type(SchemaType::new(Type::String))
-            .into(),
+        Value::String(_) => {
+            let mut string = ObjectBuilder::new().schema_type(SchemaType::new(Type::String));
+            if field == "excitation.kind" {
+                // The tag of the reference's form (`fourier`): the `measured` form's sample
+                // lists are described in docs/configuration.md, not here.
+                string = string.enum_values(Some([value.as_str().unwrap_or_default()]));
+            } else if let Some(values) = choices(&field) {
+                string = string.enum_values(Some(values.iter().copied()));
+            }
+            if let Some(r) = row.filter(|r| r.kind == Kind::Chars) {
+                string = string
+                    .min_length(Some(r.min as usize))
+                    .max_length(Some(r.max as usize));
+            }
+            string.into()
+        }
         Value::Null => ObjectBuilder::new().into(),
     }
 }
@@ -188,6 +194,80 @@ fn default_of(root: &serde_json::Value, path: &[String]) -> Option<serde_json::V
 impl ToSchema for GearboxConfigSchema {
     fn name() -> Cow<'static, str> {
         Cow::Borrowed("GearboxConfig")
+    }
+}
+
+/// Schema of a study request (`model::study::StudySpec`): its two kinds, the two forms of a
+/// grid parameter and the three distributions. The members' count limit is a server setting
+/// and each member's validity a relation of its path, values and base: both answered `422`.
+pub struct StudyRequestSchema;
+
+impl PartialSchema for StudyRequestSchema {
+    fn schema() -> RefOr<Schema> {
+        use serde_json::json;
+        let number = json!({"type": "number"});
+        let positive = json!({"type": "number", "exclusiveMinimum": 0});
+        let path = json!({"type": "string", "minLength": 1,
+            "description": "Field path of a number of the base, e.g. `gear_pairs.3rd.backlash_um`"});
+        let count =
+            json!({"type": "integer", "minimum": 1, "maximum": model::study::MAX_GRID_VALUES});
+        let closed = |properties: serde_json::Value, required: &[&str]| {
+            json!({"type": "object", "additionalProperties": false,
+                   "required": required, "properties": properties})
+        };
+        let grid_parameter = json!({
+            "examples": [{"path": "simulation.tolerance", "values": [1e-6, 1e-5]}],
+            "oneOf": [
+            closed(json!({"path": path, "values": {"type": "array", "items": number,
+                "minItems": 1, "maxItems": model::study::MAX_GRID_VALUES}}), &["path", "values"]),
+            closed(json!({"path": path, "start": number, "stop": number, "count": count}),
+                &["path", "start", "stop", "count"]),
+        ]});
+        let distribution = json!({"oneOf": [
+            closed(json!({"uniform": closed(json!({"low": number, "high": number}),
+                &["low", "high"])}), &["uniform"]),
+            closed(json!({"normal": closed(json!({"mean": number, "sd": positive,
+                "low": number, "high": number}), &["mean", "sd"])}), &["normal"]),
+            closed(json!({"tolerance": closed(json!({"nominal": number,
+                "plus_minus": positive}), &["nominal", "plus_minus"])}), &["tolerance"]),
+        ]});
+        let base = json!({"$ref": "#/components/schemas/GearboxConfig"});
+        let parameters = |items: serde_json::Value| {
+            json!({"type": "array", "items": items, "minItems": 1,
+                   "maxItems": model::study::MAX_PARAMETERS})
+        };
+        let mut example = serde_json::to_value(model::reference_config()).unwrap_or_default();
+        example["simulation"]["duration_s"] = json!(0.1);
+        example["simulation"]["discard_s"] = json!(0.05);
+        let schema = json!({
+            "examples": [{"kind": "grid", "name": "backlash of the 3rd pair", "base": example,
+                "parameters": [{"path": "gear_pairs.3rd.backlash_um", "values": [90, 130]}]}],
+            "description": "A study: a grid (the product of each parameter's values) or a \
+                Monte Carlo sample, of `base` with the parameters' fields set (docs/studies.md).",
+            "oneOf": [
+                closed(json!({"kind": {"type": "string", "enum": ["grid"]}, "name": {"type": "string"},
+                    "base": base, "parameters": parameters(grid_parameter)}),
+                    &["kind", "base", "parameters"]),
+                closed(json!({"kind": {"type": "string", "enum": ["monte_carlo"]}, "name": {"type": "string"},
+                    "base": base, "parameters": parameters(json!({"type": "object",
+                        "examples": [{"path": "simulation.tolerance",
+                            "distribution": {"uniform": {"low": 1e-6, "high": 1e-5}}}],
+                        "additionalProperties": false, "required": ["path", "distribution"],
+                        "properties": {"path": path, "distribution": distribution}})),
+                    "samples": {"type": "integer", "minimum": 2, "examples": [2]},
+                    "seed": {"type": "integer", "minimum": 0, "default": 1},
+                    "sampling": {"type": "string", "enum": ["latin_hypercube", "random"],
+                                 "default": "latin_hypercube"}}),
+                    &["kind", "base", "parameters", "samples"]),
+            ],
+        });
+        RefOr::T(serde_json::from_value(schema).expect("the study schema is a schema"))
+    }
+}
+
+impl ToSchema for StudyRequestSchema {
+    fn name() -> Cow<'static, str> {
+        Cow::Borrowed("StudyRequest")
     }
 }
 
@@ -274,4 +354,19 @@ pub fn add_edge_responses(openapi: &mut OpenApi) {
             "MethodNotAllowed".into(),
             problem("405: the path exists, not with this method").into(),
         );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The study request is described by its two kinds (the JSON above parses as a schema).
+    #[test]
+    fn study_request_schema_has_both_kinds() {
+        let schema = serde_json::to_value(StudyRequestSchema::schema()).unwrap();
+        let kinds = schema["oneOf"].as_array().expect("oneOf");
+        assert_eq!(kinds.len(), 2, "{schema}");
+        assert_eq!(kinds[1]["properties"]["kind"]["enum"][0], "monte_carlo");
+        assert_eq!(schema["examples"][0]["kind"], "grid", "{schema}");
+    }
 }

@@ -1,9 +1,14 @@
-//! The `rattle serve` binary: prints the line the browser tests parse, answers HTTP, and
-//! stops cleanly on SIGTERM.
+//! The `rattle serve` binary: prints the line the browser tests parse, answers HTTP, stops
+//! cleanly on SIGTERM, and a job survives the process being killed (`SIGKILL`, no chance to
+//! clean up) three times while it runs, and then succeeds: the kills are counted as
+//! interruptions, not as attempts (issue 15, "Attempts that count failures, not process
+//! deaths"; the API tests' kill test crashes an in-process server, this one kills the
+//! binary).
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
-use std::process::{Command, Stdio};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn http_get(addr: &str, path: &str) -> String {
@@ -21,30 +26,96 @@ fn http_get(addr: &str, path: &str) -> String {
     response
 }
 
+/// The server, started on a free port over `data`.
+struct Server {
+    child: Child,
+    addr: String,
+}
+
+impl Server {
+    fn start(data: &Path) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rattle"))
+            .args(["serve", "--addr", "127.0.0.1:0", "--workers", "1"])
+            .arg("--data-dir")
+            .arg(data)
+            .arg("--web-dir")
+            .arg(data)
+            .env_remove("RATTLE_DATABASE_URL")
+            .env_remove("RATTLE_API_TOKENS")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("rattle starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let addr = line
+            .trim_end()
+            .strip_prefix("rattle listening on http://")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server { child, addr }
+    }
+
+    /// `SIGKILL` (what `Child::kill` sends on Unix), then reaped.
+    fn kill(mut self) {
+        self.child.kill().unwrap();
+        self.child.wait().unwrap();
+    }
+
+    /// Status code and JSON body of a request.
+    fn request(&self, method: &str, path: &str, body: &str) -> (u16, serde_json::Value) {
+        let mut stream = TcpStream::connect(&self.addr).expect("connect");
+        stream
+            .set_read_timeout(Some(Duration::from_secs(30)))
+            .unwrap();
+        write!(
+            stream,
+            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\n\
+             Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            self.addr,
+            body.len()
+        )
+        .unwrap();
+        let mut response = String::new();
+        stream.read_to_string(&mut response).unwrap();
+        let status = response[9..12].parse().unwrap();
+        let (_, json) = response.split_once("\r\n\r\n").unwrap();
+        (status, serde_json::from_str(json).unwrap_or_default())
+    }
+
+    fn job(&self, id: &str) -> serde_json::Value {
+        self.request("GET", &format!("/api/v1/simulations/{id}"), "")
+            .1
+    }
+
+    /// The job's state once `done` holds (within two minutes).
+    fn wait(&self, id: &str, done: impl Fn(&serde_json::Value) -> bool) -> serde_json::Value {
+        let start = Instant::now();
+        loop {
+            let s = self.job(id);
+            if done(&s) {
+                return s;
+            }
+            assert!(start.elapsed() < Duration::from_secs(120), "waited for {s}");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 #[test]
 fn serve_prints_its_address_answers_and_stops_on_sigterm() {
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rattle"))
-        .args(["serve", "--addr", "127.0.0.1:0", "--workers", "1"])
-        .arg("--data-dir")
-        .arg(dir.path().join("nested/data"))
-        .arg("--web-dir")
-        .arg(dir.path())
-        .env_remove("RATTLE_DATABASE_URL")
-        .env_remove("RATTLE_API_TOKENS")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("rattle starts");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let addr = line
-        .trim_end()
-        .strip_prefix("rattle listening on http://")
-        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-        .to_string();
+    let server = Server::start(&dir.path().join("nested/data"));
+    let addr = server.addr.clone();
     let port: u16 = addr.strip_prefix("127.0.0.1:").unwrap().parse().unwrap();
     assert_ne!(port, 0, "the real port is printed");
 
@@ -55,13 +126,14 @@ fn serve_prints_its_address_answers_and_stops_on_sigterm() {
     assert!(dir.path().join("nested/data/rattle.db").exists());
 
     let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args(["-TERM", &server.child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
+    let mut server = server;
     let start = Instant::now();
     let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
+        if let Some(status) = server.child.try_wait().unwrap() {
             break status;
         }
         assert!(
@@ -71,4 +143,34 @@ fn serve_prints_its_address_answers_and_stops_on_sigterm() {
         std::thread::sleep(Duration::from_millis(50));
     };
     assert!(status.success(), "exit status {status}");
+}
+
+#[test]
+fn a_job_survives_three_kills_of_the_binary_and_then_succeeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut config = serde_json::to_value(model::reference_config()).unwrap();
+    config["name"] = "killed three times".into();
+    // Long enough to be caught running after every restart (seconds with this build).
+    config["simulation"]["duration_s"] = 10.0.into();
+    config["simulation"]["discard_s"] = 0.2.into();
+    config["simulation"]["sample_rate_hz"] = 1000.0.into();
+    let mut server = Server::start(dir.path());
+    let (status, job) = server.request("POST", "/api/v1/simulations", &config.to_string());
+    assert_eq!(status, 202, "{job}");
+    let id = job["id"].as_str().unwrap().to_string();
+    for kill in 1..=3 {
+        let s = server.wait(&id, |s| {
+            s["status"] == "running" && s["progress"].as_f64().unwrap_or(0.0) > 0.0
+        });
+        assert_eq!(s["interruptions"], kill - 1, "{s}");
+        server.kill();
+        server = Server::start(dir.path());
+    }
+    let s = server.wait(&id, |s| {
+        !matches!(s["status"].as_str(), Some("queued" | "running"))
+    });
+    assert_eq!(s["status"], "succeeded", "{s}");
+    assert_eq!(s["attempts"], 1, "{s}");
+    assert_eq!(s["interruptions"], 3, "{s}");
+    server.kill();
 }

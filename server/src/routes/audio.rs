@@ -40,6 +40,7 @@ struct AudioParams {
     /// A-weighting (IEC 61672-1) before normalising: `true` or `false` (default).
     a_weighting: Option<bool>,
     /// Audio rate, Hz: 48000 (default) or 44100.
+    #[param(schema_with = audio_rates)]
     rate_hz: Option<u32>,
 }
 
@@ -228,4 +229,13 @@ async fn audio_wav(
         }
     }
     Ok(response)
+}
+
+/// The schema of `rate_hz`: the two rates the endpoint renders.
+fn audio_rates() -> utoipa::openapi::Object {
+    use utoipa::openapi::schema::{ObjectBuilder, SchemaType, Type};
+    ObjectBuilder::new()
+        .schema_type(SchemaType::new(Type::Integer))
+        .enum_values(Some([48_000, 44_100]))
+        .build()
 }

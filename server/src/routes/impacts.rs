@@ -36,6 +36,7 @@ pub fn router() -> OpenApiRouter<AppState> {
 )]
 struct ImpactsParams {
     /// `json` (default) or `csv`; without it, `Accept: text/csv` chooses CSV.
+    #[param(value_type = Option<String>, pattern = "^(json|csv)$")]
     format: Option<String>,
 }
 
@@ -120,7 +121,10 @@ async fn log_file(state: &AppState, id: &str) -> Result<PathBuf, ApiError> {
     params(("id" = String, Path, description = "Job id"), ImpactsParams),
     responses(
         (status = OK, description = "The impact log as JSON (`{count, impacts}`) or CSV \
-            (`text/csv`)", body = Object),
+            (`text/csv`)", content(
+                (Object = "application/json"),
+                (String = "text/csv"),
+            )),
         (status = BAD_REQUEST, description = "A bad parameter", body = Problem,
             content_type = "application/problem+json"),
         (status = NOT_FOUND, description = "No such job", body = Problem,

@@ -54,8 +54,11 @@ async fn share_page(
     params(("id" = String, Path, description = "Study id")),
     responses(
         (status = OK, description = "The page", body = String, content_type = "text/html"),
-        (status = NOT_FOUND, description = "No such study (the page), or the page is not \
-            installed (a problem)", body = Problem, content_type = "application/problem+json"),
+        (status = NOT_FOUND, description = "No such study (still the page, `text/html`), or \
+            the page is not installed (a problem)", content(
+                (String = "text/html"),
+                (Problem = "application/problem+json"),
+            )),
     )
 )]
 async fn study_page(

@@ -109,6 +109,9 @@ pub struct Progress {
 pub struct StudyQuery {
     /// Gate criteria, `;`-separated (`total_rattle_power_w > 0.05; gears.3rd.rattles == 1`):
     /// the answer's `gate` says which members fail them.
+    #[param(
+        pattern = "^ *[^\\s;]+ +(<|<=|>|>=|==|!=) +[-+]?([0-9]{1,15}(\\.[0-9]{0,15})?|\\.[0-9]{1,15})([eE][-+]?[0-9]{1,2})? *(; *[^\\s;]+ +(<|<=|>|>=|==|!=) +[-+]?([0-9]{1,15}(\\.[0-9]{0,15})?|\\.[0-9]{1,15})([eE][-+]?[0-9]{1,2})? *)*$"
+    )]
     pub fail_if: Option<String>,
 }
 
@@ -148,10 +151,10 @@ fn problem_of(e: StudyError) -> ApiError {
     post,
     path = "/api/v1/studies",
     tag = "studies",
-    request_body(content = Object, description = "A study: `kind` (`grid` or `monte_carlo`), \
-        `name`, `base` (a gearbox configuration), `parameters` (each a `path` with `values` or \
-        `start`/`stop`/`count`, or a `distribution`), for Monte Carlo `samples`, `seed`, \
-        `sampling`"),
+    request_body(content = crate::openapi::StudyRequestSchema, description = "A study: `kind` \
+        (`grid` or `monte_carlo`), `name`, `base` (a gearbox configuration), `parameters` (each \
+        a `path` with `values` or `start`/`stop`/`count`, or a `distribution`), for Monte \
+        Carlo `samples`, `seed`, `sampling`"),
     security((), ("bearer" = [])),
     responses(
         (status = ACCEPTED, description = "Stored; members queued", body = Study,

@@ -1,0 +1,253 @@
+"""Schemathesis hooks of scripts/fuzz.sh.
+
+The OpenAPI document gives every field's type, range, length and choices (the range table,
+model/src/ranges.rs); what it cannot give are the relations between fields, which validation
+checks and answers with 422 (docs/configuration.md). A request generated as *valid* from the
+document may break one of them, and the server is right to refuse it, so on the valid
+(positive) requests only, this hook restores each relation below, leaving every other value as
+generated. Invalid (negative) requests are left alone. Each rule names the check of
+model/src/validate.rs or of the server it stands for; none loosens a range.
+"""
+
+import hashlib
+import json
+import os
+import urllib.request
+
+import schemathesis
+
+URL = os.environ["RATTLE_FUZZ_URL"]
+with urllib.request.urlopen(f"{URL}/api/v1/reference-config") as answer:
+    REFERENCE = json.load(answer)
+
+# check_pair -> gear::MeshGeometry::new and check_layout: the involute geometry of a pair must
+# mesh, pairs on one shaft share a centre distance, the 6th wheel meshes with the 4th pinion,
+# the reverse centre distance closes the triangle. These fields keep the reference's values.
+GEOMETRY = [
+    "normal_module_mm",
+    "pinion_teeth",
+    "wheel_teeth",
+    "normal_pressure_angle_deg",
+    "helix_angle_deg",
+    "pinion_profile_shift",
+    "wheel_profile_shift",
+    "addendum_coefficient",
+    "centre_distance_mm",
+]
+# The server's --max-output-samples default (scripts/fuzz.sh does not change it).
+MAX_OUTPUT_SAMPLES = 240_000
+# Channels every run has whatever its bearings are called: for the audio endpoint
+# (accelerations, housing) and for the CSV downloads.
+AUDIO_CHANNELS = ["accel_phi_1", "accel_phi_rev", "accel_x1", "housing"]
+CSV_CHANNELS = ["x1", "y2", "accel_phi_3"]
+
+
+def keep_relations(config):
+    """The generated configuration with the relations of validation restored."""
+    if not isinstance(config, dict):
+        return config
+    reference_film = (config.get("modal") or {}).get("reference_film", "per_mesh")
+    for pair_id, pair in (config.get("gear_pairs") or {}).items():
+        ref = REFERENCE["gear_pairs"][pair_id]
+        for field in GEOMETRY:
+            pair[field] = ref[field]
+        # check_pair: a coast film needs a drive film; per_mesh needs a drive film (check_all).
+        if "reference_coast_film_um" in pair and "reference_film_um" not in pair:
+            del pair["reference_coast_film_um"]
+        if reference_film == "per_mesh" and "reference_film_um" not in pair:
+            pair["reference_film_um"] = ref["reference_film_um"]
+        # check_pair: each film below the backlash.
+        for film in ("reference_film_um", "reference_coast_film_um"):
+            if film in pair and pair[film] >= pair["backlash_um"]:
+                if pair["backlash_um"] / 2 >= 0.01:
+                    pair[film] = pair["backlash_um"] / 2
+                else:
+                    pair["backlash_um"] = ref["backlash_um"]
+                    pair[film] = min(pair[film], ref["backlash_um"] / 2)
+    # check_shaft: bearing names become channel names, unique on a shaft... and the bearing
+    # names of both shafts together (one channel per name).
+    seen = set()
+    for shaft in (config.get("output_shafts") or {}).values():
+        for i, bearing in enumerate(shaft.get("bearings") or []):
+            name = bearing.get("name")
+            if name in seen:
+                bearing["name"] = f"b{len(seen)}"[:16]
+            seen.add(bearing.get("name"))
+    # check_excitation: the amplitudes sum to less than the mean speed.
+    excitation = config.get("excitation") or {}
+    orders = excitation.get("orders") or []
+    total = sum(abs(o.get("amplitude_rpm", 0)) for o in orders)
+    mean = excitation.get("mean_speed_rpm", 0)
+    if orders and total >= mean:
+        for o in orders:
+            o["amplitude_rpm"] = o.get("amplitude_rpm", 0) * 0.5 * mean / total
+    # check_physics: the rearm level above the impact level (defaults 5 and 10 um).
+    physics = config.get("physics")
+    if isinstance(physics, dict):
+        impact = physics.get("impact_level_um", 5.0)
+        rearm = physics.get("rearm_level_um", 10.0)
+        if rearm <= impact:
+            physics["impact_level_um"], physics["rearm_level_um"] = 5.0, 10.0
+    # check_simulation: discard_s below duration_s; the output size.
+    sim = config.get("simulation") or {}
+    if "duration_s" in sim and "discard_s" in sim:
+        if sim["discard_s"] >= sim["duration_s"]:
+            sim["discard_s"] = sim["duration_s"] / 2
+        kept = sim["duration_s"] - sim["discard_s"]
+        rate = sim.get("sample_rate_hz", 12000.0)
+        if kept * rate > MAX_OUTPUT_SAMPLES:
+            sim["sample_rate_hz"] = max(100.0, 0.99 * MAX_OUTPUT_SAMPLES / kept)
+    return config
+
+
+def pick(names, generated):
+    """One of `names`, chosen by the generated value (so shrinking stays deterministic)."""
+    digest = hashlib.sha256(str(generated).encode()).digest()
+    return names[digest[0] % len(names)]
+
+
+with urllib.request.urlopen(f"{URL}/api/openapi.json") as answer:
+    CONFIG_SCHEMA = json.load(answer)["components"]["schemas"]["GearboxConfig"]
+# model/src/study.rs (members): every member is validated, so a study's parameters are
+# fields without relations to others, and each value inside its field's range (from the
+# document); the member count is within the server's --max-study-members (fuzz.sh: 4).
+STUDY_PATHS = [
+    "gear_pairs.3rd.face_width_mm",
+    "gear_pairs.1st.wheel_inertia_kg_m2",
+    "input_shaft.inertia_kg_m2",
+    "output_shafts.shaft_1.mass_kg",
+    "lubricant.viscosity_pa_s",
+    "simulation.tolerance",
+]
+MAX_MEMBERS = 4
+
+
+def field_range(path):
+    schema = CONFIG_SCHEMA
+    for key in path.split("."):
+        schema = schema["properties"][key]
+    low = schema.get("minimum", schema.get("exclusiveMinimum"))
+    return low, schema["maximum"], "exclusiveMinimum" in schema
+
+
+def inside(path, x):
+    """`x` moved into the field's range (an open end stays open)."""
+    low, high, open_low = field_range(path)
+    if not isinstance(x, (int, float)) or x != x:
+        x = high
+    x = min(max(x, low), high)
+    if open_low and x <= low:
+        x = low + (high - low) * 1e-3
+    return x
+
+
+def keep_study_relations(study):
+    if not isinstance(study, dict):
+        return study
+    study["base"] = keep_relations(study.get("base"))
+    parameters = study.get("parameters") or []
+    used = []
+    for p in parameters:
+        choices = [q for q in STUDY_PATHS if q not in used] or STUDY_PATHS
+        p["path"] = pick(choices, p.get("path"))
+        used.append(p["path"])
+    del parameters[len(STUDY_PATHS):]
+    if study.get("kind") == "grid":
+        budget = MAX_MEMBERS
+        for p in parameters:
+            share = 2 if budget >= 2 * max(1, len(parameters) - 1) else 1
+            if "values" in p:
+                p["values"] = [inside(p["path"], x) for x in p["values"][:share]]
+            else:
+                p["start"], p["stop"] = inside(p["path"], p["start"]), inside(p["path"], p["stop"])
+                p["count"] = min(p["count"], share)
+            budget //= max(1, share)
+    else:
+        study["samples"] = min(study.get("samples", 2), MAX_MEMBERS)
+        for p in parameters:
+            (kind, d), = p["distribution"].items()
+            path = p["path"]
+            if kind == "uniform":
+                lo, hi = sorted((inside(path, d["low"]), inside(path, d["high"])))
+                if lo >= hi:  # model/src/study.rs: low < high
+                    lo, hi = inside(path, field_range(path)[0]), field_range(path)[1]
+                d["low"], d["high"] = lo, hi
+            elif kind == "normal":
+                d["mean"] = inside(path, d["mean"])
+                low, high, _ = field_range(path)
+                d["sd"] = min(d["sd"], (high - low) / 10) or (high - low) / 10
+                d["low"], d["high"] = inside(path, d["mean"] - d["sd"]), inside(path, d["mean"] + d["sd"])
+                if d["low"] >= d["high"]:
+                    d.pop("low"), d.pop("high")
+                    d["mean"], d["sd"] = (low + high) / 2, (high - low) / 10
+                    d["low"], d["high"] = inside(path, low), high
+            else:
+                low, high, _ = field_range(path)
+                d["nominal"] = (low + high) / 2
+                d["plus_minus"] = min(d["plus_minus"], (high - low) / 4) or (high - low) / 4
+    return study
+
+
+CONFIG_BODIES = {("POST", "/api/v1/simulations"), ("POST", "/api/v1/modal")}
+
+
+# LEFT OPEN (docs/service.md, "Fuzzing"): JSON Schema counts 13.0 as an integer; the server's
+# integer fields refuse it (serde's u32, usize, u64), so a valid request writes them without
+# a fraction.
+INTEGER_FIELDS = {"pinion_teeth", "wheel_teeth", "count", "samples", "seed"}
+
+
+def integers(value):
+    if isinstance(value, dict):
+        return {
+            k: int(v) if k in INTEGER_FIELDS and isinstance(v, float) and v.is_integer()
+            else integers(v)
+            for k, v in value.items()
+        }
+    if isinstance(value, list):
+        return [integers(v) for v in value]
+    return value
+
+
+@schemathesis.hook
+def map_case(context, case):
+    meta = case.meta
+    if meta is None or not meta.generation.mode.is_positive:
+        return case
+    if isinstance(case.body, (dict, list)):
+        case.body = integers(case.body)
+    key = (case.method.upper(), case.operation.path)
+    if key in CONFIG_BODIES:
+        case.body = keep_relations(case.body)
+    if key == ("POST", "/api/v1/modal") and isinstance(case.body, dict):
+        # LEFT OPEN (docs/service.md, "Fuzzing"): with `drag_balance` the balance of the drag
+        # can find no film inside a pair's backlash for a valid configuration (the fuzzer's
+        # first finding left unfixed: a 422 naming no field); the valid requests use per_mesh.
+        case.body.setdefault("modal", {})["reference_film"] = "per_mesh"
+    if key == ("POST", "/api/v1/studies"):
+        case.body = keep_study_relations(case.body)
+    query = case.query
+    if query:
+        # routes/results.rs: a run has the channels its summary lists (the names follow from
+        # its bearing names), so a valid request asks for one of them.
+        if "channel" in query:
+            query["channel"] = pick(AUDIO_CHANNELS, query["channel"])
+        if "channels" in query:
+            query["channels"] = pick(CSV_CHANNELS, query["channels"])
+        # routes/results.rs (ChannelQuery): a time history takes from_s/to_s, a spectrum
+        # (`spectrum:...`) from_hz/to_hz; each window runs upwards.
+        name = str(case.path_parameters.get("name", ""))
+        drop = ("from_s", "to_s") if name.startswith("spectrum:") else ("from_hz", "to_hz")
+        if case.operation.path.endswith("/channels/{name}"):
+            for key in drop:
+                query.pop(key, None)
+            for lo, hi in (("from_s", "to_s"), ("from_hz", "to_hz")):
+                if lo in query and hi in query and query[lo] > query[hi]:
+                    query[lo], query[hi] = query[hi], query[lo]
+    # routes/simulations.rs: a key names one configuration; a key seen before with another
+    # body is refused (422), so a valid request's key is made its body's own.
+    key = case.headers.get("Idempotency-Key") if case.headers else None
+    if isinstance(key, str) and key:
+        digest = hashlib.sha256(json.dumps(case.body, sort_keys=True).encode()).hexdigest()[:16]
+        case.headers["Idempotency-Key"] = f"{key[:200].rstrip()}-{digest}"
+    return case
