@@ -20,18 +20,18 @@ const DEFAULT_VT = {
 };
 
 const PAIR_COLUMNS = [
-  { key: 'backlash_um', label: 'Backlash', unit: 'µm', min: 0 },
-  { key: 'needle_bearing.shaft_radius_mm', label: 'Needle bearing shaft radius', short: 'Needle r', unit: 'mm', min: 0 },
-  { key: 'needle_bearing.length_mm', label: 'Needle bearing length', short: 'Needle length', unit: 'mm', min: 0 },
-  { key: 'needle_bearing.radial_clearance_um', label: 'Needle bearing radial clearance', short: 'Needle clearance', unit: 'µm', min: 0 },
-  { key: 'wheel_inertia_kg_m2', label: 'Wheel inertia', unit: 'kg·m²', min: 0 },
+  { key: 'backlash_um', label: 'Backlash', unit: 'µm' },
+  { key: 'needle_bearing.shaft_radius_mm', label: 'Needle bearing shaft radius', short: 'Needle r', unit: 'mm' },
+  { key: 'needle_bearing.length_mm', label: 'Needle bearing length', short: 'Needle length', unit: 'mm' },
+  { key: 'needle_bearing.radial_clearance_um', label: 'Needle bearing radial clearance', short: 'Needle clearance', unit: 'µm' },
+  { key: 'wheel_inertia_kg_m2', label: 'Wheel inertia', unit: 'kg·m²' },
 ];
 
 const BEARING_COLUMNS = [
   { key: 'x.clearance_um', label: 'x clearance', unit: 'µm' },
   { key: 'y.clearance_um', label: 'y clearance', unit: 'µm' },
-  { key: 'x.stiffness', label: 'x stiffness', unit: 'N/mⁿ', min: 0 },
-  { key: 'y.stiffness', label: 'y stiffness', unit: 'N/mⁿ', min: 0 },
+  { key: 'x.stiffness', label: 'x stiffness', unit: 'N/mⁿ' },
+  { key: 'y.stiffness', label: 'y stiffness', unit: 'N/mⁿ' },
 ];
 
 /**
@@ -50,6 +50,36 @@ export function parseNumber(text) {
   const value = Number(t);
   if (!Number.isFinite(value)) return { error: `“${text.trim()}” is out of range` };
   return { value };
+}
+
+/**
+ * The limits of every numeric field, from the service's own OpenAPI document (the
+ * `GearboxConfig` schema, written from the range table validation checks against,
+ * model/src/ranges.rs), so that the form's limits are the server's: field path with `[]` for
+ * a list index -> {min, max, minExclusive}. Fetched once per page; empty when the document
+ * cannot be had (the server still validates every submission).
+ */
+let limitsOnce = null;
+function loadLimits() {
+  limitsOnce ??= fetch('/api/openapi.json')
+    .then((r) => (r.ok ? r.json() : null))
+    .then((doc) => schemaLimits(doc?.components?.schemas?.GearboxConfig))
+    .catch(() => new Map());
+  return limitsOnce;
+}
+
+/** The limits of a JSON schema's numbers by field path (arrays' items under `[]`). */
+function schemaLimits(schema, path = '', out = new Map()) {
+  if (!schema) return out;
+  for (const [key, child] of Object.entries(schema.properties ?? {})) {
+    schemaLimits(child, path ? `${path}.${key}` : key, out);
+  }
+  if (schema.items) schemaLimits(schema.items, `${path}[]`, out);
+  const low = schema.minimum ?? schema.exclusiveMinimum;
+  if ((schema.type === 'number' || schema.type === 'integer') && (low != null || schema.maximum != null)) {
+    out.set(path, { min: low, max: schema.maximum, minExclusive: schema.exclusiveMinimum != null });
+  }
+  return out;
 }
 
 /** Plain names of fields the form has no input for, by their last key. */
@@ -79,6 +109,12 @@ export class ConfigForm {
     /** normalised path -> the problem of what is typed there (not a number) */
     this.local = new Map();
     this.stash = {};
+    /** field path (`[]` for an index) -> {min, max, minExclusive}, once loaded */
+    this.limits = new Map();
+    loadLimits().then((limits) => {
+      this.limits = limits;
+      if (this.config && limits.size) this.render();
+    });
   }
 
   /** Draws the form for a configuration (the object is edited in place). */
@@ -115,10 +151,10 @@ export class ConfigForm {
           id: 'f-name', type: 'text', value: c.name ?? '', dataset: { path: 'name' },
           oninput: (e) => { c.name = e.target.value; this.changed(); },
         })),
-      this.numberField('simulation.duration_s', 'Run length (duration)', 's', { min: 0 }),
-      this.numberField('simulation.discard_s', 'Discarded start-up', 's', { min: 0 }),
-      this.numberField('simulation.sample_rate_hz', 'Output sample rate', 'Hz', { min: 0 }),
-      this.numberField('simulation.step_s', 'Largest time step', 's', { min: 0 }),
+      this.numberField('simulation.duration_s', 'Run length (duration)', 's'),
+      this.numberField('simulation.discard_s', 'Discarded start-up', 's'),
+      this.numberField('simulation.sample_rate_hz', 'Output sample rate', 'Hz'),
+      this.numberField('simulation.step_s', 'Largest time step', 's'),
     ]);
   }
 
@@ -136,12 +172,12 @@ export class ConfigForm {
         this.numberField('lubricant.viscosity_temperature.oil_temperature_c', 'Oil temperature', '°C'),
         (this.viscosityOut = h('p', { class: 'derived', id: 'oil-viscosity', 'aria-live': 'polite' })),
         this.numberField('lubricant.viscosity_temperature.points[0].temperature_c', 'Point 1 temperature', '°C'),
-        this.numberField('lubricant.viscosity_temperature.points[0].kinematic_viscosity_cst', 'Point 1 kinematic viscosity', 'cSt', { min: 0 }),
+        this.numberField('lubricant.viscosity_temperature.points[0].kinematic_viscosity_cst', 'Point 1 kinematic viscosity', 'cSt'),
         this.numberField('lubricant.viscosity_temperature.points[1].temperature_c', 'Point 2 temperature', '°C'),
-        this.numberField('lubricant.viscosity_temperature.points[1].kinematic_viscosity_cst', 'Point 2 kinematic viscosity', 'cSt', { min: 0 }),
-        this.numberField('lubricant.viscosity_temperature.density_kg_m3', 'Density', 'kg/m³', { min: 0 }),
+        this.numberField('lubricant.viscosity_temperature.points[1].kinematic_viscosity_cst', 'Point 2 kinematic viscosity', 'cSt'),
+        this.numberField('lubricant.viscosity_temperature.density_kg_m3', 'Density', 'kg/m³'),
       ]
-      : [this.numberField('lubricant.viscosity_pa_s', 'Dynamic viscosity η₀', 'Pa·s', { min: 0 })];
+      : [this.numberField('lubricant.viscosity_pa_s', 'Dynamic viscosity η₀', 'Pa·s')];
     if (!vt) this.viscosityOut = null;
     this.showViscosity();
     return this.group('lubricant', 'Lubricant', [
@@ -193,7 +229,7 @@ export class ConfigForm {
     const rows = orders.map((o, i) => h('tr', {},
       h('th', { scope: 'row' }, `#${i + 1}`),
       this.numberCell(`excitation.orders[${i}].order`, `Order #${i + 1}`, '', { step: 0.5 }),
-      this.numberCell(`excitation.orders[${i}].amplitude_rpm`, `Order #${i + 1} amplitude`, 'rpm', { min: 0 }),
+      this.numberCell(`excitation.orders[${i}].amplitude_rpm`, `Order #${i + 1} amplitude`, 'rpm'),
       this.numberCell(`excitation.orders[${i}].phase_deg`, `Order #${i + 1} phase`, '°'),
       h('td', {}, h('button', {
         type: 'button', class: 'small', 'aria-label': `Remove order #${i + 1}`, title: `Remove order #${i + 1}`,
@@ -201,7 +237,7 @@ export class ConfigForm {
       }, '✕')),
     ));
     return this.group('excitation', 'Excitation (input-shaft speed)', [
-      this.numberField('excitation.mean_speed_rpm', 'Idle speed (mean)', 'rpm', { min: 0 }),
+      this.numberField('excitation.mean_speed_rpm', 'Idle speed (mean)', 'rpm'),
       h('div', { class: 'table-scroll' }, h('table', { class: 'grid-table orders', 'aria-label': 'Engine orders of the speed fluctuation' },
         h('thead', {}, h('tr', {},
           h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Row')),
@@ -307,6 +343,13 @@ export class ConfigForm {
         if (problem) this.markField(key, problem);
       },
     });
+    const limit = this.limits.get(String(path).replace(/\[\d+\]/g, '[]'));
+    if (limit) {
+      // a text input has no min/max of its own: the server's limits, for tools and tests
+      if (limit.min != null) input.dataset.min = String(limit.min);
+      if (limit.max != null) input.dataset.max = String(limit.max);
+      if (limit.minExclusive) input.dataset.minExclusive = 'true';
+    }
     this.fields.set(key, { input, error, label: opts.ariaLabel ?? label });
     return { input, error };
   }
