@@ -189,3 +189,75 @@ async fn the_configuration_schema_has_every_field_and_the_servers_ranges() {
         );
     }
 }
+
+/// The schema's choices, lengths and whole-number ranges are the server's too (issue 15: the
+/// fuzzer found `{}`-like holes: teeth, bearing names and list lengths had no limits in the
+/// document and string choices no enum): each value just outside what the document allows
+/// is refused by the server naming that field, and the document's edge values are accepted.
+#[tokio::test]
+async fn the_configuration_schema_has_the_servers_choices_and_lengths() {
+    let app = spawn_app().await;
+    let doc: serde_json::Value = app.get_json("/api/openapi.json").await;
+    let schema = &doc["components"]["schemas"]["GearboxConfig"];
+    let pair = &schema["properties"]["gear_pairs"]["properties"]["3rd"]["properties"];
+    let teeth = &pair["pinion_teeth"];
+    assert_eq!(teeth["type"], "integer", "{teeth}");
+    let shaft = &schema["properties"]["output_shafts"]["properties"]["shaft_1"]["properties"];
+    let bearings = &shaft["bearings"];
+    let name = &bearings["items"]["properties"]["name"];
+    let integrator = &schema["properties"]["simulation"]["properties"]["integrator"];
+    assert_eq!(
+        schema["additionalProperties"], false,
+        "unknown fields are refused"
+    );
+    let reference = serde_json::to_value(model::reference_config()).unwrap();
+    let refused = |field: &str, edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut c = reference.clone();
+        edit(&mut c);
+        (field.to_string(), c)
+    };
+    let min_teeth = teeth["minimum"].as_u64().unwrap();
+    let max_name = name["maxLength"].as_u64().unwrap() as usize;
+    let max_bearings = bearings["maxItems"].as_u64().unwrap() as usize;
+    let choices: Vec<String> = integrator["enum"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    assert!(choices.contains(&"dopri5".to_string()), "{choices:?}");
+    for (field, c) in [
+        refused("gear_pairs.3rd.pinion_teeth", &|c| {
+            c["gear_pairs"]["3rd"]["pinion_teeth"] = (min_teeth - 1).into()
+        }),
+        refused("output_shafts.shaft_1.bearings[0].name", &|c| {
+            c["output_shafts"]["shaft_1"]["bearings"][0]["name"] = "n".repeat(max_name + 1).into()
+        }),
+        refused("output_shafts.shaft_1.bearings", &|c| {
+            let b = c["output_shafts"]["shaft_1"]["bearings"][0].clone();
+            c["output_shafts"]["shaft_1"]["bearings"] = vec![b; max_bearings + 1].into()
+        }),
+        refused("simulation.integrator", &|c| {
+            c["simulation"]["integrator"] = "euler".into()
+        }),
+    ] {
+        let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+        assert_eq!(r.status(), 422, "{field}");
+        let p: serde_json::Value = r.json().await.unwrap();
+        assert!(
+            p["errors"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|e| e["field"].as_str().unwrap().starts_with(&field)),
+            "{field}: {p}"
+        );
+    }
+    // Every choice the document offers is accepted.
+    for choice in &choices {
+        let mut c = reference.clone();
+        c["simulation"]["integrator"] = choice.as_str().into();
+        let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+        assert_eq!(r.status(), 200, "integrator {choice}");
+    }
+}

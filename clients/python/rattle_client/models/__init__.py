@@ -1,11 +1,13 @@
 """Contains all the data models used in inputs/outputs"""
 
+from .audio_wav_rate_hz import AudioWavRateHz
 from .channel_response_200 import ChannelResponse200
 from .field_error import FieldError
 from .gate import Gate
 from .gate_failure import GateFailure
 from .gearbox_config import GearboxConfig
 from .gearbox_config_excitation import GearboxConfigExcitation
+from .gearbox_config_excitation_kind import GearboxConfigExcitationKind
 from .gearbox_config_excitation_orders_item import GearboxConfigExcitationOrdersItem
 from .gearbox_config_gear_pairs import GearboxConfigGearPairs
 from .gearbox_config_gear_pairs_1_st import GearboxConfigGearPairs1St
@@ -39,6 +41,7 @@ from .gearbox_config_gear_pairs_reverse_needle_bearing import (
 from .gearbox_config_input_shaft import GearboxConfigInputShaft
 from .gearbox_config_lubricant import GearboxConfigLubricant
 from .gearbox_config_modal import GearboxConfigModal
+from .gearbox_config_modal_reference_film import GearboxConfigModalReferenceFilm
 from .gearbox_config_output_shafts import GearboxConfigOutputShafts
 from .gearbox_config_output_shafts_shaft_1 import GearboxConfigOutputShaftsShaft1
 from .gearbox_config_output_shafts_shaft_1_bearings_item import (
@@ -61,7 +64,11 @@ from .gearbox_config_output_shafts_shaft_2_bearings_item_y import (
     GearboxConfigOutputShaftsShaft2BearingsItemY,
 )
 from .gearbox_config_physics import GearboxConfigPhysics
+from .gearbox_config_physics_contact_length import GearboxConfigPhysicsContactLength
+from .gearbox_config_physics_friction_arm import GearboxConfigPhysicsFrictionArm
+from .gearbox_config_physics_squeeze_load import GearboxConfigPhysicsSqueezeLoad
 from .gearbox_config_simulation import GearboxConfigSimulation
+from .gearbox_config_simulation_integrator import GearboxConfigSimulationIntegrator
 from .health import Health
 from .impacts_response_200 import ImpactsResponse200
 from .links import Links
@@ -79,17 +86,36 @@ from .study import Study
 from .study_member import StudyMember
 from .study_member_metrics_type_0 import StudyMemberMetricsType0
 from .study_member_parameters import StudyMemberParameters
+from .study_request_type_0_kind import StudyRequestType0Kind
+from .study_request_type_0_parameters_item_type_0 import (
+    StudyRequestType0ParametersItemType0,
+)
+from .study_request_type_0_parameters_item_type_1 import (
+    StudyRequestType0ParametersItemType1,
+)
+from .study_request_type_1_kind import StudyRequestType1Kind
+from .study_request_type_1_parameters_item_distribution_type_0_uniform import (
+    StudyRequestType1ParametersItemDistributionType0Uniform,
+)
+from .study_request_type_1_parameters_item_distribution_type_1_normal import (
+    StudyRequestType1ParametersItemDistributionType1Normal,
+)
+from .study_request_type_1_parameters_item_distribution_type_2_tolerance import (
+    StudyRequestType1ParametersItemDistributionType2Tolerance,
+)
+from .study_request_type_1_sampling import StudyRequestType1Sampling
 from .study_spec import StudySpec
 from .study_summary import StudySummary
-from .submit_body import SubmitBody
 
 __all__ = (
+    "AudioWavRateHz",
     "ChannelResponse200",
     "FieldError",
     "Gate",
     "GateFailure",
     "GearboxConfig",
     "GearboxConfigExcitation",
+    "GearboxConfigExcitationKind",
     "GearboxConfigExcitationOrdersItem",
     "GearboxConfigGearPairs",
     "GearboxConfigGearPairs1St",
@@ -109,6 +135,7 @@ __all__ = (
     "GearboxConfigInputShaft",
     "GearboxConfigLubricant",
     "GearboxConfigModal",
+    "GearboxConfigModalReferenceFilm",
     "GearboxConfigOutputShafts",
     "GearboxConfigOutputShaftsShaft1",
     "GearboxConfigOutputShaftsShaft1BearingsItem",
@@ -119,7 +146,11 @@ __all__ = (
     "GearboxConfigOutputShaftsShaft2BearingsItemX",
     "GearboxConfigOutputShaftsShaft2BearingsItemY",
     "GearboxConfigPhysics",
+    "GearboxConfigPhysicsContactLength",
+    "GearboxConfigPhysicsFrictionArm",
+    "GearboxConfigPhysicsSqueezeLoad",
     "GearboxConfigSimulation",
+    "GearboxConfigSimulationIntegrator",
     "Health",
     "ImpactsResponse200",
     "Links",
@@ -137,7 +168,14 @@ __all__ = (
     "StudyMember",
     "StudyMemberMetricsType0",
     "StudyMemberParameters",
+    "StudyRequestType0Kind",
+    "StudyRequestType0ParametersItemType0",
+    "StudyRequestType0ParametersItemType1",
+    "StudyRequestType1Kind",
+    "StudyRequestType1ParametersItemDistributionType0Uniform",
+    "StudyRequestType1ParametersItemDistributionType1Normal",
+    "StudyRequestType1ParametersItemDistributionType2Tolerance",
+    "StudyRequestType1Sampling",
     "StudySpec",
     "StudySummary",
-    "SubmitBody",
 )

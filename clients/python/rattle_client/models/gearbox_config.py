@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
@@ -48,7 +47,6 @@ class GearboxConfig:
     modal: GearboxConfigModal | Unset = UNSET
     name: str | Unset = ""
     physics: GearboxConfigPhysics | Unset = UNSET
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         excitation = self.excitation.to_dict()
@@ -74,7 +72,7 @@ class GearboxConfig:
             physics = self.physics.to_dict()
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "excitation": excitation,
@@ -146,21 +144,4 @@ class GearboxConfig:
             physics=physics,
         )
 
-        gearbox_config.additional_properties = d
         return gearbox_config
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

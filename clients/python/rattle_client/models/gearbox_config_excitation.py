@@ -4,7 +4,8 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
+
+from ..models.gearbox_config_excitation_kind import GearboxConfigExcitationKind
 
 if TYPE_CHECKING:
     from ..models.gearbox_config_excitation_orders_item import (
@@ -19,18 +20,17 @@ T = TypeVar("T", bound="GearboxConfigExcitation")
 class GearboxConfigExcitation:
     """
     Attributes:
-        kind (str):
+        kind (GearboxConfigExcitationKind):
         mean_speed_rpm (float): Unit: rpm
         orders (list[GearboxConfigExcitationOrdersItem]):
     """
 
-    kind: str
+    kind: GearboxConfigExcitationKind
     mean_speed_rpm: float
     orders: list[GearboxConfigExcitationOrdersItem]
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        kind = self.kind
+        kind = self.kind.value
 
         mean_speed_rpm = self.mean_speed_rpm
 
@@ -40,7 +40,7 @@ class GearboxConfigExcitation:
             orders.append(orders_item)
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "kind": kind,
@@ -58,7 +58,7 @@ class GearboxConfigExcitation:
         )
 
         d = dict(src_dict)
-        kind = d.pop("kind")
+        kind = GearboxConfigExcitationKind(d.pop("kind"))
 
         mean_speed_rpm = d.pop("mean_speed_rpm")
 
@@ -75,21 +75,4 @@ class GearboxConfigExcitation:
             orders=orders,
         )
 
-        gearbox_config_excitation.additional_properties = d
         return gearbox_config_excitation
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

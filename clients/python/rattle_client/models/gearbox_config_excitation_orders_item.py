@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 T = TypeVar("T", bound="GearboxConfigExcitationOrdersItem")
 
@@ -13,15 +12,14 @@ T = TypeVar("T", bound="GearboxConfigExcitationOrdersItem")
 class GearboxConfigExcitationOrdersItem:
     """
     Attributes:
-        amplitude_rpm (float):
+        amplitude_rpm (float): Unit: rpm
         order (float):
-        phase_deg (float):
+        phase_deg (float): Unit: deg
     """
 
     amplitude_rpm: float
     order: float
     phase_deg: float
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         amplitude_rpm = self.amplitude_rpm
@@ -31,7 +29,7 @@ class GearboxConfigExcitationOrdersItem:
         phase_deg = self.phase_deg
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "amplitude_rpm": amplitude_rpm,
@@ -57,21 +55,4 @@ class GearboxConfigExcitationOrdersItem:
             phase_deg=phase_deg,
         )
 
-        gearbox_config_excitation_orders_item.additional_properties = d
         return gearbox_config_excitation_orders_item
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

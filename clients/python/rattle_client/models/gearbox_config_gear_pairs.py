@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
     from ..models.gearbox_config_gear_pairs_1_st import GearboxConfigGearPairs1St
@@ -39,7 +38,6 @@ class GearboxConfigGearPairs:
     field_5th: GearboxConfigGearPairs5Th
     field_6th: GearboxConfigGearPairs6Th
     reverse: GearboxConfigGearPairsReverse
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         field_1st = self.field_1st.to_dict()
@@ -57,7 +55,7 @@ class GearboxConfigGearPairs:
         reverse = self.reverse.to_dict()
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "1st": field_1st,
@@ -109,21 +107,4 @@ class GearboxConfigGearPairs:
             reverse=reverse,
         )
 
-        gearbox_config_gear_pairs.additional_properties = d
         return gearbox_config_gear_pairs
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 T = TypeVar("T", bound="GearboxConfigGearPairs1StNeedleBearing")
 
@@ -21,7 +20,6 @@ class GearboxConfigGearPairs1StNeedleBearing:
     length_mm: float
     radial_clearance_um: float
     shaft_radius_mm: float
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         length_mm = self.length_mm
@@ -31,7 +29,7 @@ class GearboxConfigGearPairs1StNeedleBearing:
         shaft_radius_mm = self.shaft_radius_mm
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "length_mm": length_mm,
@@ -57,21 +55,4 @@ class GearboxConfigGearPairs1StNeedleBearing:
             shaft_radius_mm=shaft_radius_mm,
         )
 
-        gearbox_config_gear_pairs_1_st_needle_bearing.additional_properties = d
         return gearbox_config_gear_pairs_1_st_needle_bearing
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
@@ -53,7 +52,6 @@ class GearboxConfigGearPairs2Nd:
     addendum_coefficient: float | Unset = 1.0
     pinion_profile_shift: float | Unset = 0.0
     wheel_profile_shift: float | Unset = 0.0
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         backlash_um = self.backlash_um
@@ -87,7 +85,7 @@ class GearboxConfigGearPairs2Nd:
         wheel_profile_shift = self.wheel_profile_shift
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "backlash_um": backlash_um,
@@ -170,21 +168,4 @@ class GearboxConfigGearPairs2Nd:
             wheel_profile_shift=wheel_profile_shift,
         )
 
-        gearbox_config_gear_pairs_2_nd.additional_properties = d
         return gearbox_config_gear_pairs_2_nd
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 T = TypeVar("T", bound="GearboxConfigInputShaft")
 
@@ -17,13 +16,12 @@ class GearboxConfigInputShaft:
     """
 
     inertia_kg_m2: float
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         inertia_kg_m2 = self.inertia_kg_m2
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "inertia_kg_m2": inertia_kg_m2,
@@ -41,21 +39,4 @@ class GearboxConfigInputShaft:
             inertia_kg_m2=inertia_kg_m2,
         )
 
-        gearbox_config_input_shaft.additional_properties = d
         return gearbox_config_input_shaft
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 T = TypeVar("T", bound="GearboxConfigLubricant")
 
@@ -17,13 +16,12 @@ class GearboxConfigLubricant:
     """
 
     viscosity_pa_s: float
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         viscosity_pa_s = self.viscosity_pa_s
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "viscosity_pa_s": viscosity_pa_s,
@@ -41,21 +39,4 @@ class GearboxConfigLubricant:
             viscosity_pa_s=viscosity_pa_s,
         )
 
-        gearbox_config_lubricant.additional_properties = d
         return gearbox_config_lubricant
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

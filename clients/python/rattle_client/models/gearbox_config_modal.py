@@ -4,8 +4,8 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
+from ..models.gearbox_config_modal_reference_film import GearboxConfigModalReferenceFilm
 from ..types import UNSET, Unset
 
 T = TypeVar("T", bound="GearboxConfigModal")
@@ -15,17 +15,20 @@ T = TypeVar("T", bound="GearboxConfigModal")
 class GearboxConfigModal:
     """
     Attributes:
-        reference_film (str | Unset):  Default: 'per_mesh'.
+        reference_film (GearboxConfigModalReferenceFilm | Unset):  Default: GearboxConfigModalReferenceFilm.PER_MESH.
     """
 
-    reference_film: str | Unset = "per_mesh"
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+    reference_film: GearboxConfigModalReferenceFilm | Unset = (
+        GearboxConfigModalReferenceFilm.PER_MESH
+    )
 
     def to_dict(self) -> dict[str, Any]:
-        reference_film = self.reference_film
+        reference_film: str | Unset = UNSET
+        if not isinstance(self.reference_film, Unset):
+            reference_film = self.reference_film.value
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update({})
         if reference_film is not UNSET:
             field_dict["reference_film"] = reference_film
@@ -35,27 +38,15 @@ class GearboxConfigModal:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
-        reference_film = d.pop("reference_film", UNSET)
+        _reference_film = d.pop("reference_film", UNSET)
+        reference_film: GearboxConfigModalReferenceFilm | Unset
+        if isinstance(_reference_film, Unset):
+            reference_film = UNSET
+        else:
+            reference_film = GearboxConfigModalReferenceFilm(_reference_film)
 
         gearbox_config_modal = cls(
             reference_film=reference_film,
         )
 
-        gearbox_config_modal.additional_properties = d
         return gearbox_config_modal
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

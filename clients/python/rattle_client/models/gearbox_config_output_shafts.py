@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
     from ..models.gearbox_config_output_shafts_shaft_1 import (
@@ -28,7 +27,6 @@ class GearboxConfigOutputShafts:
 
     shaft_1: GearboxConfigOutputShaftsShaft1
     shaft_2: GearboxConfigOutputShaftsShaft2
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         shaft_1 = self.shaft_1.to_dict()
@@ -36,7 +34,7 @@ class GearboxConfigOutputShafts:
         shaft_2 = self.shaft_2.to_dict()
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "shaft_1": shaft_1,
@@ -65,21 +63,4 @@ class GearboxConfigOutputShafts:
             shaft_2=shaft_2,
         )
 
-        gearbox_config_output_shafts.additional_properties = d
         return gearbox_config_output_shafts
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

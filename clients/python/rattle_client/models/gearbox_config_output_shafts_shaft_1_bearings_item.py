@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
     from ..models.gearbox_config_output_shafts_shaft_1_bearings_item_x import (
@@ -30,7 +29,6 @@ class GearboxConfigOutputShaftsShaft1BearingsItem:
     name: str
     x: GearboxConfigOutputShaftsShaft1BearingsItemX
     y: GearboxConfigOutputShaftsShaft1BearingsItemY
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         name = self.name
@@ -40,7 +38,7 @@ class GearboxConfigOutputShaftsShaft1BearingsItem:
         y = self.y.to_dict()
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "name": name,
@@ -73,21 +71,4 @@ class GearboxConfigOutputShaftsShaft1BearingsItem:
             y=y,
         )
 
-        gearbox_config_output_shafts_shaft_1_bearings_item.additional_properties = d
         return gearbox_config_output_shafts_shaft_1_bearings_item
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

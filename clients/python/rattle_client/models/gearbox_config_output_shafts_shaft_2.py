@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
     from ..models.gearbox_config_output_shafts_shaft_2_bearings_item import (
@@ -25,7 +24,6 @@ class GearboxConfigOutputShaftsShaft2:
 
     bearings: list[GearboxConfigOutputShaftsShaft2BearingsItem]
     mass_kg: float
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         bearings = []
@@ -36,7 +34,7 @@ class GearboxConfigOutputShaftsShaft2:
         mass_kg = self.mass_kg
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "bearings": bearings,
@@ -69,21 +67,4 @@ class GearboxConfigOutputShaftsShaft2:
             mass_kg=mass_kg,
         )
 
-        gearbox_config_output_shafts_shaft_2.additional_properties = d
         return gearbox_config_output_shafts_shaft_2
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

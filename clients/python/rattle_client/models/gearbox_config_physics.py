@@ -4,8 +4,12 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
+from ..models.gearbox_config_physics_contact_length import (
+    GearboxConfigPhysicsContactLength,
+)
+from ..models.gearbox_config_physics_friction_arm import GearboxConfigPhysicsFrictionArm
+from ..models.gearbox_config_physics_squeeze_load import GearboxConfigPhysicsSqueezeLoad
 from ..types import UNSET, Unset
 
 T = TypeVar("T", bound="GearboxConfigPhysics")
@@ -15,36 +19,46 @@ T = TypeVar("T", bound="GearboxConfigPhysics")
 class GearboxConfigPhysics:
     """
     Attributes:
-        contact_length (str | Unset):  Default: 'helical'.
+        contact_length (GearboxConfigPhysicsContactLength | Unset):  Default: GearboxConfigPhysicsContactLength.HELICAL.
         film_floor_nm (float | Unset): Unit: nm Default: 2.0.
         flank_friction (bool | Unset):  Default: True.
-        friction_arm (str | Unset):  Default: 'contact_radius'.
+        friction_arm (GearboxConfigPhysicsFrictionArm | Unset):  Default:
+            GearboxConfigPhysicsFrictionArm.CONTACT_RADIUS.
         impact_level_um (float | Unset): Unit: um Default: 5.0.
         needle_drag (bool | Unset):  Default: True.
         rearm_level_um (float | Unset): Unit: um Default: 10.0.
         squeeze_film (bool | Unset):  Default: True.
-        squeeze_load (str | Unset):  Default: 'inlet_half'.
+        squeeze_load (GearboxConfigPhysicsSqueezeLoad | Unset):  Default: GearboxConfigPhysicsSqueezeLoad.INLET_HALF.
     """
 
-    contact_length: str | Unset = "helical"
+    contact_length: GearboxConfigPhysicsContactLength | Unset = (
+        GearboxConfigPhysicsContactLength.HELICAL
+    )
     film_floor_nm: float | Unset = 2.0
     flank_friction: bool | Unset = True
-    friction_arm: str | Unset = "contact_radius"
+    friction_arm: GearboxConfigPhysicsFrictionArm | Unset = (
+        GearboxConfigPhysicsFrictionArm.CONTACT_RADIUS
+    )
     impact_level_um: float | Unset = 5.0
     needle_drag: bool | Unset = True
     rearm_level_um: float | Unset = 10.0
     squeeze_film: bool | Unset = True
-    squeeze_load: str | Unset = "inlet_half"
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+    squeeze_load: GearboxConfigPhysicsSqueezeLoad | Unset = (
+        GearboxConfigPhysicsSqueezeLoad.INLET_HALF
+    )
 
     def to_dict(self) -> dict[str, Any]:
-        contact_length = self.contact_length
+        contact_length: str | Unset = UNSET
+        if not isinstance(self.contact_length, Unset):
+            contact_length = self.contact_length.value
 
         film_floor_nm = self.film_floor_nm
 
         flank_friction = self.flank_friction
 
-        friction_arm = self.friction_arm
+        friction_arm: str | Unset = UNSET
+        if not isinstance(self.friction_arm, Unset):
+            friction_arm = self.friction_arm.value
 
         impact_level_um = self.impact_level_um
 
@@ -54,10 +68,12 @@ class GearboxConfigPhysics:
 
         squeeze_film = self.squeeze_film
 
-        squeeze_load = self.squeeze_load
+        squeeze_load: str | Unset = UNSET
+        if not isinstance(self.squeeze_load, Unset):
+            squeeze_load = self.squeeze_load.value
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update({})
         if contact_length is not UNSET:
             field_dict["contact_length"] = contact_length
@@ -83,13 +99,23 @@ class GearboxConfigPhysics:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         d = dict(src_dict)
-        contact_length = d.pop("contact_length", UNSET)
+        _contact_length = d.pop("contact_length", UNSET)
+        contact_length: GearboxConfigPhysicsContactLength | Unset
+        if isinstance(_contact_length, Unset):
+            contact_length = UNSET
+        else:
+            contact_length = GearboxConfigPhysicsContactLength(_contact_length)
 
         film_floor_nm = d.pop("film_floor_nm", UNSET)
 
         flank_friction = d.pop("flank_friction", UNSET)
 
-        friction_arm = d.pop("friction_arm", UNSET)
+        _friction_arm = d.pop("friction_arm", UNSET)
+        friction_arm: GearboxConfigPhysicsFrictionArm | Unset
+        if isinstance(_friction_arm, Unset):
+            friction_arm = UNSET
+        else:
+            friction_arm = GearboxConfigPhysicsFrictionArm(_friction_arm)
 
         impact_level_um = d.pop("impact_level_um", UNSET)
 
@@ -99,7 +125,12 @@ class GearboxConfigPhysics:
 
         squeeze_film = d.pop("squeeze_film", UNSET)
 
-        squeeze_load = d.pop("squeeze_load", UNSET)
+        _squeeze_load = d.pop("squeeze_load", UNSET)
+        squeeze_load: GearboxConfigPhysicsSqueezeLoad | Unset
+        if isinstance(_squeeze_load, Unset):
+            squeeze_load = UNSET
+        else:
+            squeeze_load = GearboxConfigPhysicsSqueezeLoad(_squeeze_load)
 
         gearbox_config_physics = cls(
             contact_length=contact_length,
@@ -113,21 +144,4 @@ class GearboxConfigPhysics:
             squeeze_load=squeeze_load,
         )
 
-        gearbox_config_physics.additional_properties = d
         return gearbox_config_physics
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

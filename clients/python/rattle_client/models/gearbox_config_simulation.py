@@ -4,8 +4,10 @@ from collections.abc import Mapping
 from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
+from ..models.gearbox_config_simulation_integrator import (
+    GearboxConfigSimulationIntegrator,
+)
 from ..types import UNSET, Unset
 
 T = TypeVar("T", bound="GearboxConfigSimulation")
@@ -17,7 +19,7 @@ class GearboxConfigSimulation:
     Attributes:
         discard_s (float): Unit: s
         duration_s (float): Unit: s
-        integrator (str | Unset):  Default: 'dopri5'.
+        integrator (GearboxConfigSimulationIntegrator | Unset):  Default: GearboxConfigSimulationIntegrator.DOPRI5.
         max_film_change (float | Unset):  Default: 0.1.
         sample_rate_hz (float | Unset): Unit: Hz Default: 12000.0.
         step_s (float | Unset): Unit: s Default: 1e-06.
@@ -26,19 +28,22 @@ class GearboxConfigSimulation:
 
     discard_s: float
     duration_s: float
-    integrator: str | Unset = "dopri5"
+    integrator: GearboxConfigSimulationIntegrator | Unset = (
+        GearboxConfigSimulationIntegrator.DOPRI5
+    )
     max_film_change: float | Unset = 0.1
     sample_rate_hz: float | Unset = 12000.0
     step_s: float | Unset = 1e-06
     tolerance: float | Unset = 1e-06
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         discard_s = self.discard_s
 
         duration_s = self.duration_s
 
-        integrator = self.integrator
+        integrator: str | Unset = UNSET
+        if not isinstance(self.integrator, Unset):
+            integrator = self.integrator.value
 
         max_film_change = self.max_film_change
 
@@ -49,7 +54,7 @@ class GearboxConfigSimulation:
         tolerance = self.tolerance
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update(
             {
                 "discard_s": discard_s,
@@ -76,7 +81,12 @@ class GearboxConfigSimulation:
 
         duration_s = d.pop("duration_s")
 
-        integrator = d.pop("integrator", UNSET)
+        _integrator = d.pop("integrator", UNSET)
+        integrator: GearboxConfigSimulationIntegrator | Unset
+        if isinstance(_integrator, Unset):
+            integrator = UNSET
+        else:
+            integrator = GearboxConfigSimulationIntegrator(_integrator)
 
         max_film_change = d.pop("max_film_change", UNSET)
 
@@ -96,21 +106,4 @@ class GearboxConfigSimulation:
             tolerance=tolerance,
         )
 
-        gearbox_config_simulation.additional_properties = d
         return gearbox_config_simulation
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

@@ -6,6 +6,7 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
+from ...models.audio_wav_rate_hz import AudioWavRateHz
 from ...models.problem import Problem
 from ...types import UNSET, Response, Unset
 
@@ -15,7 +16,7 @@ def _get_kwargs(
     *,
     channel: str,
     a_weighting: bool | Unset = UNSET,
-    rate_hz: int | Unset = UNSET,
+    rate_hz: AudioWavRateHz | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
@@ -24,7 +25,11 @@ def _get_kwargs(
 
     params["a_weighting"] = a_weighting
 
-    params["rate_hz"] = rate_hz
+    json_rate_hz: int | Unset = UNSET
+    if not isinstance(rate_hz, Unset):
+        json_rate_hz = rate_hz.value
+
+    params["rate_hz"] = json_rate_hz
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -85,7 +90,7 @@ def sync_detailed(
     client: AuthenticatedClient | Client,
     channel: str,
     a_weighting: bool | Unset = UNSET,
-    rate_hz: int | Unset = UNSET,
+    rate_hz: AudioWavRateHz | Unset = UNSET,
 ) -> Response[Problem]:
     """A channel as sound: a 16-bit mono PCM WAV at 48 kHz (or 44.1 kHz).
 
@@ -100,7 +105,7 @@ def sync_detailed(
         id (str):
         channel (str):
         a_weighting (bool | Unset):
-        rate_hz (int | Unset):
+        rate_hz (AudioWavRateHz | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -130,7 +135,7 @@ def sync(
     client: AuthenticatedClient | Client,
     channel: str,
     a_weighting: bool | Unset = UNSET,
-    rate_hz: int | Unset = UNSET,
+    rate_hz: AudioWavRateHz | Unset = UNSET,
 ) -> Problem | None:
     """A channel as sound: a 16-bit mono PCM WAV at 48 kHz (or 44.1 kHz).
 
@@ -145,7 +150,7 @@ def sync(
         id (str):
         channel (str):
         a_weighting (bool | Unset):
-        rate_hz (int | Unset):
+        rate_hz (AudioWavRateHz | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -170,7 +175,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
     channel: str,
     a_weighting: bool | Unset = UNSET,
-    rate_hz: int | Unset = UNSET,
+    rate_hz: AudioWavRateHz | Unset = UNSET,
 ) -> Response[Problem]:
     """A channel as sound: a 16-bit mono PCM WAV at 48 kHz (or 44.1 kHz).
 
@@ -185,7 +190,7 @@ async def asyncio_detailed(
         id (str):
         channel (str):
         a_weighting (bool | Unset):
-        rate_hz (int | Unset):
+        rate_hz (AudioWavRateHz | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -213,7 +218,7 @@ async def asyncio(
     client: AuthenticatedClient | Client,
     channel: str,
     a_weighting: bool | Unset = UNSET,
-    rate_hz: int | Unset = UNSET,
+    rate_hz: AudioWavRateHz | Unset = UNSET,
 ) -> Problem | None:
     """A channel as sound: a 16-bit mono PCM WAV at 48 kHz (or 44.1 kHz).
 
@@ -228,7 +233,7 @@ async def asyncio(
         id (str):
         channel (str):
         a_weighting (bool | Unset):
-        rate_hz (int | Unset):
+        rate_hz (AudioWavRateHz | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -32,8 +32,7 @@ def _parse_response(
         return response_200
 
     if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
+        response_404 = response.text
         return response_404
 
     if response.status_code == 414:

@@ -7,13 +7,14 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.problem import Problem
 from ...models.study import Study
-from ...models.submit_body import SubmitBody
+from ...models.study_request_type_0 import StudyRequestType0
+from ...models.study_request_type_1 import StudyRequestType1
 from ...types import Response
 
 
 def _get_kwargs(
     *,
-    body: SubmitBody,
+    body: StudyRequestType0 | StudyRequestType1,
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
 
@@ -22,7 +23,10 @@ def _get_kwargs(
         "url": "/api/v1/studies",
     }
 
-    _kwargs["json"] = body.to_dict()
+    if isinstance(body, StudyRequestType0):
+        _kwargs["json"] = body.to_dict()
+    else:
+        _kwargs["json"] = body.to_dict()
 
     headers["Content-Type"] = "application/json"
 
@@ -93,14 +97,16 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient,
-    body: SubmitBody,
+    body: StudyRequestType0 | StudyRequestType1,
 ) -> Response[Problem | Study]:
     """Submits a study: every member is validated, then the study and its members (each a
     simulation job, or an earlier job of the same configuration) are stored before the
     answer.
 
     Args:
-        body (SubmitBody):
+        body (StudyRequestType0 | StudyRequestType1): A study: a grid (the product of each
+            parameter's values) or a Monte Carlo sample, of `base` with the parameters' fields set
+            (docs/studies.md).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -124,14 +130,16 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient,
-    body: SubmitBody,
+    body: StudyRequestType0 | StudyRequestType1,
 ) -> Problem | Study | None:
     """Submits a study: every member is validated, then the study and its members (each a
     simulation job, or an earlier job of the same configuration) are stored before the
     answer.
 
     Args:
-        body (SubmitBody):
+        body (StudyRequestType0 | StudyRequestType1): A study: a grid (the product of each
+            parameter's values) or a Monte Carlo sample, of `base` with the parameters' fields set
+            (docs/studies.md).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -150,14 +158,16 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
-    body: SubmitBody,
+    body: StudyRequestType0 | StudyRequestType1,
 ) -> Response[Problem | Study]:
     """Submits a study: every member is validated, then the study and its members (each a
     simulation job, or an earlier job of the same configuration) are stored before the
     answer.
 
     Args:
-        body (SubmitBody):
+        body (StudyRequestType0 | StudyRequestType1): A study: a grid (the product of each
+            parameter's values) or a Monte Carlo sample, of `base` with the parameters' fields set
+            (docs/studies.md).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -179,14 +189,16 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient,
-    body: SubmitBody,
+    body: StudyRequestType0 | StudyRequestType1,
 ) -> Problem | Study | None:
     """Submits a study: every member is validated, then the study and its members (each a
     simulation job, or an earlier job of the same configuration) are stored before the
     answer.
 
     Args:
-        body (SubmitBody):
+        body (StudyRequestType0 | StudyRequestType1): A study: a grid (the product of each
+            parameter's values) or a Monte Carlo sample, of `base` with the parameters' fields set
+            (docs/studies.md).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

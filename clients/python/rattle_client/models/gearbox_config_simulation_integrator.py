@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class GearboxConfigSimulationIntegrator(StrEnum):
+    DOPRI5 = "dopri5"
+    NEWMARK = "newmark"
+
+    def __str__(self) -> str:
+        return str(self.value)
