@@ -12,6 +12,7 @@ model/src/validate.rs or of the server it stands for; none loosens a range.
 import hashlib
 import json
 import os
+import re
 import urllib.request
 
 import schemathesis
@@ -40,6 +41,8 @@ MAX_OUTPUT_SAMPLES = 240_000
 # (accelerations, housing) and for the CSV downloads.
 AUDIO_CHANNELS = ["accel_phi_1", "accel_phi_rev", "accel_x1", "housing"]
 CSV_CHANNELS = ["x1", "y2", "accel_phi_3"]
+# Metrics every result has (docs/studies.md, the gate).
+METRICS = ["total_rattle_power_w", "gears.3rd.impacts_per_cycle_drive", "gears.1st.rattle_ratio"]
 
 
 def keep_relations(config):
@@ -244,6 +247,14 @@ def map_case(context, case):
             for lo, hi in (("from_s", "to_s"), ("from_hz", "to_hz")):
                 if lo in query and hi in query and query[lo] > query[hi]:
                     query[lo], query[hi] = query[hi], query[lo]
+    # model/src/study.rs (Criterion::value_in): a criterion names one of a run's metrics (the
+    # document's pattern gives its form, METRIC OP VALUE; the metric names are the result's).
+    if "fail_if" in query:
+        criteria = str(query["fail_if"]).split(";")
+        # (the pattern separates by spaces; str.split would also split at \x1c-\x1f)
+        query["fail_if"] = ";".join(
+            " ".join([pick(METRICS, c), *re.split(" +", c.strip(" "))[1:]]) for c in criteria
+        )
     # routes/simulations.rs: a key names one configuration; a key seen before with another
     # body is refused (422), so a valid request's key is made its body's own.
     key = case.headers.get("Idempotency-Key") if case.headers else None

@@ -272,8 +272,13 @@ impl GridParameter {
                 if n == 1 {
                     vec![a]
                 } else {
+                    // a (1 - t) + b t, not a + (b - a) t: the ends are then exactly start and
+                    // stop (2 + (1e-4 - 2) is 9.9999999999989e-5, below a range's 1e-4).
                     (0..n)
-                        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                        .map(|i| {
+                            let t = i as f64 / (n - 1) as f64;
+                            a * (1.0 - t) + b * t
+                        })
                         .collect()
                 }
             }

@@ -367,3 +367,21 @@ fn a_tolerance_too_narrow_for_an_sd_draws_its_nominal() {
         assert_eq!(m.parameters["excitation.mean_speed_rpm"], 800.0);
     }
 }
+
+/// Regression (found by scripts/fuzz.sh): an even spacing ended at start + (stop - start),
+/// which is not stop in floating point (2 + (1e-4 - 2) = 9.9999999999989e-5), so a grid
+/// from 2 down to the viscosity's minimum 1e-4 Pa s made a member below it, refused.
+#[test]
+fn an_even_spacing_ends_exactly_at_its_start_and_stop() {
+    let s = spec(json!({
+        "kind": "grid", "base": base(),
+        "parameters": [{"path": "lubricant.viscosity_pa_s", "start": 2.0, "stop": 1e-4, "count": 3}]
+    }));
+    let members = s.members(10).unwrap();
+    let values: Vec<f64> = members
+        .iter()
+        .map(|m| m.parameters["lubricant.viscosity_pa_s"])
+        .collect();
+    assert_eq!(values.first(), Some(&2.0));
+    assert_eq!(values.last(), Some(&1e-4));
+}
