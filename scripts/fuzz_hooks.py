@@ -67,14 +67,16 @@ def keep_relations(config):
                 else:
                     pair["backlash_um"] = ref["backlash_um"]
                     pair[film] = min(pair[film], ref["backlash_um"] / 2)
-    # check_shaft: bearing names become channel names, unique on a shaft... and the bearing
-    # names of both shafts together (one channel per name).
+    # check_bearing_names: a bearing's name names its force channels, one per name.
     seen = set()
     for shaft in (config.get("output_shafts") or {}).values():
-        for i, bearing in enumerate(shaft.get("bearings") or []):
+        for bearing in shaft.get("bearings") or []:
             name = bearing.get("name")
             if name in seen:
-                bearing["name"] = f"b{len(seen)}"[:16]
+                k = len(seen)
+                while f"b{k}" in seen:
+                    k += 1
+                bearing["name"] = f"b{k}"
             seen.add(bearing.get("name"))
     # check_excitation: the amplitudes sum to less than the mean speed.
     excitation = config.get("excitation") or {}

@@ -77,6 +77,7 @@ fn check_all(c: &mut Checker, cfg: &GearboxConfig) -> Option<f64> {
     ] {
         check_shaft(c, &format!("output_shafts.{key}"), shaft);
     }
+    check_bearing_names(c, cfg);
     let eta0 = check_lubricant(c, &cfg.lubricant);
     check_excitation(c, &cfg.excitation);
     check_physics(c, &cfg.physics);
@@ -322,6 +323,31 @@ fn check_shaft(c: &mut Checker, path: &str, s: &OutputShaftConfig) {
                 a.clearance_um,
                 &t::BEARING_CLEARANCE,
             );
+        }
+    }
+}
+
+/// A bearing's name names its force channels (`bearing_{name}_x`), so no two bearings of the
+/// gearbox may share one: before this check, the second one's channels were silently lost.
+fn check_bearing_names(c: &mut Checker, cfg: &GearboxConfig) {
+    let mut seen: Vec<(&str, String)> = Vec::new();
+    for (key, shaft) in [
+        ("shaft_1", &cfg.output_shafts.shaft_1),
+        ("shaft_2", &cfg.output_shafts.shaft_2),
+    ] {
+        for (i, b) in shaft.bearings.iter().enumerate() {
+            let field = format!("output_shafts.{key}.bearings[{i}].name");
+            match seen.iter().find(|(name, _)| *name == b.name) {
+                Some((_, first)) => c.push(
+                    field,
+                    format!(
+                        "names the bearing's force channels, so it must differ from every other \
+                         bearing's name: {:?} is also {first}",
+                        b.name
+                    ),
+                ),
+                None => seen.push((&b.name, field)),
+            }
         }
     }
 }

@@ -317,3 +317,18 @@ proptest! {
         prop_assert!(Gearbox::from_json(&text).is_err());
     }
 }
+
+/// Regression (found by scripts/fuzz.sh's relations): two bearings of one name gave two
+/// channels of one name, and the second bearing's force channels were silently lost from
+/// the result (its CSV had `bearing_a_x` once).
+#[test]
+fn two_bearings_of_one_name_are_refused() {
+    let mut c = reference_config();
+    let first = c.output_shafts.shaft_1.bearings[0].name.clone();
+    c.output_shafts.shaft_2.bearings[1].name = first.clone();
+    assert_rejected(
+        c,
+        "output_shafts.shaft_2.bearings[1].name",
+        "output_shafts.shaft_1.bearings[0].name",
+    );
+}
