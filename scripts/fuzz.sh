@@ -11,7 +11,7 @@
 # inside its backlash, ...) are kept by scripts/fuzz_hooks.py on the valid requests only; each
 # names the rule of validation it stands for.
 #
-#   bash scripts/fuzz.sh [SECONDS]     # default 60; uses target/release/rattle (RATTLE_BIN)
+#   bash scripts/fuzz.sh [SECONDS]     # default 60; builds target/release/rattle (or RATTLE_BIN)
 #
 # The server runs with one worker, a short queue and a 2 s job time limit, so that the valid
 # configurations it accepts (some would run for hours) hold the machine for seconds; the
@@ -25,8 +25,10 @@ if ! schemathesis --version 2>/dev/null | grep -q "$version"; then
   python3 -m pip install --quiet "schemathesis==$version" 2>/dev/null \
     || python3 -m pip install --quiet --break-system-packages "schemathesis==$version"
 fi
+if [ -z "${RATTLE_BIN:-}" ]; then  # the current code, not a stale binary
+  (cd "$root" && cargo build --release --quiet -p rattle-server --bin rattle)
+fi
 bin="${RATTLE_BIN:-$root/target/release/rattle}"
-[ -x "$bin" ] || (cd "$root" && cargo build --release -p rattle-server --bin rattle)
 work="$(mktemp -d)"
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 "$bin" serve --addr 127.0.0.1:0 --data-dir "$work/data" --web-dir "$root/web" --workers 1 \
