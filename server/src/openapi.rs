@@ -255,7 +255,7 @@ impl PartialSchema for StudyRequestSchema {
                         "additionalProperties": false, "required": ["path", "distribution"],
                         "properties": {"path": path, "distribution": distribution}})),
                     "samples": {"type": "integer", "minimum": 2, "examples": [2]},
-                    "seed": {"type": "integer", "minimum": 0, "default": 1},
+                    "seed": {"type": "integer", "minimum": 0, "maximum": u64::MAX, "default": 1},
                     "sampling": {"type": "string", "enum": ["latin_hypercube", "random"],
                                  "default": "latin_hypercube"}}),
                     &["kind", "base", "parameters", "samples"]),
