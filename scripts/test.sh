@@ -22,4 +22,5 @@ scripts/with-postgres.sh bash -c 'cargo test -p rattle-e2e --test api \
   && cargo test -p rattle-server --test workers -- --ignored'
 cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
 bash clients/python/check.sh   # the generated Python client is current and works
+bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
 bash tests/browser/run.sh
