@@ -135,9 +135,8 @@ pub async fn start_jobs(settings: &Settings) -> Result<Jobs, StartError> {
         .collect();
     if backend == Backend::Postgres && workers > 0 {
         // Counted by /healthz from the start.
-        let me = runner.worker_id(0);
         store
-            .worker_seen(me.trim_end_matches("/0"), workers)
+            .worker_seen(runner.process_id(), workers)
             .await
             .map_err(database)?;
         tasks.push(tokio::spawn(listen_for_jobs(url, runner.clone())));
@@ -159,8 +158,7 @@ pub async fn start_jobs(settings: &Settings) -> Result<Jobs, StartError> {
 /// Tells the database, every third of a lease, that this process runs `threads` simulations
 /// at a time (`/healthz` of every server counts them); at shutdown, that it stops.
 async fn announce_workers(store: Store, runner: Arc<Runner>, threads: usize, lease: Duration) {
-    let id = runner.worker_id(0);
-    let id = id.trim_end_matches("/0");
+    let id = runner.process_id();
     loop {
         tokio::select! {
             () = tokio::time::sleep(lease / 3) => {}
@@ -282,14 +280,7 @@ impl RunningServer {
     /// stop at once and go back to the queue (the next start runs them again); waits for the
     /// workers and closes the database.
     pub async fn shutdown(self) {
-        let grace = self.app.settings.shutdown_grace;
-        self.app.runner.stop_within(grace);
-        let runner = self.app.runner.clone();
-        let late = tokio::spawn(async move {
-            tokio::time::sleep(grace).await;
-            // Whatever still runs goes back to the queue.
-            runner.stop();
-        });
+        let late = begin_stop(&self.app.runner, self.app.settings.shutdown_grace);
         self.http_shutdown.cancel();
         // Open connections get a moment to finish their requests.
         match tokio::time::timeout(Duration::from_secs(10), self.http).await {
@@ -298,13 +289,7 @@ impl RunningServer {
             Ok(Err(e)) => tracing::error!(error = %e, "HTTP server task failed"),
             Err(_) => tracing::warn!("connections still open after 10 s; closing"),
         }
-        for w in self.workers {
-            if let Err(e) = w.await {
-                tracing::error!(error = %e, "worker task failed");
-            }
-        }
-        late.abort();
-        self.app.store.close().await;
+        finish_stop(self.workers, late, &self.app.store).await;
         tracing::info!("rattle service stopped");
     }
 }
@@ -409,7 +394,7 @@ pub fn work(worker: crate::settings::WorkerSettings) -> Result<(), String> {
             writeln!(
                 stdout,
                 "rattle worker {} running {count} simulation{} at a time",
-                jobs.runner.worker_id(0).trim_end_matches("/0"),
+                jobs.runner.process_id(),
                 if count == 1 { "" } else { "s" }
             )
             .and_then(|()| stdout.flush())
@@ -426,19 +411,31 @@ pub fn work(worker: crate::settings::WorkerSettings) -> Result<(), String> {
 /// Stops the workers: runs that can finish within `grace` (at their pace so far) finish and
 /// are stored, the others stop and go back to the queue; then closes the database.
 async fn stop_jobs(jobs: Jobs, grace: Duration) {
-    jobs.runner.stop_within(grace);
-    let runner = jobs.runner.clone();
-    let late = tokio::spawn(async move {
+    let late = begin_stop(&jobs.runner, grace);
+    finish_stop(jobs.tasks, late, &jobs.store).await;
+}
+
+/// The first half of a shutdown: workers take no new jobs, runs that will not finish within
+/// `grace` stop now; the returned task stops the others when `grace` is over.
+fn begin_stop(runner: &Arc<Runner>, grace: Duration) -> JoinHandle<()> {
+    runner.stop_within(grace);
+    let runner = runner.clone();
+    tokio::spawn(async move {
         tokio::time::sleep(grace).await;
+        // Whatever still runs goes back to the queue.
         runner.stop();
-    });
-    for task in jobs.tasks {
+    })
+}
+
+/// The second half: waits for the workers (and the other tasks), then closes the database.
+async fn finish_stop(tasks: Vec<JoinHandle<()>>, late: JoinHandle<()>, store: &Store) {
+    for task in tasks {
         if let Err(e) = task.await {
             tracing::error!(error = %e, "worker task failed");
         }
     }
     late.abort();
-    jobs.store.close().await;
+    store.close().await;
 }
 
 /// Resolves on SIGINT (Ctrl-C) or SIGTERM.

@@ -236,11 +236,8 @@ impl WorkerSettings {
         s.job_timeout = self.job_timeout;
         s.lease = self.lease;
         s.shutdown_grace = self.shutdown_grace;
-        s.workers = Some(
-            self.threads
-                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-                .max(1),
-        );
+        // Unset: one per core, as for the server (`Settings::worker_count`); never none.
+        s.workers = self.threads.map(|t| t.max(1));
         s
     }
 }

@@ -125,6 +125,11 @@ impl Runner {
         self.wake.notify_one();
     }
 
+    /// `HOST-PID-RANDOM`: this process, the part of its workers' ids before the `/`.
+    pub fn process_id(&self) -> &str {
+        &self.process_id
+    }
+
     /// The id of this process's worker number `n`.
     pub fn worker_id(&self, n: usize) -> String {
         format!("{}/{n}", self.process_id)
