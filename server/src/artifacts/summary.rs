@@ -134,7 +134,7 @@ pub fn pooled_map(map: &TimeFrequencyMap, cells: usize) -> Value {
 }
 
 /// A level for JSON: rounded to 0.01 dB, `null` when there is none (no power).
-fn db(x: Option<f64>) -> Value {
+pub(crate) fn db(x: Option<f64>) -> Value {
     match x {
         Some(v) if v.is_finite() => json!((v * 100.0).round() / 100.0),
         _ => Value::Null,

@@ -8,7 +8,7 @@
 
 use crate::app::AppState;
 use crate::artifacts::columns::{self, ColumnsError};
-use crate::artifacts::summary::{SIGNIFICANT_DIGITS, SPECTRUM_PREFIX, round_sig, vibration_of};
+use crate::artifacts::summary::{SIGNIFICANT_DIGITS, SPECTRUM_PREFIX, db, round_sig, vibration_of};
 use crate::artifacts::{
     PARQUET_MEDIA_TYPE, RunData, SPECTRA, TIME_HISTORIES, Written, csv, gunzip,
 };
@@ -500,7 +500,6 @@ fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
             "no ISO 1683 reference for this unit: re 1 of the unit".to_string(),
         ),
     };
-    let centi = |v: f64| (v * 100.0).round() / 100.0;
     let mut max = f64::NEG_INFINITY;
     let level: Vec<Vec<Value>> = map
         .magnitude
@@ -508,13 +507,11 @@ fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
         .map(|row| {
             row.iter()
                 .map(|&m| {
-                    if m > 0.0 && m.is_finite() {
-                        let l = centi(level_db(m, reference, Amplitude::Peak));
-                        max = max.max(l);
-                        json!(l)
-                    } else {
-                        Value::Null
+                    let l = db((m > 0.0).then(|| level_db(m, reference, Amplitude::Peak)));
+                    if let Some(v) = l.as_f64() {
+                        max = max.max(v);
                     }
+                    l
                 })
                 .collect()
         })
