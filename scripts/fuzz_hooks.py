@@ -11,6 +11,7 @@ model/src/validate.rs or of the server it stands for; none loosens a range.
 
 import hashlib
 import json
+import math
 import os
 import re
 import urllib.request
@@ -78,8 +79,14 @@ def keep_relations(config):
                     k += 1
                 bearing["name"] = f"b{k}"
             seen.add(bearing.get("name"))
+    # check_lubricant: the viscosity-temperature line's relations.
+    line = (config.get("lubricant") or {}).get("viscosity_temperature")
+    if isinstance(line, dict):
+        keep_viscosity_line(line)
     # check_excitation: the amplitudes sum to less than the mean speed.
     excitation = config.get("excitation") or {}
+    if excitation.get("kind") == "measured":
+        keep_measured_record(excitation)
     orders = excitation.get("orders") or []
     total = sum(abs(o.get("amplitude_rpm", 0)) for o in orders)
     mean = excitation.get("mean_speed_rpm", 0)
@@ -103,6 +110,72 @@ def keep_relations(config):
         if kept * rate > MAX_OUTPUT_SAMPLES:
             sim["sample_rate_hz"] = max(100.0, 0.99 * MAX_OUTPUT_SAMPLES / kept)
     return config
+
+
+def walther_viscosity_pa_s(line):
+    """model/src/config.rs (ViscosityTemperatureConfig::dynamic_viscosity_pa_s)."""
+    (p1, p2) = line["points"]
+    ll = lambda nu: math.log10(math.log10(nu + 0.7))
+    lt = lambda t: math.log10(t + 273.15)
+    x1, y1 = lt(p1["temperature_c"]), ll(p1["kinematic_viscosity_cst"])
+    x2, y2 = lt(p2["temperature_c"]), ll(p2["kinematic_viscosity_cst"])
+    y = y1 + (y2 - y1) / (x2 - x1) * (lt(line["oil_temperature_c"]) - x1)
+    try:
+        return (10 ** (10 ** y) - 0.7) * 1e-6 * line["density_kg_m3"]
+    except OverflowError:
+        return math.inf
+
+
+def keep_viscosity_line(line):
+    """check_lubricant: two temperatures at least 5 C apart, the viscosity falling as the
+    temperature rises, and a dynamic viscosity at the oil temperature from 1e-4 to 10 Pa s."""
+    (p1, p2) = line["points"]
+    if abs(p1["temperature_c"] - p2["temperature_c"]) < 5:
+        t = p1["temperature_c"]
+        p2["temperature_c"] = t + 60 if t <= 190 else t - 60
+    if p1["kinematic_viscosity_cst"] == p2["kinematic_viscosity_cst"]:
+        p2["kinematic_viscosity_cst"] = min(p2["kinematic_viscosity_cst"] * 2, 1e5) or 2.0
+        if p1["kinematic_viscosity_cst"] == p2["kinematic_viscosity_cst"]:
+            p2["kinematic_viscosity_cst"] /= 2
+    if (p1["kinematic_viscosity_cst"] > p2["kinematic_viscosity_cst"]) != (
+        p1["temperature_c"] < p2["temperature_c"]
+    ):
+        p1["kinematic_viscosity_cst"], p2["kinematic_viscosity_cst"] = (
+            p2["kinematic_viscosity_cst"],
+            p1["kinematic_viscosity_cst"],
+        )
+    if not 1e-4 <= walther_viscosity_pa_s(line) <= 10:
+        # The reference oil's line (40 C: 68 cSt, 100 C: 8.6 cSt) at 870 kg/m^3 and 60 C.
+        p1.update(temperature_c=40.0, kinematic_viscosity_cst=68.0)
+        p2.update(temperature_c=100.0, kinematic_viscosity_cst=8.6)
+        line["density_kg_m3"], line["oil_temperature_c"] = 870.0, 60.0
+
+
+def keep_measured_record(excitation):
+    """check_excitation (measured): times strictly increasing, as many values as times, a
+    speed record that repeats (its last sample its first), an angle that increases."""
+    times = excitation["time_s"]
+    # Samples at least 1 us apart, a record of at most 3600 s (MIN_SAMPLE_INTERVAL_S,
+    # MAX_RECORD_S).
+    if any(b - a < 1e-6 for a, b in zip(times, times[1:])) or times[-1] - times[0] > 3600:
+        times = sorted(set(times))
+        if len(times) != len(excitation["time_s"]) or any(
+            b - a < 1e-6 for a, b in zip(times, times[1:])
+        ) or times[-1] - times[0] > 3600:
+            times = [i * 1e-3 for i in range(len(excitation["time_s"]))]
+        excitation["time_s"] = times
+    n = len(times)
+    for name in ("speed_rpm", "angle_rad"):
+        values = excitation.get(name)
+        if values is None:
+            continue
+        values = (values + [values[-1]] * n)[:n] if values else [800.0] * n
+        if name == "speed_rpm":
+            values[-1] = values[0]
+        elif any(b <= a for a, b in zip(values, values[1:])):
+            distinct = sorted(set(values))
+            values = distinct if len(distinct) == n else [0.1 * i for i in range(n)]
+        excitation[name] = values
 
 
 def pick(names, generated):
@@ -130,7 +203,9 @@ MAX_MEMBERS = 4
 def field_range(path):
     schema = CONFIG_SCHEMA
     for key in path.split("."):
-        schema = schema["properties"][key]
+        # A field of several forms (oneOf): the form that has the key.
+        forms = schema.get("oneOf", [schema])
+        schema = next(f["properties"][key] for f in forms if key in f.get("properties", {}))
     low = schema.get("minimum", schema.get("exclusiveMinimum"))
     return low, schema["maximum"], "exclusiveMinimum" in schema
 
@@ -150,13 +225,20 @@ def keep_study_relations(study):
     if not isinstance(study, dict):
         return study
     study["base"] = keep_relations(study.get("base"))
+    # check_lubricant: a base given by its viscosity-temperature line has no viscosity_pa_s
+    # to vary (setting it would give both forms).
+    lubricant = (study["base"] or {}).get("lubricant") if isinstance(study["base"], dict) else {}
+    paths = [
+        q for q in STUDY_PATHS
+        if q != "lubricant.viscosity_pa_s" or "viscosity_pa_s" in (lubricant or {})
+    ]
     parameters = study.get("parameters") or []
     used = []
     for p in parameters:
-        choices = [q for q in STUDY_PATHS if q not in used] or STUDY_PATHS
+        choices = [q for q in paths if q not in used] or paths
         p["path"] = pick(choices, p.get("path"))
         used.append(p["path"])
-    del parameters[len(STUDY_PATHS):]
+    del parameters[len(paths):]
     if study.get("kind") == "grid":
         budget = MAX_MEMBERS
         for p in parameters:
@@ -196,39 +278,14 @@ def keep_study_relations(study):
 CONFIG_BODIES = {("POST", "/api/v1/simulations"), ("POST", "/api/v1/modal")}
 
 
-# LEFT OPEN (docs/service.md, "Fuzzing"): JSON Schema counts 13.0 as an integer; the server's
-# integer fields refuse it (serde's u32, usize, u64), so a valid request writes them without
-# a fraction.
-INTEGER_FIELDS = {"pinion_teeth", "wheel_teeth", "count", "samples", "seed"}
-
-
-def integers(value):
-    if isinstance(value, dict):
-        return {
-            k: int(v) if k in INTEGER_FIELDS and isinstance(v, float) and v.is_integer()
-            else integers(v)
-            for k, v in value.items()
-        }
-    if isinstance(value, list):
-        return [integers(v) for v in value]
-    return value
-
-
 @schemathesis.hook
 def map_case(context, case):
     meta = case.meta
     if meta is None or not meta.generation.mode.is_positive:
         return case
-    if isinstance(case.body, (dict, list)):
-        case.body = integers(case.body)
     key = (case.method.upper(), case.operation.path)
     if key in CONFIG_BODIES:
         case.body = keep_relations(case.body)
-    if key == ("POST", "/api/v1/modal") and isinstance(case.body, dict):
-        # LEFT OPEN (docs/service.md, "Fuzzing"): with `drag_balance` the balance of the drag
-        # can find no film inside a pair's backlash for a valid configuration (the fuzzer's
-        # first finding left unfixed: a 422 naming no field); the valid requests use per_mesh.
-        case.body.setdefault("modal", {})["reference_film"] = "per_mesh"
     if key == ("POST", "/api/v1/studies"):
         case.body = keep_study_relations(case.body)
     query = case.query

@@ -5,7 +5,7 @@ Runs the reference gearbox with the release binary for several tolerances (dopri
 steps (newmark), reads the accepted steps from each result's `solver` section and times the
 run, then fits
 
-    dopri5:  steps per simulated second = A * tolerance^-B     (log-log least squares)
+    dopri5, dop853:  steps per simulated second = A * tolerance^-B     (log-log least squares)
     newmark: steps per simulated second = max(1 / step_s, film-limited rate)
     both:    wall seconds = c0 + steps * seconds_per_step      (least squares)
 
@@ -47,15 +47,16 @@ def fit_line(xs, ys):
 
 
 def main():
-    rows = {"dopri5": [], "newmark": []}
-    for tol in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]:
-        duration = 0.5 if tol >= 1e-10 else 0.2
-        sim = {"integrator": "dopri5", "tolerance": tol, "duration_s": duration,
-               "discard_s": 0.1}
-        steps, wall, d = run(sim)
-        rows["dopri5"].append((tol, steps / d, steps, wall))
-        print(f"dopri5  tolerance {tol:.0e}: {steps / d:10.4g} steps/s, {steps:9d} steps, "
-              f"{wall:7.3f} s wall", flush=True)
+    rows = {"dopri5": [], "dop853": [], "newmark": []}
+    for pair in ["dopri5", "dop853"]:
+        for tol in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]:
+            duration = 0.5 if tol >= 1e-10 else 0.2
+            sim = {"integrator": pair, "tolerance": tol, "duration_s": duration,
+                   "discard_s": 0.1}
+            steps, wall, d = run(sim)
+            rows[pair].append((tol, steps / d, steps, wall))
+            print(f"{pair}  tolerance {tol:.0e}: {steps / d:10.4g} steps/s, {steps:9d} steps, "
+                  f"{wall:7.3f} s wall", flush=True)
     for step in [1e-4, 1e-5, 1e-6, 1e-7]:
         duration = 0.5 if step >= 1e-6 else 0.15
         sim = {"integrator": "newmark", "step_s": step, "duration_s": duration,
@@ -67,12 +68,13 @@ def main():
 
     # dopri5: log(steps/s) = log A - B log(tol), over the tolerances where the error, not
     # the largest step, limits the step.
-    pts = [(math.log(t), math.log(r)) for t, r, _, _ in rows["dopri5"] if r > 1.5e4]
-    log_a, slope = fit_line([p[0] for p in pts], [p[1] for p in pts])
-    print(f"\nDOPRI5_A = {math.exp(log_a):.4g}, DOPRI5_B = {-slope:.4g}")
+    for pair in ["dopri5", "dop853"]:
+        pts = [(math.log(t), math.log(r)) for t, r, _, _ in rows[pair] if r > 1.5e4]
+        log_a, slope = fit_line([p[0] for p in pts], [p[1] for p in pts])
+        print(f"\n{pair.upper()}_A = {math.exp(log_a):.4g}, {pair.upper()}_B = {-slope:.4g}")
     film = rows["newmark"][0][1]
     print(f"NEWMARK_FILM_STEPS_PER_S = {film:.4g} (at step_s = 1e-4)")
-    for name in ["dopri5", "newmark"]:
+    for name in ["dopri5", "dop853", "newmark"]:
         c0, per_step = fit_line([r[2] for r in rows[name]], [r[3] for r in rows[name]])
         print(f"{name.upper()}_S_PER_STEP = {per_step:.4g} (fixed part {c0:.3f} s)")
 

@@ -19,10 +19,14 @@
 //!   rising line of its rotation.
 
 use crate::orders::{MAX_RESONANCES, Resonance, group_resonances};
-use crate::spectrum::{Peak, PeakOptions, Spectra, SpectrumSettings, spectra};
-use crate::timefreq::{StftSettings, TimeFrequencyMap, stft};
+use crate::spectrum::SpectrumError;
+use crate::spectrum::{Peak, PeakOptions, Spectra, spectra};
+use crate::timefreq::{
+    FrequencySpacing, MorletSettings, StftSettings, TimeFrequencyMap, morlet_cwt, stft,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::f64::consts::PI;
 
 /// Sampled time histories after the transient.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -86,7 +90,7 @@ pub fn analyse(
         .iter()
         .filter(|(name, _)| is_spectrum_channel(name))
         .map(|(name, x)| (name.clone(), x.as_slice()));
-    match spectra(fs, channels, &SpectrumSettings::default()) {
+    match spectra(fs, channels) {
         Ok(full) => {
             out.peaks = full.peaks(&PeakOptions::default());
             if let Some((engine_hz, firing_hz)) = comb {
@@ -149,11 +153,62 @@ pub fn map_settings(n: usize, fine: bool) -> StftSettings {
 }
 
 /// The fine time-frequency map of `signal` sampled at `fs` ([`map_settings`] with `fine`).
-pub fn fine_map(
-    signal: &[f64],
-    fs: f64,
-) -> Result<TimeFrequencyMap, crate::spectrum::SpectrumError> {
+pub fn fine_map(signal: &[f64], fs: f64) -> Result<TimeFrequencyMap, SpectrumError> {
     stft(signal, fs, &map_settings(signal.len(), true))
+}
+
+/// Non-dimensional centre frequency `w0` of the Morlet maps ([`morlet_map`]): the wavelet's
+/// envelope has a deviation of `w0 / (2 pi f)` s and its filter of `f / w0` Hz.
+pub const MORLET_OMEGA0: f64 = 16.0;
+/// Lowest row of a Morlet map, Hz (higher for a short record, see [`morlet_settings`]).
+pub const MORLET_MIN_FREQUENCY_HZ: f64 = 50.0;
+/// Rows (logarithmically spaced) and at most this many time columns of a Morlet map.
+pub const MORLET_CELLS: usize = 256;
+
+/// The Morlet settings of the map of a record of `n` samples at `fs` (docs/model.md, "Spectra
+/// and maps", says why): `w0` = [`MORLET_OMEGA0`]; [`MORLET_CELLS`] rows with equal ratios
+/// from [`MORLET_MIN_FREQUENCY_HZ`], or from the frequency whose envelope deviation is an
+/// eighth of the record if that is higher (`w0 / (2 pi f) <= T / 8`: four deviations of the
+/// lowest row's wavelet fit in half the record), to `fs / 2 / (1 + 2 / w0)`, where two
+/// deviations of the filter above the row reach the Nyquist frequency; at most
+/// [`MORLET_CELLS`] time columns.
+pub fn morlet_settings(n: usize, fs: f64) -> MorletSettings {
+    let w0 = MORLET_OMEGA0;
+    let record_s = n as f64 / fs;
+    MorletSettings {
+        omega0: w0,
+        min_frequency_hz: MORLET_MIN_FREQUENCY_HZ.max(8.0 * w0 / (2.0 * PI * record_s)),
+        max_frequency_hz: 0.5 * fs / (1.0 + 2.0 / w0),
+        n_frequencies: MORLET_CELLS,
+        spacing: FrequencySpacing::Logarithmic,
+        max_times: MORLET_CELLS,
+    }
+}
+
+/// The Morlet map of `signal` sampled at `fs` ([`morlet_settings`]). A record too short for
+/// its lowest row to lie below its highest is refused as [`SpectrumError::TooShort`] (with
+/// the samples needed), a sample rate too low for rows from [`MORLET_MIN_FREQUENCY_HZ`] as
+/// [`SpectrumError::InvalidParameter`].
+pub fn morlet_map(signal: &[f64], fs: f64) -> Result<TimeFrequencyMap, SpectrumError> {
+    let settings = morlet_settings(signal.len(), fs);
+    let top = settings.max_frequency_hz;
+    if top <= MORLET_MIN_FREQUENCY_HZ {
+        return Err(SpectrumError::InvalidParameter {
+            name: "sample_rate_hz",
+            value: fs,
+            allowed: "above 112.5 Hz for a Morlet map (its rows start at 50 Hz)",
+        });
+    }
+    if settings.min_frequency_hz >= top {
+        // n / fs >= 8 w0 / (2 pi top)
+        let min = (8.0 * MORLET_OMEGA0 * fs / (2.0 * PI * top)).floor() as usize + 1;
+        return Err(SpectrumError::TooShort {
+            what: "the record".into(),
+            len: signal.len(),
+            min,
+        });
+    }
+    morlet_cwt(signal, fs, &settings)
 }
 
 /// `angle` (sampled at `time_s`) about its mean rotation: minus the least-squares line
@@ -224,5 +279,61 @@ mod tests {
         for f in fine.ridge() {
             assert!((f - 4500.0).abs() <= fs / 512.0, "ridge at {f} Hz");
         }
+    }
+
+    #[test]
+    fn the_morlet_map_has_a_log_grid_inside_the_record_and_below_nyquist() {
+        // 0.8 s at 12 kHz (the reference run): rows 50 Hz to 6000 / 1.125 Hz with equal
+        // ratios, 256 x 256 cells at most; a 437 Hz sine (Fig. 7's 6th-pair line) lies on
+        // the ridge within one row spacing in the interior (the ends see the zero padding).
+        let fs = 12_000.0;
+        let x: Vec<f64> = (0..9600)
+            .map(|i| 0.3 * (2.0 * PI * 437.0 * i as f64 / fs).sin())
+            .collect();
+        let map = morlet_map(&x, fs).unwrap();
+        let f = &map.frequency_hz;
+        assert_eq!(map.method, "morlet");
+        assert_eq!(f.len(), MORLET_CELLS);
+        assert!(map.time_s.len() <= MORLET_CELLS && map.time_s.len() > MORLET_CELLS / 2);
+        assert!((f[0] - 50.0).abs() < 1e-9);
+        assert!((f[f.len() - 1] - 6000.0 / 1.125).abs() < 1e-6);
+        let ratio = f[1] / f[0];
+        for w in f.windows(2) {
+            assert!((w[1] / w[0] - ratio).abs() < 1e-9);
+        }
+        let ridge = map.ridge();
+        for (t, r) in map.time_s.iter().zip(&ridge) {
+            if (0.2..0.6).contains(t) {
+                assert!(
+                    (r / 437.0 - 1.0).abs() <= ratio - 1.0,
+                    "t {t}: ridge {r} Hz"
+                );
+            }
+        }
+        // a short record: the lowest row's envelope deviation w0 / (2 pi f) is T / 8
+        let short = morlet_settings(2281, fs);
+        let sigma = MORLET_OMEGA0 / (2.0 * PI * short.min_frequency_hz);
+        assert!((sigma - 2281.0 / fs / 8.0).abs() < 1e-12, "{sigma}");
+    }
+
+    #[test]
+    fn too_short_a_record_or_too_low_a_rate_has_no_morlet_map() {
+        let fs = 12_000.0;
+        let x = vec![0.0; 46];
+        match morlet_map(&x[..45], fs) {
+            Err(SpectrumError::TooShort { len: 45, min, .. }) => {
+                assert_eq!(min, 46);
+                assert!(morlet_map(&x[..min], fs).is_ok());
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(
+            morlet_map(&vec![0.0; 1000], 112.5),
+            Err(SpectrumError::InvalidParameter {
+                name: "sample_rate_hz",
+                ..
+            })
+        ));
+        assert!(morlet_map(&vec![0.0; 1000], 113.0).is_ok());
     }
 }

@@ -172,8 +172,10 @@ pub struct GearPairConfig {
     /// Normal module, mm (typical 1.5-2.5).
     pub normal_module_mm: f64,
     /// Pinion tooth number (the driving member: on the input shaft, or the reverse pinion).
+    #[serde(deserialize_with = "crate::whole::number")]
     pub pinion_teeth: u32,
     /// Idle wheel tooth number.
+    #[serde(deserialize_with = "crate::whole::number")]
     pub wheel_teeth: u32,
     /// Normal pressure angle, degrees (typical 17.5-22.5, standard 20).
     pub normal_pressure_angle_deg: f64,
@@ -499,6 +501,16 @@ pub struct SimulationConfig {
     pub max_film_change: f64,
 }
 
+impl SimulationConfig {
+    /// Output samples per channel: every 1 / `sample_rate_hz` from `discard_s` to
+    /// `duration_s`, both ends included (a relative 1e-12 keeps an end that rounding would
+    /// drop). The one count used by the recorder, validation and the service's size limit.
+    pub fn output_samples(&self) -> f64 {
+        let kept = self.duration_s - self.discard_s.clamp(0.0, self.duration_s);
+        (kept * self.sample_rate_hz * (1.0 + 1e-12)).floor() + 1.0
+    }
+}
+
 fn default_sample_rate() -> f64 {
     12_000.0
 }
@@ -529,6 +541,12 @@ pub enum IntegratorKind {
     /// (the measured figures: `docs/performance.md`).
     #[default]
     Dopri5,
+    /// Dormand and Prince's 8th-order pair DOP853 with Hairer's 7th-order continuous
+    /// extension, in the same step loop, error norm and tolerance as `dopri5`
+    /// (`model::integrate::dop853`): 12 evaluations a step and 3 more for the output of an
+    /// accepted one, against longer steps; which pair is cheaper at which tolerance is
+    /// measured in `docs/performance.md` ("Integrator choice").
+    Dop853,
 }
 
 /// Settings of the linearised model (paper eqs 19-32).

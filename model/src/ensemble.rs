@@ -21,7 +21,7 @@ use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::{Step, StepObserver};
 use crate::metrics::MetricsAccumulator;
 use crate::simulate::gear_data;
-use crate::spectrum::{PeakOptions, SpectrumSettings, spectra};
+use crate::spectrum::{PeakOptions, spectra};
 use crate::system::{Dynamics, Evaluation, GEARBOX_DOF, System};
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -150,7 +150,6 @@ pub fn run_statistics(
             .iter()
             .zip(&stats.lateral)
             .map(|(n, x)| (*n, x.as_slice())),
-        &SpectrumSettings::default(),
     )?;
     let peaks = s.peaks(&PeakOptions {
         max_peaks: 1,

@@ -350,7 +350,7 @@ pub fn a_weight_signal(signal: &[f64], sample_rate_hz: f64) -> Result<Vec<f64>, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spectrum::{SpectrumSettings, spectra};
+    use crate::spectrum::spectra;
     use std::f64::consts::PI;
 
     /// IEC 61672-1:2013 Table 3, A-weighting at the nominal frequencies 10 Hz .. 20 kHz, dB
@@ -449,7 +449,7 @@ mod tests {
         // 2 is all in the 1 kHz band (891-1122 Hz); Hann leakage outside it is below 1e-6.
         let (n, fs) = (12_000, 12_000.0);
         let x = tone(n, fs, 1010.3, 2.0);
-        let s = spectra(fs, [("a", x.as_slice())], &SpectrumSettings::default()).unwrap();
+        let s = spectra(fs, [("a", x.as_slice())]).unwrap();
         for a_weighted in [false, true] {
             let bands = third_octave_levels(&s.frequency_hz, &s.channels["a"], a_weighted);
             let k = bands
@@ -481,7 +481,7 @@ mod tests {
             .zip(tone(n, fs, 3100.0, 0.1))
             .map(|(a, b)| a + b)
             .collect();
-        let s = spectra(fs, [("y", y.as_slice())], &SpectrumSettings::default()).unwrap();
+        let s = spectra(fs, [("y", y.as_slice())]).unwrap();
         let bands = third_octave_levels(&s.frequency_hz, &s.channels["y"], false);
         let ms = |nominal: f64| {
             bands

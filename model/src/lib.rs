@@ -51,6 +51,7 @@ pub mod study;
 pub mod system;
 pub mod timefreq;
 pub mod validate;
+pub mod whole;
 
 pub use config::{FieldError, Gearbox, GearboxConfig, MeshId, ValidationErrors};
 pub use error::SimulationError;

@@ -14,7 +14,10 @@
 //!   `reference_coast_film_um` on the coast flank (when absent, the coast film is the
 //!   rest of the backlash);
 //! - `drag_balance`: the static drive film at which the rolling reaction balances the drag of
-//!   the wheel (and, for the 1st wheel, of the reverse wheel it drives);
+//!   the wheel (and, for the 1st wheel, of the reverse wheel it drives), the coast film the
+//!   rest of the backlash; where the balance lies below the film floor on a flank (a drag
+//!   that presses the wheel harder than any film the nonlinear model resolves), that flank's
+//!   film is the floor ([`BalanceFilms`], `docs/model.md`);
 //! - the time-mean of each film's rolling stiffness over a simulated run
 //!   ([`FilmSource::Stiffness`], from the metrics of a run).
 //!
@@ -88,6 +91,14 @@ pub struct MeshFilm {
     pub coast_film_um: f64,
     /// Mean film stiffness K0 of the drive and coast flanks, N/m.
     pub stiffness_n_per_m: [f64; 2],
+    /// Where this pair's films come from: `per_mesh`, `run_mean`, `drag_balance`, or
+    /// `film_floor` (asked for the drag balance, whose film lies below the film floor on a
+    /// flank: that flank at the floor, the balance film in `balance_film_um`).
+    #[serde(default)]
+    pub source: String,
+    /// The drag balance's own drive film, um, when it is not the one used (`film_floor`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub balance_film_um: Option<f64>,
 }
 
 /// The result of `rattle modal`.
@@ -166,7 +177,12 @@ pub fn cycle_mean_rolling_sums<const N: usize>(
 
 /// The drive films (m) at which the rolling reactions balance the drag each wheel carries
 /// at its nominal speed ([`System::carried_drag_torques`], cycle-mean sums):
-/// cos(beta_b) r_bw (W_d - W_c) = T, a quadratic in h.
+/// cos(beta_b) r_bw (W_d - W_c) = T with W_d = a / h, W_c = b / (j - h), that is
+/// T h^2 - (T j + a + b) h + a j = 0, whose smaller root is the film inside the backlash j.
+/// It is taken in the form 2 a j / (B + sqrt(B^2 - 4 T a j)), B = T j + a + b, which is exact
+/// for a large drag: the textbook (B - sqrt(...)) / 2T cancels to 0 once T j outweighs a by
+/// about 1e16 (a 422 "film (0 um)" the fuzzer found for a valid gearbox, issue 15), and it
+/// is a j / (a + b) without drag (T = 0).
 pub fn drag_balance_films(system: &System<GEARBOX_DOF>) -> Vec<f64> {
     let speeds = system.nominal_speeds();
     let eta = system.viscosity();
@@ -181,14 +197,47 @@ pub fn drag_balance_films(system: &System<GEARBOX_DOF>) -> Vec<f64> {
             let sums = cycle_mean_rolling_sums(m, *s);
             let j = 2.0 * m.half_backlash();
             let (a, b) = (2.0 * eta * sums[0], 2.0 * eta * sums[1]);
-            let t = t / (g.beta_b.cos() * g.base_radius.1);
-            if t <= 0.0 {
-                return a * j / (a + b);
-            }
+            let t = (t / (g.beta_b.cos() * g.base_radius.1)).max(0.0);
             let bb = t * j + a + b;
-            (bb - (bb * bb - 4.0 * t * a * j).sqrt()) / (2.0 * t)
+            2.0 * a * j / (bb + (bb * bb - 4.0 * t * a * j).max(0.0).sqrt())
         })
         .collect()
+}
+
+/// A pair's films for `drag_balance`: the balance's drive film and the rest of the backlash,
+/// each flank at least the film floor (the nonlinear model never evaluates a film below it:
+/// there its rolling force stays that of the floor, `system`), so that the linearisation is
+/// of a state the nonlinear model has.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalanceFilms {
+    /// Drive and coast films, m.
+    pub films: [f64; 2],
+    /// The balance's own drive film, m, when a flank was raised to the floor.
+    pub raised_from: Option<f64>,
+}
+
+impl BalanceFilms {
+    /// From the balance film `h` (m) of a pair of backlash `j` and the film floor (m).
+    pub fn new(h: f64, j: f64, floor: f64) -> BalanceFilms {
+        let films = [h, j - h];
+        if films.iter().all(|f| *f >= floor) {
+            return BalanceFilms {
+                films,
+                raised_from: None,
+            };
+        }
+        // A flank below the floor: there, the floor (a NaN balance, which no valid gearbox
+        // gives, would take the floor too). With a backlash below two floors, both flanks are.
+        let drive = if h >= floor {
+            h.min(j - floor).max(floor)
+        } else {
+            floor
+        };
+        BalanceFilms {
+            films: [drive, (j - drive).max(floor)],
+            raised_from: Some(h),
+        }
+    }
 }
 
 /// The per-mesh reference films (um, [drive, coast]) that stand for a run's time-mean film
@@ -259,6 +308,7 @@ pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult,
     let system = System::gearbox(gearbox);
     let speeds = system.nominal_speeds();
     let eta = system.viscosity();
+    let floor = gearbox.config().physics.film_floor_nm * 1e-9;
     let drag_films = match source {
         FilmSource::DragBalance => drag_balance_films(&system),
         _ => Vec::new(),
@@ -272,15 +322,16 @@ pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult,
         let k_of = |flank: usize, h: f64| 2.0 * eta * sums[flank] / (h * h);
         let film_of = |flank: usize, k: f64| (2.0 * eta * sums[flank] / k).sqrt();
         let pair = gearbox.config().gear_pairs.get(m.id);
+        let mut raised_from = None;
         let (h, k) = match source {
-            FilmSource::PerMesh | FilmSource::DragBalance => {
-                let (h, coast) = match source {
-                    FilmSource::PerMesh => {
-                        let h = pair.reference_film_um.unwrap_or(f64::NAN) * 1e-6;
-                        (h, pair.reference_coast_film_um.map_or(j - h, |c| c * 1e-6))
-                    }
-                    _ => (drag_films[i], j - drag_films[i]),
-                };
+            FilmSource::DragBalance => {
+                let b = BalanceFilms::new(drag_films[i], j, floor);
+                raised_from = b.raised_from;
+                (b.films, [k_of(0, b.films[0]), k_of(1, b.films[1])])
+            }
+            FilmSource::PerMesh => {
+                let h = pair.reference_film_um.unwrap_or(f64::NAN) * 1e-6;
+                let coast = pair.reference_coast_film_um.map_or(j - h, |c| c * 1e-6);
                 if !(h > 0.0 && h < j) {
                     return Err(ModalError::FilmOutsideBacklash {
                         mesh: m.id,
@@ -314,12 +365,18 @@ pub fn modal_with(gearbox: &Gearbox, source: &FilmSource) -> Result<ModalResult,
                 (h, k)
             }
         };
+        let used = match (source, raised_from) {
+            (FilmSource::DragBalance, Some(_)) => "film_floor",
+            _ => source.name(),
+        };
         films.insert(
             m.id,
             MeshFilm {
                 reference_film_um: h[0] * 1e6,
                 coast_film_um: h[1] * 1e6,
                 stiffness_n_per_m: k,
+                source: used.to_string(),
+                balance_film_um: raised_from.filter(|h| h.is_finite()).map(|h| h * 1e6),
             },
         );
         stiffness.push(k);

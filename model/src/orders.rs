@@ -349,7 +349,7 @@ pub fn group_resonances(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spectrum::{SpectrumSettings, spectra};
+    use crate::spectrum::spectra;
     use std::f64::consts::PI;
 
     #[test]
@@ -416,7 +416,7 @@ mod tests {
                     .sum()
             })
             .collect();
-        let s = spectra(fs, [("x", x.as_slice())], &SpectrumSettings::default()).unwrap();
+        let s = spectra(fs, [("x", x.as_slice())]).unwrap();
         let r = group_resonances(&s.frequency_hz, &s.channels["x"], ff / 2.0, ff, 10);
         assert!(r.len() >= 2, "{r:?}");
         let top = r[0];

@@ -137,6 +137,8 @@ table! {
     BEARING_EXPONENT = closed("output_shafts.*.bearings[].*.exponent", 1.0, 2.0, "");
     BEARING_CLEARANCE = closed("output_shafts.*.bearings[].*.clearance_um", -500.0, 500.0, "um");
     VISCOSITY = closed("lubricant.viscosity_pa_s", 1e-4, 10.0, "Pa s");
+    // Exactly two: the type's (`[ViscosityPoint; 2]`), refused by the parser otherwise.
+    VT_POINTS = count("lubricant.viscosity_temperature.points", Kind::Items, 2.0, 2.0);
     VT_TEMPERATURE = closed("lubricant.viscosity_temperature.points[].temperature_c", -60.0, 250.0, "C");
     VT_VISCOSITY = closed("lubricant.viscosity_temperature.points[].kinematic_viscosity_cst", 1.0, 1e5, "cSt");
     VT_DENSITY = closed("lubricant.viscosity_temperature.density_kg_m3", 500.0, 1500.0, "kg/m^3");
@@ -168,7 +170,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
         &["contact_radius", "curvature_radius"],
     ),
     ("physics.squeeze_load", &["inlet_half", "whole_film"]),
-    ("simulation.integrator", &["newmark", "dopri5"]),
+    ("simulation.integrator", &["newmark", "dopri5", "dop853"]),
     ("modal.reference_film", &["per_mesh", "drag_balance"]),
 ];
 
@@ -217,6 +219,7 @@ pub fn markdown() -> String {
         let what = match r.kind {
             Kind::Number => r.describe(),
             Kind::Integer => format!("a whole number {}", r.describe()),
+            Kind::Items if r.min == r.max => format!("exactly {} entries", r.min),
             Kind::Items => format!("{} to {} entries", r.min, r.max),
             Kind::Chars => format!("{} to {} characters", r.min, r.max),
         };
@@ -266,7 +269,7 @@ mod tests {
                 "{} twice",
                 r.field
             );
-            assert!(r.min < r.max, "{}", r.field);
+            assert!(r.min <= r.max, "{}", r.field);
         }
     }
 

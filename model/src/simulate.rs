@@ -4,7 +4,7 @@
 use crate::analysis::analyse;
 use crate::config::{Gearbox, IntegratorKind, MeshId};
 use crate::error::SimulationError;
-use crate::integrate::adaptive::{self, AdaptiveSettings};
+use crate::integrate::adaptive::{self, AdaptiveSettings, PairKind};
 use crate::integrate::newmark::{self, NewmarkSettings};
 use crate::integrate::{SolverStats, Step, StepObserver};
 use crate::metrics::{GearData, Impact, Metrics, MetricsAccumulator};
@@ -266,7 +266,7 @@ pub fn simulate_with(
     let t_end = sim.duration_s;
     let discard = sim.discard_s;
     let sample_dt = 1.0 / sim.sample_rate_hz;
-    let sample_count = ((t_end - discard) / sample_dt * (1.0 + 1e-12)).floor() as usize + 1;
+    let sample_count = sim.output_samples() as usize;
     let names = Recorder::<fn(f64) -> ControlFlow<()>>::channel_names(&system);
     let mut recorder = Recorder {
         system: &system,
@@ -297,13 +297,16 @@ pub fn simulate_with(
             &NewmarkSettings::new(sim.step_s, sim.max_film_change),
             &mut recorder,
         )?,
-        IntegratorKind::Dopri5 => adaptive::integrate(
+        IntegratorKind::Dopri5 | IntegratorKind::Dop853 => adaptive::integrate(
             &system,
             0.0,
             t_end,
             q0,
             v0,
-            &AdaptiveSettings::new(sim.tolerance),
+            &AdaptiveSettings::new(sim.tolerance).with_pair(match sim.integrator {
+                IntegratorKind::Dop853 => PairKind::Dop853,
+                _ => PairKind::Dopri5,
+            }),
             &mut recorder,
         )?,
     };

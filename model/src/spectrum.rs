@@ -15,10 +15,8 @@
 //!   kernel `W(d) = sinc(d) / (1 - d^2)`, `d` the offset in bins: up to 15.1 % (-1.42 dB) at
 //!   half a bin. [`find_peaks`] corrects this (see there); the raw spectrum does not.
 //! - **Frequency axis:** bin `k` is at `k fs / L`, `k = 0..=L/2` ([`frequency_axis`]).
-//! - **Welch averaging** ([`SpectrumAnalyser::welch_into`]): segments of the analyser's
-//!   length with a chosen overlap, each windowed and normalised as above; the segment
-//!   *powers* `a[k]^2` are averaged and the square root taken, so a stationary sine keeps its
-//!   amplitude `A` while the broadband content of a chaotic signal is smoothed.
+//! - **One segment:** [`spectra`] analyses each channel whole (resolution `1 / T`); no
+//!   Welch averaging (it had no caller, issue 16).
 //!
 //! The analyser holds the FFT plan, the window, the complex buffer and the scratch buffer, so
 //! analysing a channel allocates nothing but the output (or nothing at all with the `_into`
@@ -189,55 +187,6 @@ impl SpectrumAnalyser {
         Ok(())
     }
 
-    /// The Welch-averaged amplitude spectrum of `signal` (at least `len` samples) into `out`
-    /// (`len / 2 + 1` bins): segments of `len` samples overlapping by the fraction `overlap`
-    /// (`0 <= overlap < 1`; the hop is `round(len (1 - overlap))`, at least 1 sample),
-    /// starting at sample 0; trailing samples that do not fill a segment are not used. The
-    /// segment powers are averaged (see the module docs). Allocates nothing.
-    pub fn welch_into(
-        &mut self,
-        signal: &[f64],
-        overlap: f64,
-        out: &mut [f64],
-    ) -> Result<(), SpectrumError> {
-        if !(overlap.is_finite() && (0.0..1.0).contains(&overlap)) {
-            return Err(SpectrumError::InvalidParameter {
-                name: "overlap",
-                value: overlap,
-                allowed: "0 <= overlap < 1",
-            });
-        }
-        if signal.len() < self.len {
-            return Err(SpectrumError::TooShort {
-                what: "signal".into(),
-                len: signal.len(),
-                min: self.len,
-            });
-        }
-        self.check(signal, out, signal.len())?;
-        let hop = ((self.len as f64 * (1.0 - overlap)).round() as usize).max(1);
-        let segments = 1 + (signal.len() - self.len) / hop;
-        out.fill(0.0);
-        for s in 0..segments {
-            let start = s * hop;
-            self.transform(&signal[start..start + self.len]);
-            for (k, o) in out.iter_mut().enumerate() {
-                *o += self.bin_amplitude(k).powi(2);
-            }
-        }
-        for o in out.iter_mut() {
-            *o = (*o / segments as f64).sqrt();
-        }
-        Ok(())
-    }
-
-    /// The Welch-averaged amplitude spectrum of `signal` (see [`Self::welch_into`]).
-    pub fn welch(&mut self, signal: &[f64], overlap: f64) -> Result<Vec<f64>, SpectrumError> {
-        let mut out = vec![0.0; self.bin_count()];
-        self.welch_into(signal, overlap, &mut out)?;
-        Ok(out)
-    }
-
     fn check(&self, signal: &[f64], out: &[f64], expected: usize) -> Result<(), SpectrumError> {
         if signal.len() != expected {
             return Err(SpectrumError::LengthMismatch {
@@ -406,28 +355,6 @@ pub fn find_peaks_in_bins(
     peaks
 }
 
-/// How [`spectra`] analyses each channel.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SpectrumSettings {
-    /// Welch segment length, samples (`None`: one segment, the whole signal; typically a
-    /// power of two, 4096-65536). Must not exceed the signal length.
-    pub segment_len: Option<usize>,
-    /// Welch overlap fraction of consecutive segments, `0 <= overlap < 1` (typically 0.5);
-    /// unused with one segment.
-    pub overlap: f64,
-}
-
-impl Default for SpectrumSettings {
-    /// The whole signal as one segment (finest resolution; 50 % overlap if a segment length
-    /// is set later).
-    fn default() -> Self {
-        Self {
-            segment_len: None,
-            overlap: 0.5,
-        }
-    }
-}
-
 /// Amplitude spectra of named channels sampled at one rate (serialised into results).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Spectra {
@@ -437,16 +364,16 @@ pub struct Spectra {
     pub channels: BTreeMap<String, Vec<f64>>,
 }
 
-/// The spectra of every channel (all the same length, sampled at `sample_rate_hz`), with one
-/// analyser shared by all of them. An empty channel list gives empty [`Spectra`].
+/// The spectra of every channel (all the same length, sampled at `sample_rate_hz`), each
+/// channel as one segment, with one analyser shared by all of them. An empty channel list
+/// gives empty [`Spectra`].
 pub fn spectra<'a, S: Into<String>>(
     sample_rate_hz: f64,
     channels: impl IntoIterator<Item = (S, &'a [f64])>,
-    settings: &SpectrumSettings,
 ) -> Result<Spectra, SpectrumError> {
     check_sample_rate(sample_rate_hz)?;
     let mut result = Spectra::default();
-    let mut analyser: Option<(usize, SpectrumAnalyser)> = None;
+    let mut analyser: Option<SpectrumAnalyser> = None;
     for (name, signal) in channels {
         let name: String = name.into();
         let rename = |e: SpectrumError| match e {
@@ -461,36 +388,23 @@ pub fn spectra<'a, S: Into<String>>(
             },
             other => other,
         };
-        let (signal_len, analyser) = match &mut analyser {
+        let analyser = match &mut analyser {
             Some(a) => a,
             None => {
-                let seg = settings.segment_len.unwrap_or(signal.len());
-                if seg > signal.len() {
-                    return Err(rename(SpectrumError::TooShort {
-                        what: String::new(),
-                        len: signal.len(),
-                        min: seg,
-                    }));
-                }
-                let a = SpectrumAnalyser::new(seg).map_err(rename)?;
+                let a = SpectrumAnalyser::new(signal.len()).map_err(rename)?;
                 result.frequency_hz = a.frequencies(sample_rate_hz);
-                analyser.insert((signal.len(), a))
+                analyser.insert(a)
             }
         };
-        if signal.len() != *signal_len {
+        if signal.len() != analyser.len() {
             return Err(SpectrumError::LengthMismatch {
                 what: name.clone(),
-                expected: *signal_len,
+                expected: analyser.len(),
                 found: signal.len(),
             });
         }
         let mut out = vec![0.0; analyser.bin_count()];
-        if analyser.len() == signal.len() {
-            analyser.amplitude_into(signal, &mut out)
-        } else {
-            analyser.welch_into(signal, settings.overlap, &mut out)
-        }
-        .map_err(rename)?;
+        analyser.amplitude_into(signal, &mut out).map_err(rename)?;
         result.channels.insert(name, out);
     }
     Ok(result)
@@ -694,7 +608,7 @@ mod tests {
                     + 1.0 * (2.0 * PI * 1820.0 * t).sin()
             })
             .collect();
-        let s = spectra(fs, [("x1", x.as_slice())], &SpectrumSettings::default()).unwrap();
+        let s = spectra(fs, [("x1", x.as_slice())]).unwrap();
         let peaks = &s.peaks(&PeakOptions {
             max_peaks: 3,
             min_separation_hz: 5.0,
@@ -731,54 +645,12 @@ mod tests {
     }
 
     #[test]
-    fn welch_keeps_a_stationary_sine_amplitude_and_smooths_noise() {
-        // Sine on a bin of the 2048-sample segments: amplitude within 1e-3 relative of the
-        // noise-free value (the deterministic pseudo-noise adds ~1e-4); the noise floor's
-        // bin-to-bin spread is smaller than in the single-segment spectrum.
-        let (n, fs, seg) = (65536, 8192.0, 2048);
-        let mut state = 12345u64;
-        let mut noise = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        let x: Vec<f64> = sine(n, fs, 1000.0, 1.0, 0.0)
-            .into_iter()
-            .map(|v| v + 0.1 * noise())
-            .collect();
-        let s = spectra(
-            fs,
-            [("a", x.as_slice())],
-            &SpectrumSettings {
-                segment_len: Some(seg),
-                overlap: 0.5,
-            },
-        )
-        .unwrap();
-        assert_eq!(s.frequency_hz.len(), seg / 2 + 1);
-        let a = &s.channels["a"];
-        assert!((a[250] - 1.0).abs() < 1e-3, "{}", a[250]);
-        let spread = |v: &[f64]| {
-            let m = v.iter().sum::<f64>() / v.len() as f64;
-            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt() / m
-        };
-        let floor_welch = spread(&a[400..900]);
-        let whole = SpectrumAnalyser::new(n).unwrap().amplitude(&x).unwrap();
-        let floor_whole = spread(&whole[400 * 32..900 * 32]);
-        assert!(
-            floor_welch < 0.5 * floor_whole,
-            "{floor_welch} vs {floor_whole}"
-        );
-    }
-
-    #[test]
     fn decimation_keeps_peak_amplitudes() {
         // The pooled maximum equals the full-resolution peak bin exactly; its frequency is
         // within half a group (the tolerance).
         let (n, fs) = (65536, 16384.0);
         let x = sine(n, fs, 1775.0, 1.3, 0.0);
-        let s = spectra(fs, [("y1", x.as_slice())], &SpectrumSettings::default()).unwrap();
+        let s = spectra(fs, [("y1", x.as_slice())]).unwrap();
         let d = s.decimated(500, 4000.0);
         assert!(d.frequency_hz.len() <= 500);
         assert!(*d.frequency_hz.last().unwrap() <= 4000.0);
@@ -795,12 +667,7 @@ mod tests {
     #[test]
     fn spectra_round_trip_through_json() {
         let x = sine(64, 64.0, 4.0, 1.0, 0.0);
-        let s = spectra(
-            64.0,
-            [("x1", x.as_slice()), ("x2", x.as_slice())],
-            &Default::default(),
-        )
-        .unwrap();
+        let s = spectra(64.0, [("x1", x.as_slice()), ("x2", x.as_slice())]).unwrap();
         // serde_json's default float parsing is within 1 ulp, not exact: tolerance 1e-15.
         let back: Spectra = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
         assert_eq!(back.frequency_hz, s.frequency_hz);
@@ -836,13 +703,12 @@ mod tests {
         ));
         let a = [0.0; 32];
         let b = [0.0; 31];
-        let err = spectra(10.0, [("a", &a[..]), ("b", &b[..])], &Default::default()).unwrap_err();
+        let err = spectra(10.0, [("a", &a[..]), ("b", &b[..])]).unwrap_err();
         assert!(matches!(err, SpectrumError::LengthMismatch { ref what, .. } if what == "b"));
         let mut c = [0.0; 32];
         c[5] = f64::INFINITY;
-        let err = spectra(10.0, [("c", &c[..])], &Default::default()).unwrap_err();
+        let err = spectra(10.0, [("c", &c[..])]).unwrap_err();
         assert!(matches!(err, SpectrumError::NonFinite { ref what, index: 5 } if what == "c"));
-        assert!(spectra(0.0, [("a", &a[..])], &Default::default()).is_err());
-        assert!(analyser.welch(&a, 1.0).is_err());
+        assert!(spectra(0.0, [("a", &a[..])]).is_err());
     }
 }

@@ -67,9 +67,10 @@ pub enum StudySpec {
         /// The parameters and their distributions.
         parameters: Vec<RandomParameter>,
         /// Number of members (at least 2).
+        #[serde(deserialize_with = "crate::whole::number")]
         samples: usize,
         /// Seed of the random numbers (same seed, same members).
-        #[serde(default = "default_seed")]
+        #[serde(default = "default_seed", deserialize_with = "crate::whole::number")]
         seed: u64,
         /// How the members are drawn.
         #[serde(default)]
@@ -98,7 +99,11 @@ pub struct GridParameter {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stop: Option<f64>,
     /// Number of evenly spaced values (at least 1).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::whole::option"
+    )]
     pub count: Option<usize>,
 }
 

@@ -3,10 +3,9 @@
 //! ([`MorletTransform`]), both with rustfft, both reduced to a browser-sized
 //! [`TimeFrequencyMap`].
 //!
-//! The result carries STFT maps only; the Morlet transform is reached by its test
-//! (`model/tests/spectral.rs`) and kept on purpose: the paper's measured maps (Fig. 7) are
-//! wavelet maps, and offering a Morlet map beside the STFT in the result and the page (issue
-//! 16) needs it. If that is decided against, it goes.
+//! The result's maps are STFT maps; the service computes both kinds on demand from a stored
+//! time history (`crate::analysis::fine_map`, `crate::analysis::morlet_map`), the Morlet map
+//! because the paper's measured maps (Fig. 7) are wavelet maps.
 //!
 //! ## Conventions
 //! - Time is measured from the first sample of the signal (`t = i / fs`); add the signal's
@@ -29,8 +28,11 @@
 //!   not lost; each cell's coordinate is the mean of the pooled coordinates.
 //!
 //! The Morlet transform takes the FFT of the (zero-padded) signal once, multiplies it by every
-//! scale's filter and inverse-transforms; plans and buffers are held by the transform and
-//! reused for every scale and every channel of the same length.
+//! scale's filter and inverse-transforms the filter's band alone, shifted to 0 Hz: a row is
+//! then evaluated at a few instants per envelope deviation instead of at every sample
+//! (exactly, by trigonometric interpolation; see [`MorletTransform::map`]), which makes the
+//! low rows cheap. Plans and buffers are held by the transform and reused for every scale and
+//! every channel of the same length.
 
 use crate::spectrum::{
     Pooling, SpectrumAnalyser, SpectrumError, bin_count, check_sample_rate, first_non_finite,
@@ -281,6 +283,14 @@ impl MorletSettings {
 /// The Gaussian filter is cut where it falls below `exp(-HALF_SUPPORT^2 / 2)` (~1e-12).
 const HALF_SUPPORT: f64 = 7.4;
 
+/// A Morlet row is evaluated at `OVERSAMPLE` times as many instants as its band has FFT bins
+/// (and at least `OVERSAMPLE` per pooled column), fewer than the samples for all but the
+/// highest rows. Its envelope is a Gaussian of deviation `padded / (2 pi sigma_k)` samples,
+/// `sigma_k = band / (2 HALF_SUPPORT)` bins, so the instants are `2 pi / (2 HALF_SUPPORT
+/// OVERSAMPLE)` = 0.11 deviations apart and the largest value of an isolated impulse's
+/// envelope is missed by at most a factor `exp(-0.053^2 / 2)`, 0.012 dB.
+const OVERSAMPLE: usize = 4;
+
 /// The smallest `2^a 3^b 5^c >= n` (a fast FFT length).
 fn fast_len(n: usize) -> usize {
     let mut best = n.next_power_of_two();
@@ -307,7 +317,8 @@ pub struct MorletTransform {
     signal_len: usize,
     frequencies: Vec<f64>,
     forward: Arc<dyn Fft<f64>>,
-    inverse: Arc<dyn Fft<f64>>,
+    /// Plans of the rows' inverse transforms (one per length, cached by the planner).
+    planner: FftPlanner<f64>,
     spectrum: Vec<Complex<f64>>,
     work: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
@@ -379,17 +390,14 @@ impl MorletTransform {
         let padded = fast_len(signal_len + pad);
         let mut planner = FftPlanner::new();
         let forward = planner.plan_fft_forward(padded);
-        let inverse = planner.plan_fft_inverse(padded);
-        let scratch_len = forward
-            .get_inplace_scratch_len()
-            .max(inverse.get_inplace_scratch_len());
+        let scratch_len = forward.get_inplace_scratch_len();
         Ok(Self {
             frequencies: settings.frequencies(),
             settings: settings.clone(),
             sample_rate_hz,
             signal_len,
             forward,
-            inverse,
+            planner,
             spectrum: vec![Complex::default(); padded],
             work: vec![Complex::default(); padded],
             scratch: vec![Complex::default(); scratch_len],
@@ -401,7 +409,11 @@ impl MorletTransform {
         &self.frequencies
     }
 
-    /// The map of `signal` (exactly the length given to [`Self::new`]).
+    /// The map of `signal` (exactly the length given to [`Self::new`]). Each row is
+    /// evaluated at `M` equally spaced instants of the padded record, `M` at least four times
+    /// the filter's band in FFT bins and four per pooled column (all samples for the highest
+    /// rows), and each column holds the largest magnitude at its instants: a steady sine's
+    /// row is exact, an impulse's largest value is missed by at most 0.012 dB.
     pub fn map(&mut self, signal: &[f64]) -> Result<TimeFrequencyMap, SpectrumError> {
         let n = self.signal_len;
         if signal.len() != n {
@@ -439,25 +451,51 @@ impl MorletTransform {
         // Positive frequencies strictly below Nyquist.
         let last_positive = (padded - 1) / 2;
         let w0 = self.settings.omega0;
-        // The inverse FFT does not normalise: divide by the length.
+        // The inverse FFT does not normalise: divide by the padded length.
         let scale = 1.0 / padded as f64;
+        // Instants enough for OVERSAMPLE per pooled column.
+        let min_instants = (OVERSAMPLE * padded * pool.count).div_ceil(n);
         for (j, &fj) in self.frequencies.iter().enumerate() {
-            self.work.fill(Complex::default());
             let k_lo = ((fj * (1.0 - HALF_SUPPORT / w0) / df).floor().max(1.0)) as usize;
             let k_hi = ((fj * (1.0 + HALF_SUPPORT / w0) / df).ceil() as usize).min(last_positive);
+            if k_hi < k_lo {
+                continue;
+            }
+            // The row is band-limited to bins k_lo..=k_hi: at the instants p_m = m padded / M
+            // (m = 0..M, in samples) it is exactly (trigonometric interpolation)
+            // W(p_m) = exp(2 pi i k_lo m / M) sum_k X_k G_j(k df) exp(2 pi i (k - k_lo) m / M)
+            // / padded, an inverse FFT of length M >= the band over the band shifted to bin
+            // 0; the phase factor does not change the magnitude.
+            let band = k_hi - k_lo + 1;
+            let m_len = fast_len((OVERSAMPLE * band).max(min_instants)).min(padded);
+            let inverse = self.planner.plan_fft_inverse(m_len);
+            let need = inverse.get_inplace_scratch_len();
+            if self.scratch.len() < need {
+                self.scratch.resize(need, Complex::default());
+            }
+            let work = &mut self.work[..m_len];
+            work.fill(Complex::default());
             for k in k_lo..=k_hi {
                 // G_j(f) = 2 exp(-(w0^2 / 2) (f / f_j - 1)^2), f > 0.
                 let u = k as f64 * df / fj - 1.0;
                 let g = 2.0 * (-0.5 * w0 * w0 * u * u).exp() * scale;
-                self.work[k] = self.spectrum[k] * g;
+                work[k - k_lo] = self.spectrum[k] * g;
             }
-            self.inverse
-                .process_with_scratch(&mut self.work, &mut self.scratch);
+            inverse.process_with_scratch(work, &mut self.scratch);
+            // Column g holds the instants with p_m in [start, end) samples of the signal;
+            // a column narrower than the spacing takes the instant nearest its start.
+            let ratio = m_len as f64 / padded as f64;
             for (g, row) in magnitude.iter_mut().enumerate() {
-                row[j] = self.work[pool.range(g, n)]
-                    .iter()
-                    .map(|z| z.norm())
-                    .fold(0.0, f64::max);
+                let r = pool.range(g, n);
+                let first = (r.start as f64 * ratio).ceil() as usize;
+                let end = ((r.end as f64 * ratio).ceil() as usize).min(m_len);
+                let instants = if first < end {
+                    first..end
+                } else {
+                    let m = ((r.start as f64 * ratio).round() as usize).min(m_len - 1);
+                    m..m + 1
+                };
+                row[j] = work[instants].iter().map(|z| z.norm()).fold(0.0, f64::max);
             }
         }
         Ok(TimeFrequencyMap {
@@ -707,6 +745,46 @@ mod tests {
                 assert!(peak < 1e-9, "t = {time}: {peak}");
             } else if time - half > 0.9 && time + half < 1.1 {
                 assert!(peak > 0.85 && peak < 1.0, "t = {time}: {peak}");
+            }
+        }
+    }
+
+    #[test]
+    fn morlet_rows_evaluated_at_fewer_instants_keep_an_impulse_peak() {
+        // A unit impulse at sample i0 (and -1 at i1, so the mean is zero and removing it
+        // changes nothing; 19 envelope deviations of the lowest row away): |W(t, f_j)| peaks
+        // at t = i0 at (1 / fs) integral of G_j df = 2 sqrt(2 pi) f_j / (w0 fs) (the discrete
+        // sum over the 0.4 Hz bins equals the integral to far below 1e-9). Every row (the
+        // low ones at a fraction of the samples) reads it within 0.15 % (0.013 dB: the
+        // documented 0.012 dB sampling bound) in the column holding i0, and not above it
+        // anywhere.
+        let n = 2 * 8192;
+        let (i0, i1) = (5000, 13000);
+        let mut x = vec![0.0; n];
+        x[i0] = 1.0;
+        x[i1] = -1.0;
+        let settings = MorletSettings {
+            omega0: 16.0,
+            n_frequencies: 64,
+            spacing: FrequencySpacing::Logarithmic,
+            ..MorletSettings::new(50.0, 3000.0)
+        };
+        let map = morlet_cwt(&x, FS, &settings).unwrap();
+        let column = (0..map.time_s.len())
+            .min_by(|&a, &b| {
+                let d = |g: usize| (map.time_s[g] - i0 as f64 / FS).abs();
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        for (j, &f) in map.frequency_hz.iter().enumerate() {
+            let expected = 2.0 * (2.0 * PI).sqrt() * f / (settings.omega0 * FS);
+            let at = map.magnitude[column][j];
+            assert!(
+                (at / expected - 1.0).abs() < 1.5e-3,
+                "{f} Hz: {at} vs {expected}"
+            );
+            for row in &map.magnitude {
+                assert!(row[j] <= expected * (1.0 + 1e-9), "{f} Hz: {}", row[j]);
             }
         }
     }

@@ -423,6 +423,13 @@ fn check_lubricant(c: &mut Checker, l: &LubricantConfig) -> Option<f64> {
     }
 }
 
+/// Smallest interval between a measured record's samples, s: the finest output sampling
+/// (`simulation.sample_rate_hz` at most 1 MHz). Closer samples made the record's spline
+/// non-finite (the fuzzer's 5e-159 s, issue 15).
+const MIN_SAMPLE_INTERVAL_S: f64 = 1e-6;
+/// Longest measured record, s (a run is at most 60 s; a longer record is cut to the run).
+const MAX_RECORD_S: f64 = 3600.0;
+
 fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
     match e {
         ExcitationConfig::Fourier {
@@ -481,6 +488,29 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                     );
                     break;
                 }
+                if w[1] - w[0] < MIN_SAMPLE_INTERVAL_S {
+                    c.push(
+                        format!("excitation.time_s[{}]", i + 1),
+                        format!(
+                            "samples must be at least {MIN_SAMPLE_INTERVAL_S} s apart (the \
+                             finest output sampling, 1 MHz), got {} after {}",
+                            w[1], w[0]
+                        ),
+                    );
+                    break;
+                }
+            }
+            if let (Some(first), Some(last)) = (time_s.first(), time_s.last()) {
+                if last - first > MAX_RECORD_S {
+                    c.push(
+                        "excitation.time_s",
+                        format!(
+                            "the record may span at most {MAX_RECORD_S} s, got {} s (from {first} \
+                             to {last} s)",
+                            last - first
+                        ),
+                    );
+                }
             }
             let values = match (speed_rpm, angle_rad) {
                 (Some(v), None) => Some(("speed_rpm", v)),
@@ -504,7 +534,7 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                     if let Some(i) = v.iter().position(|&x| !t::MEASURED_SPEED.contains(x)) {
                         c.push(
                             format!("excitation.speed_rpm[{i}]"),
-                            format!("must be above 0 and at most 10000 rpm, got {}", v[i]),
+                            format!("must be {}, got {}", t::MEASURED_SPEED.describe(), v[i]),
                         );
                     } else if let (Some(first), Some(last)) = (v.first(), v.last()) {
                         // The record repeats: its last sample is the next period's first.
@@ -575,7 +605,7 @@ fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
         );
     }
     if d && r {
-        let samples = (s.duration_s - s.discard_s.clamp(0.0, s.duration_s)) * s.sample_rate_hz;
+        let samples = s.output_samples();
         if samples > MAX_OUTPUT_SAMPLES {
             c.push(
                 "simulation.sample_rate_hz",

@@ -6,7 +6,7 @@
 
 use model::batch::simulate_batch;
 use model::config::IntegratorKind;
-use model::integrate::adaptive::{self, AdaptiveSettings};
+use model::integrate::adaptive::{self, AdaptiveSettings, PairKind};
 use model::integrate::{Step, StepObserver};
 use model::system::{Dynamics, Evaluation};
 use model::{Gearbox, SimulationResult, reference_config, simulate};
@@ -79,16 +79,19 @@ impl StepObserver<1> for Checker<'_> {
     }
 }
 
-#[test]
-fn dopri5_follows_a_damped_oscillator_and_its_error_falls_with_the_tolerance() {
-    // 1 kHz, 2 % damping, 10 periods; x0 = 10 um (displacement scale of the error norm 50 um).
-    let w = 2.0 * std::f64::consts::PI * 1000.0;
+/// The pair follows an oscillator of `hz` with 2 % damping over 10 ms (x0 = 10 um; the
+/// displacement scale of the error norm is 50 um): global error within 100 x the per-step
+/// tolerance (5e-5 m x tol) and dense output within 1000 x; 100x tighter, the error falls by
+/// more than 10 and the steps grow by less than 1.27 x 100^(1/order) (DOPRI5: 3.2).
+fn follows_a_damped_oscillator(pair: PairKind, order: i32, hz: f64) {
+    let w = 2.0 * std::f64::consts::PI * hz;
     let sys = Oscillator {
         m: 1.0,
         k: w * w,
         c: 2.0 * 0.02 * w,
     };
     let x0 = 1e-5;
+    let growth = 1.27 * 100f64.powf(1.0 / f64::from(order));
     let mut previous = (f64::INFINITY, usize::MAX);
     for tol in [1e-5, 1e-7, 1e-9] {
         let mut check = Checker {
@@ -104,13 +107,11 @@ fn dopri5_follows_a_damped_oscillator_and_its_error_falls_with_the_tolerance() {
             0.01,
             SVector::repeat(x0),
             SVector::zeros(),
-            &AdaptiveSettings::new(tol),
+            &AdaptiveSettings::new(tol).with_pair(pair),
             &mut check,
         )
         .unwrap();
         assert_eq!(stats.steps as usize, check.steps);
-        // Global error within 100 x the per-step tolerance (5e-5 m x tol), dense output
-        // (4th order) within 1000 x.
         assert!(
             check.worst_end < 100.0 * 5e-5 * tol,
             "tol {tol}: {}",
@@ -121,18 +122,28 @@ fn dopri5_follows_a_damped_oscillator_and_its_error_falls_with_the_tolerance() {
             "tol {tol}: {}",
             check.worst_dense
         );
-        // 100x tighter: the error falls by more than 10, the steps grow by less than
-        // 100^(1/4) ~ 3.2 (5th order: ~2.5).
         assert!(check.worst_end < previous.0 / 10.0);
         if previous.1 != usize::MAX {
             assert!(
-                check.steps as f64 <= 3.2 * previous.1 as f64,
-                "{} steps",
-                check.steps
+                check.steps as f64 <= growth * previous.1 as f64,
+                "{} steps after {}",
+                check.steps,
+                previous.1
             );
         }
         previous = (check.worst_end, check.steps);
     }
+}
+
+#[test]
+fn dopri5_follows_a_damped_oscillator_and_its_error_falls_with_the_tolerance() {
+    follows_a_damped_oscillator(PairKind::Dopri5, 5, 1000.0);
+}
+
+#[test]
+fn dop853_follows_a_damped_oscillator_and_its_error_falls_with_the_tolerance() {
+    // At 1 kHz its steps would reach the largest step (0.1 ms) already at 1e-5.
+    follows_a_damped_oscillator(PairKind::Dop853, 8, 5000.0);
 }
 
 fn first_20_ms(integrator: IntegratorKind, tolerance: f64, step: f64) -> Gearbox {
@@ -197,6 +208,17 @@ fn converged_reference_default_integrator_and_newmark_agree_over_the_first_20_ms
         l < 0.5e-9 && x < 0.05e-9,
         "newmark 0.25 us: {l:e} m, {x:e} m"
     );
+    // And so does the 8th-order pair with its own error estimate and continuous extension:
+    // at 1e-11 within 0.01 nm / 0.001 nm (measured 0.0005 nm / 0.0001 nm), at 1e-7 inside
+    // the accuracy targets (measured 0.11 nm / 0.0024 nm).
+    for (tol, bound) in [(1e-11, (0.01e-9, 0.001e-9)), (1e-7, (1e-9, 0.1e-9))] {
+        let dop853 = simulate(&first_20_ms(IntegratorKind::Dop853, tol, 1e-6)).unwrap();
+        let (l, x) = max_difference(&dop853, &reference);
+        assert!(
+            l < bound.0 && x < bound.1,
+            "dop853 {tol:e}: {l:e} m, {x:e} m"
+        );
+    }
 }
 
 #[test]

@@ -61,6 +61,90 @@ fn the_static_drag_balance_film_puts_the_pair_modes_far_below_the_papers() {
     assert!(film > 3.0 && film < 30.0, "drag-balance film {film} um");
     // The shafts hardly notice the films.
     assert!((frequency_of(&r, "x1") - 1775.0).abs() < 0.03 * 1775.0);
+    for (id, f) in &r.films {
+        assert_eq!(f.source, "drag_balance", "{id}");
+        assert_eq!(f.balance_film_um, None, "{id}");
+    }
+}
+
+/// The reference with `modal.reference_film = "drag_balance"` and the 3rd wheel's needle
+/// bearing at a radial clearance of `clearance_um` (the drag grows as 1 / clearance).
+fn drag_balance_with_clearance(clearance_um: f64) -> ModalResult {
+    let mut c = reference_config();
+    c.modal.reference_film = model::config::ReferenceFilm::DragBalance;
+    c.gear_pairs.third.needle_bearing.radial_clearance_um = clearance_um;
+    modal(&c.validate().expect("a valid gearbox")).expect("modes")
+}
+
+/// Issue 15 (the fuzzer): a valid gearbox whose drag outweighs the rolling reaction by more
+/// than about 1e16 (here a needle clearance of 1e-9 um) had a drag-balance film of exactly
+/// 0 um from the cancellation of the textbook root, and `POST /api/v1/modal` answered 422
+/// naming no field. The film is now the stable root, proportional to the clearance where it
+/// is far below the backlash, and below the film floor the flank is taken at the floor (the
+/// thinnest film the nonlinear model evaluates), reported as `film_floor` with the balance's
+/// own film beside it.
+#[test]
+fn a_drag_balance_below_the_film_floor_takes_the_floor_and_says_so() {
+    let floor_um = reference_config().physics.film_floor_nm * 1e-3;
+    let (a, b) = (
+        drag_balance_with_clearance(1e-15),
+        drag_balance_with_clearance(0.5e-15),
+    );
+    let (fa, fb) = (&a.films[&MeshId::Third], &b.films[&MeshId::Third]);
+    let balance = fa.balance_film_um.expect("the balance film is reported");
+    let backlash_loa = fa.reference_film_um + fa.coast_film_um;
+    // Positive, below 1e-16 of the backlash (where the textbook root gives 0), and the
+    // drag halves it when the clearance halves.
+    assert!(
+        balance > 0.0 && balance < 1e-16 * backlash_loa,
+        "{balance} um"
+    );
+    let ratio = fb.balance_film_um.unwrap() / balance;
+    assert!((ratio - 0.5).abs() < 1e-6, "film ratio {ratio}");
+    assert_eq!(fa.source, "film_floor");
+    assert_eq!(fa.reference_film_um, floor_um);
+    let reference = modal_with(&reference_gearbox(), &FilmSource::DragBalance).unwrap();
+    let r3 = &reference.films[&MeshId::Third];
+    assert!(
+        (backlash_loa - (r3.reference_film_um + r3.coast_film_um)).abs() < 1e-9,
+        "the coast film is the rest of the backlash"
+    );
+    // The other pairs keep their balance; every mode is a number.
+    for (id, f) in a.films.iter().filter(|(id, _)| **id != MeshId::Third) {
+        assert_eq!(f.source, "drag_balance", "{id}");
+        assert!(
+            (f.reference_film_um - reference.films[id].reference_film_um).abs() < 1e-9,
+            "{id}"
+        );
+    }
+    assert_eq!(a.modes.len(), MODAL_DOF);
+    assert!(a.modes.iter().all(|m| m.frequency_hz.is_finite()));
+    // The 3rd pair at the floor's stiffness: far above its reference mode.
+    assert!(frequency_of(&a, "phi_3") > 3.0 * frequency_of(&reference, "phi_3"));
+}
+
+#[test]
+fn balance_films_keep_each_flank_at_or_above_the_floor() {
+    use model::modal::BalanceFilms;
+    let (j, floor) = (100e-6, 2e-9);
+    let inside = BalanceFilms::new(5e-6, j, floor);
+    assert_eq!((inside.films, inside.raised_from), ([5e-6, j - 5e-6], None));
+    let below = BalanceFilms::new(1e-20, j, floor);
+    assert_eq!(
+        (below.films, below.raised_from),
+        ([floor, j - floor], Some(1e-20))
+    );
+    let coast_below = BalanceFilms::new(j - 1e-12, j, floor);
+    assert_eq!(coast_below.films[0], j - floor);
+    assert!(
+        (coast_below.films[1] - floor).abs() < 1e-20,
+        "{coast_below:?}"
+    );
+    // A backlash narrower than two floors: both flanks at the floor.
+    let narrow = BalanceFilms::new(1e-9, 3e-9, floor);
+    assert_eq!(narrow.films, [floor, floor]);
+    let nan = BalanceFilms::new(f64::NAN, j, floor);
+    assert_eq!(nan.films, [floor, j - floor]);
 }
 
 #[test]

@@ -59,6 +59,7 @@ fn every_row_names_a_field() {
     // viscosity-temperature line and the measured excitation.
     let optional = [
         "gear_pairs.*.pinion_clocking_deg",
+        "lubricant.viscosity_temperature.points",
         "lubricant.viscosity_temperature.points[].temperature_c",
         "lubricant.viscosity_temperature.points[].kinematic_viscosity_cst",
         "lubricant.viscosity_temperature.density_kg_m3",

@@ -4,7 +4,7 @@
 //! model).
 
 use model::eigen::natural_modes;
-use model::spectrum::{PeakOptions, SpectrumSettings, spectra};
+use model::spectrum::{PeakOptions, spectra};
 use model::timefreq::{MorletSettings, StftSettings, morlet_cwt, stft};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -44,12 +44,7 @@ fn spectral_peaks_of_a_free_response_are_the_natural_frequencies() {
     let channels: Vec<(String, Vec<f64>)> = (0..3)
         .map(|d| (format!("x{d}"), x.iter().map(|v| v[d]).collect()))
         .collect();
-    let s = spectra(
-        FS,
-        channels.iter().map(|(n, v)| (n.as_str(), v.as_slice())),
-        &SpectrumSettings::default(),
-    )
-    .unwrap();
+    let s = spectra(FS, channels.iter().map(|(n, v)| (n.as_str(), v.as_slice()))).unwrap();
     let peaks = s.peaks(&PeakOptions {
         max_peaks: 3,
         min_separation_hz: 50.0,

@@ -67,8 +67,37 @@ fn a_grid_is_the_full_product_with_the_first_parameter_slowest() {
         ]
     }));
     let m = &s.members(10).unwrap()[0];
-    // (42.0 as a JSON float would be refused: "invalid type: floating point, expected u32")
     assert_eq!(m.gearbox.config().gear_pairs.second.wheel_teeth, 42);
+}
+
+/// Issue 15: a study's whole numbers (`count`, `samples`, `seed`) written with a zero
+/// fraction, as JSON Schema allows, are the same study; a fraction is refused with its value.
+#[test]
+fn a_studys_whole_numbers_may_be_written_with_a_zero_fraction() {
+    let grid = |count: Value| {
+        json!({"kind": "grid", "base": base(), "parameters": [
+            {"path": "gear_pairs.3rd.backlash_um", "start": 90, "stop": 130, "count": count}]})
+    };
+    assert_eq!(spec(grid(json!(2.0))), spec(grid(json!(2))));
+    let monte_carlo = |samples: Value, seed: Value| {
+        json!({"kind": "monte_carlo", "base": base(), "samples": samples, "seed": seed,
+            "parameters": [{"path": "gear_pairs.3rd.backlash_um",
+                "distribution": {"uniform": {"low": 90, "high": 130}}}]})
+    };
+    let floats = spec(monte_carlo(json!(3.0), json!(7.0)));
+    assert_eq!(floats, spec(monte_carlo(json!(3), json!(7))));
+    assert_eq!(floats.members(10).unwrap().len(), 3);
+    for (bad, got) in [
+        (grid(json!(2.5)), "got 2.5"),
+        (monte_carlo(json!(3.5), json!(7)), "got 3.5"),
+        (monte_carlo(json!(3), json!(-7.0)), "got -7"),
+    ] {
+        let err = serde_json::from_value::<StudySpec>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("must be a whole number from 0 to"), "{err}");
+        assert!(err.contains(got), "{err}");
+    }
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Invalid configurations are rejected with field-path errors; random and mutated
 //! configurations never panic: each one either runs or is rejected.
 
-use model::{Gearbox, GearboxConfig, reference_config, simulate};
+use model::{Gearbox, GearboxConfig, reference_config, reference_gearbox, simulate};
 use proptest::prelude::*;
 use serde_json::Value;
 
@@ -160,6 +160,56 @@ fn unknown_and_mistyped_fields_name_their_path() {
     v["simulation"]["duration"] = Value::from(1.0);
     let e = Gearbox::from_json(&v.to_string()).unwrap_err();
     assert!(e.0[0].message.contains("unknown field `duration`"), "{e:?}");
+}
+
+/// Issue 15 (the fuzzer's integers): JSON Schema counts 13.0 as an integer, so a whole
+/// number written with a zero fraction is one; 13.5 or -13 are refused naming the field and
+/// the value, and an accepted number out of the table's range is validation's, as for 13.
+#[test]
+fn teeth_written_as_13_0_are_13_and_13_5_is_refused_naming_the_field() {
+    let reference: Value = serde_json::to_value(reference_config()).unwrap();
+    let with_teeth = |pinion: Value, wheel: Value| {
+        let mut v = reference.clone();
+        v["gear_pairs"]["3rd"]["pinion_teeth"] = pinion;
+        v["gear_pairs"]["3rd"]["wheel_teeth"] = wheel;
+        Gearbox::from_json(&v.to_string())
+    };
+    let (zp, zw) = {
+        let p = &reference_config().gear_pairs.third;
+        (p.pinion_teeth, p.wheel_teeth)
+    };
+    let floats = with_teeth(Value::from(f64::from(zp)), Value::from(f64::from(zw)))
+        .expect("teeth as floats with no fraction");
+    assert!(
+        reference["gear_pairs"]["3rd"]["pinion_teeth"].is_u64()
+            && serde_json::to_string(&Value::from(f64::from(zp)))
+                .unwrap()
+                .ends_with(".0"),
+        "the test sends 13.0, not 13"
+    );
+    assert_eq!(floats.config(), reference_gearbox().config());
+    assert_eq!(floats.config().gear_pairs.third.pinion_teeth, zp);
+    for (bad, shown) in [
+        (
+            Value::from(f64::from(zp) + 0.5),
+            format!("{}", f64::from(zp) + 0.5),
+        ),
+        (Value::from(-i64::from(zp)), format!("-{zp}")),
+    ] {
+        let e = with_teeth(bad, Value::from(zw)).unwrap_err();
+        assert_eq!(e.0.len(), 1, "{e:?}");
+        assert_eq!(e.0[0].field, "gear_pairs.3rd.pinion_teeth", "{e:?}");
+        assert!(
+            e.0[0].message.contains(&format!(
+                "must be a whole number from 0 to 4294967295, got {shown}"
+            )),
+            "{e:?}"
+        );
+    }
+    // Whole but outside the table: validation's message with the table's range.
+    let e = with_teeth(Value::from(300.0), Value::from(zw)).unwrap_err();
+    assert_eq!(e.0[0].field, "gear_pairs.3rd.pinion_teeth", "{e:?}");
+    assert!(e.0[0].message.contains("from 8 to 200, got 300"), "{e:?}");
 }
 
 /// Every numeric leaf of a JSON value, as a path of keys and indices.
@@ -331,4 +381,87 @@ fn two_bearings_of_one_name_are_refused() {
         "output_shafts.shaft_2.bearings[1].name",
         "output_shafts.shaft_1.bearings[0].name",
     );
+}
+
+/// The range table's `lubricant.viscosity_temperature.points` (exactly 2 entries, as the
+/// OpenAPI document says) is the parser's: one point or three are refused naming the list.
+#[test]
+fn a_viscosity_temperature_line_has_exactly_two_points() {
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    let point =
+        |t: f64, nu: f64| serde_json::json!({"temperature_c": t, "kinematic_viscosity_cst": nu});
+    v["lubricant"] = serde_json::json!({"viscosity_temperature": {
+        "points": [point(40.0, 68.0), point(100.0, 8.6)],
+        "density_kg_m3": 870.0, "oil_temperature_c": 60.0}});
+    let eta = Gearbox::from_json(&v.to_string())
+        .expect("two points")
+        .lubricant()
+        .eta0;
+    assert!(eta > 0.01 && eta < 0.05, "{eta} Pa s at 60 C");
+    let row = model::ranges::lookup("lubricant.viscosity_temperature.points").unwrap();
+    assert_eq!((row.min, row.max), (2.0, 2.0));
+    for points in [
+        vec![point(40.0, 68.0)],
+        vec![point(40.0, 68.0), point(70.0, 20.0), point(100.0, 8.6)],
+    ] {
+        let mut w = v.clone();
+        let n = points.len();
+        w["lubricant"]["viscosity_temperature"]["points"] = Value::from(points);
+        let e = Gearbox::from_json(&w.to_string()).unwrap_err();
+        assert!(
+            e.0[0]
+                .field
+                .starts_with("lubricant.viscosity_temperature.points"),
+            "{n} points: {e:?}"
+        );
+        // serde's words: "invalid length 1, expected an array of length 2" for one point;
+        // "trailing characters" for a third.
+        let words = if n == 1 {
+            "expected an array of length 2"
+        } else {
+            "trailing"
+        };
+        assert!(e.0[0].message.contains(words), "{n} points: {e:?}");
+    }
+}
+
+/// Issue 15 (the 10-minute fuzz run of 2026-12-18): a measured record with sample times from
+/// -2e16 s to 5e16 s, 5e-159 s apart, was valid and made the spline of the input speed
+/// non-finite (the modal endpoint: "stiffness matrix entry (0, 0) is not finite"). Samples
+/// closer than 1 us, or a record longer than an hour, are refused naming `time_s`.
+#[test]
+fn a_measured_record_needs_samples_1_us_apart_and_at_most_an_hour() {
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    let record = |times: Vec<f64>| {
+        let n = times.len();
+        serde_json::json!({"kind": "measured", "time_s": times, "speed_rpm": vec![800.0; n]})
+    };
+    v["excitation"] = record(vec![0.0, 0.01, 0.02, 0.03]);
+    let gearbox = Gearbox::from_json(&v.to_string()).expect("a 30 ms record");
+    model::modal::modal(&gearbox).expect("its modes");
+    for (times, field, words) in [
+        (
+            vec![-2.09e16, -4.7e-234, 4.9e-159, 100.0, 800.0, 5.4e16],
+            "excitation.time_s[2]",
+            "at least 0.000001 s apart",
+        ),
+        (
+            vec![0.0, 1e-7, 1.0, 2.0],
+            "excitation.time_s[1]",
+            "got 0.0000001 after 0",
+        ),
+        (
+            vec![0.0, 1.0, 2.0, 3601.0],
+            "excitation.time_s",
+            "at most 3600 s, got 3601 s",
+        ),
+    ] {
+        v["excitation"] = record(times.clone());
+        let e = Gearbox::from_json(&v.to_string()).unwrap_err();
+        assert!(
+            e.0.iter()
+                .any(|e| e.field == field && e.message.contains(words)),
+            "{times:?}: {e:?}"
+        );
+    }
 }

@@ -35,6 +35,7 @@ pub struct BenchOptions {
 enum Setting {
     Newmark(f64),
     Dopri5(f64),
+    Dop853(f64),
 }
 
 impl Setting {
@@ -42,6 +43,7 @@ impl Setting {
         match self {
             Setting::Newmark(dt) => format!("newmark dt={:.3} us", dt * 1e6),
             Setting::Dopri5(tol) => format!("dopri5 tol={tol:.0e}"),
+            Setting::Dop853(tol) => format!("dop853 tol={tol:.0e}"),
         }
     }
 }
@@ -60,6 +62,10 @@ fn gearbox(setting: Setting, duration: f64, discard: f64, sample_rate: f64) -> G
         }
         Setting::Dopri5(tol) => {
             c.simulation.integrator = IntegratorKind::Dopri5;
+            c.simulation.tolerance = tol;
+        }
+        Setting::Dop853(tol) => {
+            c.simulation.integrator = IntegratorKind::Dop853;
             c.simulation.tolerance = tol;
         }
     }
@@ -124,14 +130,25 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         0.0,
     )?;
     let (l, x) = check.result.max_trajectory_difference(&reference.result);
+    // The other pair, with its own error estimate and continuous extension, at a tighter
+    // tolerance.
+    let other = timed(
+        &gearbox(Setting::Dop853(reference_tol * 0.1), window, 0.0, rate),
+        0.0,
+    )?;
+    let (lo, xo) = other.result.max_trajectory_difference(&reference.result);
     w(
         &mut out,
         format!(
             "## Converged reference: first {:.0} ms, dopri5 tol={reference_tol:.0e}\n\n\
-             Tolerance x10 changes it by {:.4} nm along the lines of action, {:.4} nm laterally.\n",
+             Tolerance x10 changes it by {:.4} nm along the lines of action, {:.4} nm laterally; \
+             dop853 at tol={:.0e} differs from it by {:.4} nm and {:.4} nm.\n",
             window * 1e3,
             l * 1e9,
-            x * 1e9
+            x * 1e9,
+            reference_tol * 0.1,
+            lo * 1e9,
+            xo * 1e9
         ),
     );
     // 2. Every setting against it.
@@ -150,6 +167,12 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             Setting::Dopri5(3e-7),
             Setting::Dopri5(1e-7),
             Setting::Dopri5(1e-8),
+            Setting::Dopri5(1e-9),
+            Setting::Dop853(1e-5),
+            Setting::Dop853(1e-6),
+            Setting::Dop853(1e-7),
+            Setting::Dop853(1e-8),
+            Setting::Dop853(1e-9),
         ]
     };
     w(
@@ -187,19 +210,24 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         );
         rows.push((*s, r.wall, l, x, r.cpu));
     }
-    // The cheapest run of each method that meets the target accuracy (1 nm, 0.1 nm).
-    let cheapest = |newmark: bool| {
+    // The cheapest run of each method that meets the target accuracy (1 nm, 0.1 nm),
+    // against the cheapest dopri5 run that does.
+    let cheapest = |method: fn(&Setting) -> bool| {
         rows.iter()
-            .filter(|r| matches!(r.0, Setting::Newmark(_)) == newmark)
+            .filter(|r| method(&r.0))
             .filter(|r| r.2 <= 1e-9 && r.3 <= 0.1e-9)
             .min_by(|a, b| a.1.total_cmp(&b.1))
     };
-    if let (Some(n), Some(d)) = (cheapest(true), cheapest(false)) {
-        w(
-            &mut out,
-            format!(
-                "\nCheapest runs at the target accuracy (1 nm / 0.1 nm over {:.0} ms): {} takes \
-                 {:.1}x the wall time ({}x the CPU time) of {}.\n",
+    let dopri5 = cheapest(|s| matches!(s, Setting::Dopri5(_)));
+    let others: [fn(&Setting) -> bool; 2] = [
+        |s| matches!(s, Setting::Newmark(_)),
+        |s| matches!(s, Setting::Dop853(_)),
+    ];
+    for other in others {
+        let line = match (cheapest(other), dopri5) {
+            (Some(n), Some(d)) => format!(
+                "Cheapest runs at the target accuracy (1 nm / 0.1 nm over {:.0} ms): {} takes \
+                 {:.1}x the wall time ({}x the CPU time) of {}.",
                 window * 1e3,
                 n.0.label(),
                 n.1 / d.1,
@@ -209,33 +237,35 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
                 },
                 d.0.label()
             ),
-        );
-    } else {
-        w(
-            &mut out,
-            "\nNo run of one of the methods met the target accuracy.\n".into(),
-        );
+            _ => "No run of one of the methods met the target accuracy.".to_string(),
+        };
+        w(&mut out, format!("\n{line}"));
     }
+    w(&mut out, String::new());
     // 3. A full run with the default integrator.
     let (duration, discard) = if options.quick {
         (0.1, 0.02)
     } else {
         (1.0, 0.2)
     };
-    let full = timed(
-        &gearbox(Setting::Dopri5(1e-6), duration, discard, 12_000.0),
-        if options.quick { 0.0 } else { 2.0 },
-    )?;
-    let st = &full.result.solver;
-    w(
-        &mut out,
-        format!(
-            "## Full run: reference gearbox, {duration} s (discard {discard} s), dopri5 tol=1e-6\n\n\
-             | wall s / sim s | cpu s / sim s | evaluations / sim s | steps / sim s | rejected | stiff steps | smallest step, s | largest step, s |\n\
-             |---|---|---|---|---|---|---|---|\n\
-             | {:.3} | {} | {:.3e} | {:.3e} | {} | {} | {:.2e} | {:.2e} |\n",
-            full.wall / duration,
-            full.cpu
+    // The default, and dop853 at the loosest tolerance that meets the 20 ms targets.
+    let mut table = String::from(
+        "| integrator | wall s / sim s | cpu s / sim s | evaluations / sim s | steps / sim s | rejected | stiff steps | smallest step, s | largest step, s |\n\
+         |---|---|---|---|---|---|---|---|---|",
+    );
+    let mut full = None;
+    for setting in [Setting::Dopri5(1e-6), Setting::Dop853(1e-7)] {
+        let run = timed(
+            &gearbox(setting, duration, discard, 12_000.0),
+            if options.quick { 0.0 } else { 2.0 },
+        )?;
+        let st = &run.result.solver;
+        let _ = write!(
+            table,
+            "\n| {} | {:.3} | {} | {:.3e} | {:.3e} | {} | {} | {:.2e} | {:.2e} |",
+            setting.label(),
+            run.wall / duration,
+            run.cpu
                 .map_or("-".to_string(), |c| format!("{:.3}", c / duration)),
             st.force_evaluations as f64 / duration,
             st.steps as f64 / duration,
@@ -243,7 +273,13 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             st.stiff_steps,
             st.smallest_step_s,
             st.largest_step_s,
-        ),
+        );
+        full.get_or_insert(run);
+    }
+    let full = full.expect("the default run");
+    w(
+        &mut out,
+        format!("## Full run: reference gearbox, {duration} s (discard {discard} s)\n\n{table}\n"),
     );
     // 4. Batch throughput.
     let (runs, run_length) = if options.quick { (4, 0.02) } else { (8, 0.5) };

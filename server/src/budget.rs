@@ -10,13 +10,14 @@
 //! - `newmark`: the step is at most `step_s` and cut further where a film changes fast, so
 //!   steps per second = max(1 / `step_s`, the film-limited rate measured at a large
 //!   `step_s`);
-//! - `dopri5`: the error-controlled step shrinks with the tolerance as a power law, steps
-//!   per second = A x `tolerance`^-B (fitted from 1e-4 to 1e-12), and at least 1 / (its
-//!   largest step, 1e-4 s).
+//! - `dopri5` and `dop853`: the error-controlled step shrinks with the tolerance as a power
+//!   law, steps per second = A x `tolerance`^-B (fitted from 1e-4 to 1e-12, each pair its
+//!   own A, B and cost of a step), and at least 1 / (the largest step, 1e-4 s).
 
 use crate::error::ApiError;
 use model::FieldError;
 use model::config::{IntegratorKind, SimulationConfig};
+use model::integrate::adaptive::AdaptiveSettings;
 use std::time::Duration;
 
 /// Newmark: wall seconds per accepted step (release build, reference gearbox, at the default
@@ -32,8 +33,14 @@ pub const DOPRI5_S_PER_STEP: f64 = 3.8e-6;
 pub const DOPRI5_A: f64 = 3592.0;
 /// See [`DOPRI5_A`] (an order-5 method: about 1/5).
 pub const DOPRI5_B: f64 = 0.2055;
-/// Dopri5's largest step, s (`model::integrate::adaptive`).
-pub const DOPRI5_MAX_STEP_S: f64 = 1e-4;
+/// Dop853: wall seconds per accepted step (12 evaluations, 3 more for the output, and its
+/// rejections): 3.10 x Dopri5's, the ratio measured side by side (docs/service.md).
+pub const DOP853_S_PER_STEP: f64 = 11.8e-6;
+/// Dop853: steps per simulated second = A x tolerance^-B.
+pub const DOP853_A: f64 = 1155.0;
+/// See [`DOP853_A`] (the steps are limited by the kinks of the force laws, not the order:
+/// about 1/4, not 1/8).
+pub const DOP853_B: f64 = 0.2531;
 
 /// What a run is estimated to cost.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,14 +53,20 @@ pub struct Estimate {
 
 /// The estimated cost of a run of `sim`.
 pub fn estimate(sim: &SimulationConfig) -> Estimate {
+    // The embedded pairs take at least one step per largest step.
+    let fewest = 1.0 / AdaptiveSettings::new(sim.tolerance).max_step;
     let (per_s, cost) = match sim.integrator {
         IntegratorKind::Newmark => (
             (1.0 / sim.step_s).max(NEWMARK_FILM_STEPS_PER_S),
             NEWMARK_S_PER_STEP,
         ),
         IntegratorKind::Dopri5 => (
-            (DOPRI5_A * sim.tolerance.powf(-DOPRI5_B)).max(1.0 / DOPRI5_MAX_STEP_S),
+            (DOPRI5_A * sim.tolerance.powf(-DOPRI5_B)).max(fewest),
             DOPRI5_S_PER_STEP,
+        ),
+        IntegratorKind::Dop853 => (
+            (DOP853_A * sim.tolerance.powf(-DOP853_B)).max(fewest),
+            DOP853_S_PER_STEP,
         ),
     };
     let steps = per_s * sim.duration_s;
@@ -75,7 +88,7 @@ pub fn check(sim: &SimulationConfig, budget: Duration) -> Result<(), ApiError> {
             sim.step_s,
             "raise simulation.step_s (or use the dopri5 integrator)",
         ),
-        IntegratorKind::Dopri5 => (
+        IntegratorKind::Dopri5 | IntegratorKind::Dop853 => (
             "simulation.tolerance",
             sim.tolerance,
             "raise simulation.tolerance",
@@ -163,5 +176,26 @@ mod tests {
         let b = estimate(&s).seconds;
         s.tolerance = 1e-10;
         assert!(estimate(&s).seconds > b);
+    }
+
+    #[test]
+    fn dop853_costs_more_than_dopri5_at_a_tolerance_and_is_refused_by_its_tolerance() {
+        // The measured figures (docs/performance.md, "Integrator choice"): at 1e-6 it takes
+        // 0.6 x the steps of dopri5 at 3.1 x the cost of a step.
+        let mut s = sim();
+        s.tolerance = 1e-6;
+        let dopri5 = estimate(&s).seconds;
+        s.integrator = IntegratorKind::Dop853;
+        let dop853 = estimate(&s).seconds;
+        assert!(dop853 > 1.5 * dopri5, "{dop853} s against {dopri5} s");
+        s.tolerance = 1e-12;
+        s.duration_s = 600.0;
+        let fields: Vec<String> = match check(&s, Duration::from_secs(15 * 60)) {
+            Err(ApiError::OverBudget { errors, .. }) => {
+                errors.iter().map(|e| e.field.clone()).collect()
+            }
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(fields, ["simulation.tolerance", "simulation.duration_s"]);
     }
 }

@@ -57,17 +57,19 @@ impl Modify for BearerAuth {
 }
 
 /// Schema of `model::GearboxConfig`, field by field, from the model itself: the fields and
-/// their types from the reference configuration, which fields may be left out and their
-/// defaults from the deserializer (the reference parsed without each field in turn), and the
-/// ranges, lengths, choices and units from the range table validation checks against
-/// (`model::ranges`). Relations between fields (a film inside its backlash, the meshing
-/// geometry, the output size) are validation's alone and answered as `422`.
+/// their types from the reference configuration with every optional field it leaves out
+/// ([`every_field`]) and the other forms of its enums ([`other_forms`]: a `oneOf`), which
+/// fields may be left out and their defaults from the parser and validation (each field
+/// removed in turn, [`presence`]), and the ranges, lengths, choices and units from the range
+/// table validation checks against (`model::ranges`). Relations between fields (a film inside
+/// its backlash, the meshing geometry, the output size, a measured record's lengths) are
+/// validation's alone and answered as `422`.
 pub struct GearboxConfigSchema;
 
 impl PartialSchema for GearboxConfigSchema {
     fn schema() -> RefOr<Schema> {
-        let reference = model::reference_config();
-        let root = serde_json::to_value(&reference).unwrap_or_default();
+        let reference = serde_json::to_value(model::reference_config()).unwrap_or_default();
+        let root = every_field(reference.clone());
         let mut schema = field_schema(&root, &root, &mut Vec::new());
         if let Schema::Object(object) = &mut schema {
             object.description = Some(
@@ -76,14 +78,112 @@ impl PartialSchema for GearboxConfigSchema {
                  the field names where not SI; ranges are those validation checks."
                     .to_string(),
             );
-            object.examples = vec![root.clone()];
+            object.examples = vec![reference];
         }
         schema.into()
     }
 }
 
-/// The schema of the value at `path` (in `value`, a part of `root`, the reference as JSON).
+/// The reference (as JSON) with the optional fields it leaves out, each at a valid value:
+/// every pair's `pinion_clocking_deg` (not the 6th pair's, which validation refuses: its
+/// pinion is the 4th pair's) and `pinion_inertia_kg_m2` (the reverse pair's is set; the
+/// others' are accepted and left out of the model).
+fn every_field(mut reference: serde_json::Value) -> serde_json::Value {
+    use serde_json::json;
+    let inertia = reference["gear_pairs"]["reverse"]["pinion_inertia_kg_m2"].clone();
+    if let Some(pairs) = reference["gear_pairs"].as_object_mut() {
+        for (id, pair) in pairs {
+            if id != "6th" {
+                pair["pinion_clocking_deg"] = json!(0.0);
+            }
+            if pair.get("pinion_inertia_kg_m2").is_none() {
+                pair["pinion_inertia_kg_m2"] = inertia.clone();
+            }
+        }
+    }
+    reference
+}
+
+/// The forms of a configuration field other than the reference's, for the fields whose type
+/// has several (its schema is their `oneOf`): the lubricant by its viscosity-temperature line
+/// (`LubricantConfig`, exactly one of its two fields), and the measured excitation
+/// (`ExcitationConfig::Measured`, internally tagged by `kind` as serde reads it) by speed or
+/// by angle (exactly one of the two). Each is valid in the reference.
+fn other_forms(field: &str) -> Vec<serde_json::Value> {
+    use serde_json::json;
+    match field {
+        "lubricant" => vec![json!({"viscosity_temperature": {
+            "points": [
+                {"temperature_c": 40.0, "kinematic_viscosity_cst": 68.0},
+                {"temperature_c": 100.0, "kinematic_viscosity_cst": 8.6},
+            ],
+            "density_kg_m3": 870.0,
+            "oil_temperature_c": 60.0,
+        }})],
+        "excitation" => vec![
+            // One period of the firing order at 794.4 rpm: the last sample is the first's.
+            json!({"kind": "measured", "time_s": [0.0, 0.0095, 0.0189, 0.0284, 0.0378],
+                "speed_rpm": [794.4, 823.1, 794.4, 765.7, 794.4]}),
+            json!({"kind": "measured", "time_s": [0.0, 0.01, 0.02, 0.03],
+                "angle_rad": [0.0, 0.832, 1.664, 2.496]}),
+        ],
+        _ => Vec::new(),
+    }
+}
+
+/// The schema of the value at `path` (in `value`, a part of `root`, the reference as JSON):
+/// the `oneOf` of its forms where it has several.
 fn field_schema(
+    root: &serde_json::Value,
+    value: &serde_json::Value,
+    path: &mut Vec<String>,
+) -> Schema {
+    let forms = other_forms(&path.join("."));
+    if forms.is_empty() {
+        return form_schema(root, value, path);
+    }
+    let mut one_of = utoipa::openapi::schema::OneOfBuilder::new()
+        .description(Some(form_description(&path.join("."))));
+    // (No example per form: the fuzzer builds bodies from a nested example with every other
+    // field at its minimum, which breaks the relations between fields.)
+    for form in std::iter::once(value.clone()).chain(forms) {
+        let mut variant = root.clone();
+        if let Some(at) = value_at(&mut variant, path) {
+            *at = form.clone();
+        }
+        one_of = one_of.item(form_schema(&variant, &form, path));
+    }
+    one_of.into()
+}
+
+/// What the forms of a `oneOf` field are.
+fn form_description(field: &str) -> String {
+    match field {
+        "lubricant" => "Exactly one of `viscosity_pa_s` (the dynamic viscosity) or \
+            `viscosity_temperature` (two points of the ASTM D341 line, the density and the oil \
+            temperature)"
+            .into(),
+        _ => "`kind: fourier` (mean speed and engine orders) or `kind: measured` (samples \
+            against `time_s`, strictly increasing: `speed_rpm`, or `angle_rad`, of as many \
+            samples; the record repeats, so a speed record's last sample equals its first)"
+            .into(),
+    }
+}
+
+/// The value at `path` in `doc`; a key ending in `[]` is its list's first item.
+fn value_at<'a>(
+    doc: &'a mut serde_json::Value,
+    path: &[String],
+) -> Option<&'a mut serde_json::Value> {
+    path.iter()
+        .try_fold(doc, |at, key| match key.strip_suffix("[]") {
+            Some(list) => at.get_mut(list)?.get_mut(0),
+            None => at.get_mut(key),
+        })
+}
+
+/// The schema of one form of the value at `path`.
+fn form_schema(
     root: &serde_json::Value,
     value: &serde_json::Value,
     path: &mut Vec<String>,
@@ -102,9 +202,10 @@ fn field_schema(
             for (key, child) in map {
                 path.push(key.clone());
                 let mut schema = field_schema(root, child, path);
-                match default_of(root, path) {
-                    None => object = object.required(key),
-                    Some(default) => {
+                match presence(root, path) {
+                    Presence::Required => object = object.required(key),
+                    Presence::Optional(None) => {}
+                    Presence::Optional(Some(default)) => {
                         if let Schema::Object(o) = &mut schema {
                             o.default = Some(default);
                         }
@@ -116,9 +217,14 @@ fn field_schema(
             object.into()
         }
         Value::Array(items) => {
+            // The items' path: `orders[]` stands for the first item (`value_at`).
+            let mut item_path = path.clone();
+            if let Some(last) = item_path.last_mut() {
+                last.push_str("[]");
+            }
             let item = items.first().map_or_else(
                 || Schema::Object(ObjectBuilder::new().build()),
-                |first| field_schema(root, first, &mut vec![format!("{field}[]")]),
+                |first| field_schema(root, first, &mut item_path),
             );
             let mut array = ArrayBuilder::new().items(
                 utoipa::openapi::schema::ArrayItems::RefOrSchema(Box::new(RefOr::T(item))),
@@ -156,8 +262,7 @@ fn field_schema(
         Value::String(_) => {
             let mut string = ObjectBuilder::new().schema_type(SchemaType::new(Type::String));
             if field == "excitation.kind" {
-                // The tag of the reference's form (`fourier`): the `measured` form's sample
-                // lists are described in docs/configuration.md, not here.
+                // The tag of this form (serde's internal tag): one value per branch.
                 string = string.enum_values(Some([value.as_str().unwrap_or_default()]));
             } else if let Some(values) = choices(&field) {
                 string = string.enum_values(Some(values.iter().copied()));
@@ -173,22 +278,30 @@ fn field_schema(
     }
 }
 
-/// The default the deserializer gives the field at `path` when it is left out of the
-/// reference; `None` when it may not be left out.
-fn default_of(root: &serde_json::Value, path: &[String]) -> Option<serde_json::Value> {
+/// Whether a field may be left out, and then its default.
+enum Presence {
+    /// Without it the document is refused (by the parser or by validation).
+    Required,
+    /// Without it the document is valid; the default the parser gives it, if any (an
+    /// optional field with no default is absent from the parsed configuration).
+    Optional(Option<serde_json::Value>),
+}
+
+/// Whether the field at `path` of `root` (a valid configuration) may be left out: `root`
+/// without it, parsed and validated.
+fn presence(root: &serde_json::Value, path: &[String]) -> Presence {
     let mut doc = root.clone();
-    let (last, parents) = path.split_last()?;
-    let mut at = &mut doc;
-    for p in parents {
-        at = at.get_mut(p)?;
+    let Some((last, parents)) = path.split_last() else {
+        return Presence::Required;
+    };
+    if let Some(parent) = value_at(&mut doc, parents).and_then(|p| p.as_object_mut()) {
+        parent.remove(last);
     }
-    at.as_object_mut()?.remove(last);
-    let parsed = model::GearboxConfig::from_json(&doc.to_string()).ok()?;
-    let mut value = serde_json::to_value(parsed).ok()?;
-    for p in path {
-        value = value.get_mut(p)?.take();
-    }
-    Some(value)
+    let Ok(gearbox) = model::Gearbox::from_json(&doc.to_string()) else {
+        return Presence::Required;
+    };
+    let mut parsed = serde_json::to_value(gearbox.config()).unwrap_or_default();
+    Presence::Optional(value_at(&mut parsed, path).map(|v| v.take()))
 }
 
 impl ToSchema for GearboxConfigSchema {
@@ -233,8 +346,10 @@ impl PartialSchema for StudyRequestSchema {
         ]});
         let base = json!({"$ref": "#/components/schemas/GearboxConfig"});
         let parameters = |items: serde_json::Value| {
+            // Two parameters on one path are refused (model/src/study.rs); the document
+            // cannot say "distinct paths", but it can say "distinct entries".
             json!({"type": "array", "items": items, "minItems": 1,
-                   "maxItems": model::study::MAX_PARAMETERS})
+                   "maxItems": model::study::MAX_PARAMETERS, "uniqueItems": true})
         };
         let mut example = serde_json::to_value(model::reference_config()).unwrap_or_default();
         example["simulation"]["duration_s"] = json!(0.1);

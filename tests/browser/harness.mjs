@@ -2,9 +2,7 @@
 // temporary SQLite database, serving web/), launching Debian's Chromium through
 // playwright-core, and pages that collect every page error and failed request.
 //
-// RATTLE_BIN overrides the binary (default target/debug/rattle); RATTLE_TEST_SERVER=mock
-// runs tests/browser/mock-server.mjs instead (only for working on the page before the
-// service exists).
+// RATTLE_BIN overrides the binary (default target/debug/rattle).
 
 import { spawn } from 'node:child_process';
 import { mkdtempSync, mkdirSync, rmSync, existsSync } from 'node:fs';
@@ -32,11 +30,9 @@ const ARGS = [
 export function startServer(args = []) {
   const tmp = mkdtempSync(join(tmpdir(), 'rattle-browser-'));
   const log = [];
-  const [cmd, argv] = process.env.RATTLE_TEST_SERVER === 'mock'
-    ? [process.execPath, [join(here, 'mock-server.mjs'), '--bin', BIN, '--web', join(root, 'web')]]
-    : [BIN, ['serve', '--addr', '127.0.0.1:0', '--database', `sqlite://${join(tmp, 'rattle.db')}`, '--web-dir', join(root, 'web'), ...args]];
-  if (!existsSync(cmd)) throw new Error(`${cmd} is missing: build it with cargo build -p rattle-server --bin rattle`);
-  const server = spawn(cmd, argv, { cwd: root, stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, RUST_LOG: process.env.RUST_LOG ?? 'info' } });
+  const argv = ['serve', '--addr', '127.0.0.1:0', '--database', `sqlite://${join(tmp, 'rattle.db')}`, '--web-dir', join(root, 'web'), ...args];
+  if (!existsSync(BIN)) throw new Error(`${BIN} is missing: build it with cargo build -p rattle-server --bin rattle`);
+  const server = spawn(BIN, argv, { cwd: root, stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, RUST_LOG: process.env.RUST_LOG ?? 'info' } });
   const stop = async () => {
     if (server.exitCode === null) {
       server.removeAllListeners('exit');

@@ -14,7 +14,8 @@ function schemaAt(doc, path) {
   let s = doc.components.schemas.GearboxConfig;
   for (const part of path.split('.')) {
     const m = part.match(/^([^[]+)((\[\d+\])*)$/);
-    s = s.properties[m[1]];
+    // a field of several forms (oneOf): the form that has the key
+    s = s.properties?.[m[1]] ?? s.oneOf.map((form) => form.properties?.[m[1]]).find(Boolean);
     for (let i = 0; i < (m[2].match(/\[/g) ?? []).length; i += 1) s = s.items;
   }
   return s;

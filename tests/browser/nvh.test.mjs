@@ -4,7 +4,8 @@
 // A-weighted as IEC 61672-1 says), the engine-order axis with the firing harmonics labelled at
 // their orders, the 1/3-octave band levels as bars at the IEC 61260-1 centre frequencies, the
 // resonance list as the summary's, the fine time-frequency map over the spectra's range with
-// levels re the reference in its readout, the wheel angles about their mean rotation (mean 0,
+// levels re the reference in its readout, the Morlet wavelet map on its logarithmic grid (its
+// readout the server's level within 0.01 dB), the wheel angles about their mean rotation (mean 0,
 // the stored angle minus its least-squares line) and the speed in rpm, the impact log (its
 // rows per gear and flank are the metrics' counts; sorting; a click moves the rattle view to
 // the impact) and the audio player answering a RIFF WAV.
@@ -227,7 +228,34 @@ test('levels, orders, bands, resonances, time-frequency map, angles, impact log,
   const cell = fine.level_db[3][40];
   assert.ok(readout.includes(`f = `) && readout.includes(`${cell.toFixed(2)} dB re 1e-6 m/s²`), `readout: ${readout}`);
   assert.match(await page.innerText('#tf-method'), /dB re 1e-6 m\/s²/);
+  assert.equal(await page.getAttribute('#tf-canvas', 'data-frequency-axis'), 'linear');
   await page.locator('section[aria-labelledby="h-tf"]').screenshot({ path: join(shots, 'tf-map.png') });
+
+  // ---- the wavelet map: the server's Morlet levels on its logarithmic grid, same reference
+  await page.selectOption('#tf-transform', 'morlet');
+  await page.waitForSelector('#tf-canvas[data-fine="true"][data-method="morlet"]');
+  const wavelet = await (await context.request.get(`${env.server.base}/api/v1/simulations/${run.id}/time-frequency/accel_x1?transform=morlet`)).json();
+  assert.equal(wavelet.method, 'morlet');
+  assert.equal(Number(await page.getAttribute('#tf-canvas', 'data-cells')), wavelet.time_s.length * wavelet.frequency_hz.length);
+  assert.equal(Number(await page.getAttribute('#tf-canvas', 'data-top-hz')), wavelet.frequency_hz.at(-1));
+  assert.equal(await page.getAttribute('#tf-canvas', 'data-frequency-axis'), 'log', 'equal ratios: a logarithmic frequency axis');
+  assert.equal(wavelet.label, fine.label, 'the same reference as the STFT map');
+  await page.focus('#tf-canvas');
+  for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
+  for (let i = 0; i < 120; i++) await page.keyboard.press('ArrowUp');
+  const waveletReadout = await page.innerText('section[aria-labelledby="h-tf"] .readout');
+  const m = waveletReadout.match(/f = ([\d.]+) Hz: (-?[\d.]+) dB re 1e-6 m\/s²/);
+  assert.ok(m, `readout: ${waveletReadout}`);
+  const waveletCell = wavelet.level_db[5][120];
+  assert.ok(Number.isFinite(waveletCell), `cell [5][120]: ${waveletCell}`);
+  assert.ok(Math.abs(Number(m[2]) - waveletCell) <= 0.01, `readout ${m[2]} dB, the server's ${waveletCell} dB`);
+  assert.ok(Math.abs(Number(m[1]) / wavelet.frequency_hz[120] - 1) < 1e-4, `readout at ${m[1]} Hz, row 120 at ${wavelet.frequency_hz[120]} Hz`);
+  assert.match(await page.innerText('#tf-method'), /Morlet wavelet, ω0 = 16, 256 frequencies with equal ratios/);
+  await page.locator('section[aria-labelledby="h-tf"]').screenshot({ path: join(shots, 'tf-wavelet.png') });
+  // and back: the STFT map again (from the page's cache)
+  await page.selectOption('#tf-transform', 'stft');
+  await page.waitForSelector('#tf-canvas[data-fine="true"][data-method="stft"]');
+  assert.equal(Number(await page.getAttribute('#tf-canvas', 'data-cells')), fine.time_s.length * fine.frequency_hz.length);
 
   // ---- angles about the mean rotation, speeds in rpm
   await page.selectOption('#history-group', 'vibration');

@@ -3,9 +3,8 @@
 //
 //   node --test tests/browser/          (after `npm ci` here and in web/, and cargo build)
 //
-// RATTLE_BIN overrides the binary (default target/debug/rattle); RATTLE_TEST_SERVER=mock
-// runs tests/browser/mock-server.mjs instead (only for working on the page before the
-// service exists). Screenshots of the result view go to tests/browser/artifacts/.
+// RATTLE_BIN overrides the binary (default target/debug/rattle). Screenshots of the result
+// view go to tests/browser/artifacts/.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';

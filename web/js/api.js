@@ -287,10 +287,12 @@ export function audioUrl(id, channel, aWeighting = false) {
 }
 
 /**
- * GET /api/v1/simulations/{id}/time-frequency/{name}: the channel's time-frequency map on the
- * fine grid, as levels in dB re the channel's reference (`{time_s, frequency_hz, level_db,
- * reference, label, ...}`), computed by the model on demand.
+ * GET /api/v1/simulations/{id}/time-frequency/{name}?transform=: the channel's time-frequency
+ * map, as levels in dB re the channel's reference (`{time_s, frequency_hz, level_db,
+ * reference, label, ...}`), computed by the model on demand: `stft` (default, the fine
+ * short-time FFT grid) or `morlet` (the wavelet map on a logarithmic frequency grid).
  */
-export function timeFrequency(id, name, opts) {
-  return request('GET', `simulations/${encodeURIComponent(id)}/time-frequency/${encodeURIComponent(name)}`, opts);
+export function timeFrequency(id, name, transform = 'stft', opts) {
+  const q = new URLSearchParams({ transform });
+  return request('GET', `simulations/${encodeURIComponent(id)}/time-frequency/${encodeURIComponent(name)}?${q}`, opts);
 }

@@ -372,13 +372,20 @@ function errorText(job) {
   return unitsText(typeof e === 'string' ? e : e.message ?? e.detail ?? JSON.stringify(e));
 }
 
+/** Job statuses after which a run changes no more. */
+const TERMINAL = new Set(['succeeded', 'failed', 'cancelled', 'expired']);
+
 async function cancelRun() {
   const w = state.watching;
   if (!w) return;
   $('cancel-run').disabled = true;
   try {
     await api.cancel(w.id);
-    $('run-percent').textContent = 'cancelling…';
+    // The poll may have seen the run end while the cancel was answered: keep its status.
+    const bar = $('run-status');
+    if (bar.dataset.state !== 'done' && !TERMINAL.has(bar.dataset.status)) {
+      $('run-percent').textContent = 'cancelling…';
+    }
   } catch (err) {
     $('cancel-run').disabled = false;
     if (err.status === 401) {

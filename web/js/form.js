@@ -75,6 +75,8 @@ function schemaLimits(schema, path = '', out = new Map()) {
     schemaLimits(child, path ? `${path}.${key}` : key, out);
   }
   if (schema.items) schemaLimits(schema.items, `${path}[]`, out);
+  // A field of several forms (the lubricant, the excitation): the limits of each form's fields.
+  for (const form of schema.oneOf ?? []) schemaLimits(form, path, out);
   const low = schema.minimum ?? schema.exclusiveMinimum;
   if ((schema.type === 'number' || schema.type === 'integer') && (low != null || schema.maximum != null)) {
     out.set(path, { min: low, max: schema.maximum, minExclusive: schema.exclusiveMinimum != null });

@@ -160,6 +160,7 @@ export class HeatMap {
     ctx.textAlign = 'right';
     ctx.textBaseline = 'middle';
     const logF = isLogSpaced(fr);
+    c.dataset.frequencyAxis = logF ? 'log' : 'linear';
     for (const v of logF ? logTicks(fr[0], fr[nf - 1]) : ticks(fr[0], fr[nf - 1], 6)) {
       const y = f.top + f.height - ((indexOf(fr, v) + 0.5) / nf) * f.height;
       ctx.fillRect(f.left - 4, y, 4, 1);

@@ -567,19 +567,28 @@ export class ResultView {
     const canvas = h('canvas', { id: 'tf-canvas', class: 'heatmap', 'aria-label': 'Time-frequency map; arrow keys move the readout cursor' });
     const method = h('p', { class: 'hint', id: 'tf-method' });
     // the summary's coarse map at once, then the fine map of GET .../time-frequency/{name}
-    // (levels in dB re the channel's reference, computed by the model on demand)
+    // (levels in dB re the channel's reference, computed by the model on demand): the
+    // short-time FFT's, or the Morlet wavelet map on its logarithmic frequency grid
     this.fineMaps ??= new Map();
+    this.tfTransform ??= 'stft';
+    const settings = (map) => map.method === 'morlet'
+      ? `Morlet wavelet, ω0 = ${fmt(map.omega0, 3)}, ${map.frequency_hz.length} frequencies with equal ratios (logarithmic axis)`
+      : `Hann frames of ${map.window_len} samples, ${fmt(map.resolution_hz, 4)} Hz apart, every ${map.hop} samples`;
     const describe = (map, fine) => {
-      const grid = `${map.time_s.length} × ${map.frequency_hz.length} cells, 0 – ${fmt(map.frequency_hz.at(-1), 5)} Hz`;
+      const grid = `${map.time_s.length} × ${map.frequency_hz.length} cells, ${fmt(map.frequency_hz[0], 4)} – ${fmt(map.frequency_hz.at(-1), 5)} Hz`;
       method.textContent = fine
-        ? `Method: ${map.method} (Hann frames of ${map.window_len} samples, ${fmt(map.resolution_hz, 4)} Hz apart, every ${map.hop} samples), ${grid}; levels of the peak amplitude in ${refText(map)} (${map.reference_source ?? 'ISO 1683'}), coloured from the map's largest level down.`
+        ? `Method: ${map.method} (${settings(map)}), ${grid}; levels of the peak amplitude in ${refText(map)} (${map.reference_source ?? 'ISO 1683'}), coloured from the map's largest level down.`
         : `${map.method ? `Method: ${map.method}, ` : ''}coarse overview (${grid}, relative to its largest value)${this.meta?.id ? '; loading the fine map…' : '.'}`;
       canvas.dataset.fine = String(fine);
+      canvas.dataset.method = map.method ?? '';
     };
     const load = async () => {
       const channel = this.tfChannel;
+      const transform = this.tfTransform;
+      const key = `${transform}:${channel}`;
+      const current = () => this.tfChannel === channel && this.tfTransform === transform && this.heat.canvas === canvas;
       const coarse = maps[channel];
-      const cached = this.fineMaps.get(channel);
+      const cached = this.fineMaps.get(key);
       if (cached) {
         describe(cached, true);
         this.heat.setMap(cached, channel);
@@ -592,26 +601,35 @@ export class ResultView {
       if (!this.tfSeen) {
         await new Promise((resolve) => whenVisible(canvas, resolve));
         this.tfSeen = true;
-        if (this.tfChannel !== channel || this.heat.canvas !== canvas) return;
+        if (!current()) return;
       }
       let fine;
       try {
-        fine = await api.timeFrequency(this.meta.id, channel);
+        fine = await api.timeFrequency(this.meta.id, channel, transform);
       } catch (err) {
-        method.textContent = `${method.textContent.replace(/; loading the fine map…$/, '.')} The fine map cannot be loaded: ${err.message}`;
+        if (current()) method.textContent = `${method.textContent.replace(/; loading the fine map…$/, '.')} The fine map cannot be loaded: ${err.message}`;
         return;
       }
-      this.fineMaps.set(channel, fine);
-      if (this.tfChannel !== channel || this.heat.canvas !== canvas) return;
+      this.fineMaps.set(key, fine);
+      if (!current()) return;
       describe(fine, true);
       this.heat.setMap(fine, channel);
     };
+    // exports are named after the map drawn (the wavelet's once it is loaded)
+    const wavelet = () => canvas.dataset.method === 'morlet';
+    const exportName = () => fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}${wavelet() ? '-morlet' : ''}`);
+    const exportTitle = () => `Time-frequency map, ${this.tfChannel}${wavelet() ? ' (Morlet wavelet)' : ''}`;
     box.replaceChildren(
       h('div', { class: 'controls' },
         h('label', {}, 'Channel ', h('select', {
           id: 'tf-channel',
           onchange: (e) => { this.tfChannel = e.target.value; load(); },
         }, channels.map((c) => h('option', { value: c, selected: c === this.tfChannel }, c)))),
+        h('label', {}, 'Transform ', h('select', {
+          id: 'tf-transform',
+          title: 'Short-time FFT (equal frequency steps) or Morlet wavelet (equal frequency ratios, as the paper\'s measured maps)',
+          onchange: (e) => { this.tfTransform = e.target.value; load(); },
+        }, [['stft', 'STFT'], ['morlet', 'Wavelet (Morlet)']].map(([v, text]) => h('option', { value: v, selected: v === this.tfTransform }, text)))),
         h('label', {}, 'Range ', h('select', {
           onchange: (e) => this.heat.setRange(Number(e.target.value)),
         }, [40, 60, 80, 100].map((d) => h('option', { value: d, selected: d === 60 }, `${d} dB`))))),
@@ -619,11 +637,11 @@ export class ResultView {
       h('div', { class: 'zoom-buttons', role: 'toolbar', 'aria-label': 'Export the time-frequency map' },
         h('button', {
           type: 'button', class: 'small', id: 'tf-png',
-          onclick: async () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.png`, await canvasPng(canvas, { title: `Time-frequency map, ${this.tfChannel}` }), 'image/png'),
+          onclick: async () => download(`${exportName()}.png`, await canvasPng(canvas, { title: exportTitle() }), 'image/png'),
         }, 'PNG'),
         h('button', {
           type: 'button', class: 'small', id: 'tf-svg',
-          onclick: () => download(`${fileName(`rattle-${this.meta?.id ?? ''}-tf-${this.tfChannel}`)}.svg`, heatMapSvg(this.fineMaps.get(this.tfChannel) ?? maps[this.tfChannel], { range: this.heat.range, title: `Time-frequency map, ${this.tfChannel}` }), 'image/svg+xml'),
+          onclick: () => download(`${exportName()}.svg`, heatMapSvg(this.fineMaps.get(`${this.tfTransform}:${this.tfChannel}`) ?? maps[this.tfChannel], { range: this.heat.range, title: exportTitle() }), 'image/svg+xml'),
         }, 'SVG')),
       readout, method);
     this.heat = new HeatMap(canvas, readout);

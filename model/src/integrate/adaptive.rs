@@ -53,6 +53,18 @@ pub struct AdaptiveSettings {
     pub min_step: f64,
     /// First step tried, s.
     pub initial_step: f64,
+    /// The embedded pair.
+    pub pair: PairKind,
+}
+
+/// Which embedded pair [`integrate`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PairKind {
+    /// Dormand-Prince 5(4), this module's pair.
+    #[default]
+    Dopri5,
+    /// Dormand-Prince 8(5,3), [`super::dop853`].
+    Dop853,
 }
 
 impl AdaptiveSettings {
@@ -65,7 +77,13 @@ impl AdaptiveSettings {
             max_step: 1e-4,
             min_step: 1e-14,
             initial_step: 1e-7,
+            pair: PairKind::Dopri5,
         }
+    }
+
+    /// The same settings with the pair `pair`.
+    pub fn with_pair(self, pair: PairKind) -> AdaptiveSettings {
+        AdaptiveSettings { pair, ..self }
     }
 }
 
@@ -107,11 +125,136 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// A state of the first-order form: (q, v).
-type Pair<const N: usize> = (SVector<f64, N>, SVector<f64, N>);
+/// A state of the first-order form, (q, v), or its derivative, (v, a).
+pub(super) type Pair<const N: usize> = (SVector<f64, N>, SVector<f64, N>);
 
-/// Integrates from (t0, q0, v0) to t_end with Dormand-Prince 5(4), reporting each accepted
-/// step with its continuous extension to `observer`.
+/// The right-hand side y' = (v, M^-1 F(t, q, v)) of the first-order form, counting its
+/// evaluations.
+pub(super) struct Rhs<'s, const N: usize, S: Dynamics<N>> {
+    system: &'s S,
+    inv_mass: SVector<f64, N>,
+    evaluations: u64,
+    /// Receives the films and forces of the inner stages.
+    scratch: Evaluation<N>,
+}
+
+impl<const N: usize, S: Dynamics<N>> Rhs<'_, N, S> {
+    /// y' at (t, y), with the evaluation's films and forces left in `out`.
+    #[inline]
+    pub(super) fn at(&mut self, t: f64, y: &Pair<N>, out: &mut Evaluation<N>) -> Pair<N> {
+        self.system.evaluate(t, &y.0, &y.1, false, out);
+        self.evaluations += 1;
+        (y.1, out.force.component_mul(&self.inv_mass))
+    }
+
+    /// y' at (t, y) of an inner stage, whose films nobody reads.
+    #[inline]
+    pub(super) fn stage(&mut self, t: f64, y: &Pair<N>) -> Pair<N> {
+        self.system
+            .evaluate(t, &y.0, &y.1, false, &mut self.scratch);
+        self.evaluations += 1;
+        (y.1, self.scratch.force.component_mul(&self.inv_mass))
+    }
+}
+
+/// `y0 + dt sum_i a_i k_i`: a stage's state from the earlier stages' derivatives.
+#[inline]
+pub(super) fn combine<const N: usize>(y0: &Pair<N>, dt: f64, terms: &[(f64, &Pair<N>)]) -> Pair<N> {
+    let mut y = *y0;
+    for (a, k) in terms {
+        y.0.axpy(dt * a, &k.0, 1.0);
+        y.1.axpy(dt * a, &k.1, 1.0);
+    }
+    y
+}
+
+/// The error norm of the module docs before the division by tol L: lengths through the
+/// system's length scale, velocities times tau.
+pub(super) struct Norm<const N: usize> {
+    scale: SVector<f64, N>,
+    tau: f64,
+}
+
+impl<const N: usize> Norm<N> {
+    /// The largest scaled component of a difference of states.
+    pub(super) fn max(&self, e: &Pair<N>) -> f64 {
+        let mut err: f64 = 0.0;
+        for i in 0..N {
+            err = err
+                .max((e.0[i] * self.scale[i]).abs())
+                .max((self.tau * e.1[i] * self.scale[i]).abs());
+        }
+        err
+    }
+
+    /// Hairer's estimate of the spectral radius rho = |k_b - k_a| / |y_b - y_a| from two
+    /// stages at one point in time, in the scaled norm; 0 when the two states coincide.
+    pub(super) fn spectral_radius(
+        &self,
+        (ka, kb): (&Pair<N>, &Pair<N>),
+        (ya, yb): (&Pair<N>, &Pair<N>),
+    ) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..N {
+            let s = self.scale[i];
+            let dq = (kb.0[i] - ka.0[i]) * s;
+            let dv = (kb.1[i] - ka.1[i]) * s * self.tau;
+            num += dq * dq + dv * dv;
+            let yq = (yb.0[i] - ya.0[i]) * s;
+            let yv = (yb.1[i] - ya.1[i]) * s * self.tau;
+            den += yq * yq + yv * yv;
+        }
+        if den > 0.0 { (num / den).sqrt() } else { 0.0 }
+    }
+}
+
+/// One trial step of an embedded pair.
+pub(super) struct Trial<const N: usize> {
+    /// The state at the step's end.
+    pub(super) y1: Pair<N>,
+    /// y' there: the first stage of the next step (both pairs are "first same as last").
+    pub(super) k_end: Pair<N>,
+    /// The error norm ([`Norm`]) of the step.
+    pub(super) error: f64,
+    /// dt times the pair's estimate of the spectral radius.
+    pub(super) stiffness: f64,
+}
+
+/// An embedded explicit Runge-Kutta pair, as [`drive`] runs it.
+pub(super) trait EmbeddedPair<const N: usize> {
+    /// The step-size controller's constants.
+    const CONTROL: ControlConstants;
+    /// Where the method's stability region meets the negative real axis: a step with
+    /// dt rho beyond it counts as [`SolverStats::stiff_steps`].
+    const STABILITY_BOUNDARY: f64;
+
+    /// A trial step of length `dt` from (t, y0) with y'(t) = `k1`, ending at `t1` (`times`
+    /// = (t, dt, t1)); the
+    /// films and forces of the end state are left in `end`.
+    fn attempt<S: Dynamics<N>>(
+        &mut self,
+        rhs: &mut Rhs<'_, N, S>,
+        norm: &Norm<N>,
+        times: (f64, f64, f64),
+        y0: &Pair<N>,
+        k1: &Pair<N>,
+        end: &mut Evaluation<N>,
+    ) -> Trial<N>;
+
+    /// The continuous extension of the step just accepted, from the stages of the last
+    /// attempt and any further evaluations the pair's extension needs.
+    fn dense<S: Dynamics<N>>(
+        &mut self,
+        rhs: &mut Rhs<'_, N, S>,
+        times: (f64, f64),
+        y0: &Pair<N>,
+        trial: &Trial<N>,
+    ) -> Dense<'_, N>;
+}
+
+/// Integrates from (t0, q0, v0) to t_end with the embedded pair of `settings` (Dormand-Prince
+/// 5(4) unless told otherwise), reporting each accepted step with its continuous extension
+/// to `observer`.
 pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
     system: &S,
     t0: f64,
@@ -121,39 +264,69 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
     settings: &AdaptiveSettings,
     observer: &mut O,
 ) -> Result<SolverStats, SimulationError> {
-    let inv_mass = system.mass().map(|m| 1.0 / m);
-    let scale = system.length_scale();
+    let span = (t0, t_end);
+    match settings.pair {
+        PairKind::Dopri5 => drive(
+            &mut Dopri5::default(),
+            system,
+            span,
+            (q0, v0),
+            settings,
+            observer,
+        ),
+        PairKind::Dop853 => {
+            let mut pair = super::dop853::Dop853::default();
+            drive(&mut pair, system, span, (q0, v0), settings, observer)
+        }
+    }
+}
+
+/// The step loop of the embedded pairs: trial steps; rejections (an error above 1, or a
+/// negative film or non-finite error, then the step is quartered); the PI controller; the
+/// stiffness count; and the report of each accepted step with the pair's continuous
+/// extension.
+pub(super) fn drive<const N: usize, S, O, P>(
+    pair: &mut P,
+    system: &S,
+    (t0, t_end): (f64, f64),
+    (q0, v0): Pair<N>,
+    settings: &AdaptiveSettings,
+    observer: &mut O,
+) -> Result<SolverStats, SimulationError>
+where
+    S: Dynamics<N>,
+    O: StepObserver<N>,
+    P: EmbeddedPair<N>,
+{
+    let norm = Norm {
+        scale: system.length_scale(),
+        tau: settings.velocity_time,
+    };
     let floor = system.film_floor();
-    let tau = settings.velocity_time;
     let inv_tol = 1.0 / (settings.tolerance * settings.displacement_scale);
     let mut stats = SolverStats {
         smallest_step_s: f64::INFINITY,
         ..SolverStats::default()
     };
-    let mut eval = Evaluation::<N>::default();
-    let accel = |t: f64, y: &Pair<N>, out: &mut Evaluation<N>, stats: &mut SolverStats| {
-        system.evaluate(t, &y.0, &y.1, false, out);
-        stats.force_evaluations += 1;
-        out.force.component_mul(&inv_mass)
+    let mut rhs = Rhs {
+        system,
+        inv_mass: system.mass().map(|m| 1.0 / m),
+        evaluations: 0,
+        scratch: Evaluation::default(),
     };
+    let mut end_eval = Evaluation::<N>::default();
+    // k1 = (v, a), the first stage's derivative.
+    let mut k1 = rhs.at(t0, &(q0, v0), &mut end_eval);
     let mut state = StepState {
         t: t0,
         q: q0,
         v: v0,
-        a: accel(t0, &(q0, v0), &mut eval, &mut stats),
+        a: k1.1,
     };
     state.check_finite("the initial acceleration")?;
-    let film_count = eval.film_count;
+    let film_count = end_eval.film_count;
     let mut dt = settings.initial_step.min(settings.max_step);
-    let mut controller = Controller {
-        fac_old: 1e-4,
-        last_rejected: false,
-    };
-    let mut end_eval = Evaluation::<N>::default();
-    let mut scratch = Evaluation::<N>::default();
-    let mut reason = String::new();
-    // k_i = (v_i, a_i), the stage derivatives.
-    let mut k1: Pair<N> = (state.v, state.a);
+    let mut controller = Controller::new(P::CONTROL);
     while t_end - state.t > 1e-15 * t_end.abs().max(1.0) {
         dt = dt.clamp(settings.min_step, settings.max_step);
         let last = dt >= t_end - state.t;
@@ -162,42 +335,22 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
         }
         let t = state.t;
         let y0 = (state.q, state.v);
-        let stage = |c: &[(f64, &Pair<N>)]| -> Pair<N> {
-            let mut y = y0;
-            for (a, k) in c {
-                y.0.axpy(dt * a, &k.0, 1.0);
-                y.1.axpy(dt * a, &k.1, 1.0);
-            }
-            y
-        };
-        let y2 = stage(&[(A21, &k1)]);
-        let k2 = (y2.1, accel(t + C2 * dt, &y2, &mut scratch, &mut stats));
-        let y3 = stage(&[(A31, &k1), (A32, &k2)]);
-        let k3 = (y3.1, accel(t + C3 * dt, &y3, &mut scratch, &mut stats));
-        let y4 = stage(&[(A41, &k1), (A42, &k2), (A43, &k3)]);
-        let k4 = (y4.1, accel(t + C4 * dt, &y4, &mut scratch, &mut stats));
-        let y5 = stage(&[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]);
-        let k5 = (y5.1, accel(t + C5 * dt, &y5, &mut scratch, &mut stats));
-        let y6 = stage(&[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
         let t1 = if last { t_end } else { t + dt };
-        let k6 = (y6.1, accel(t1, &y6, &mut scratch, &mut stats));
-        let y1 = stage(&[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
-        let k7 = (y1.1, accel(t1, &y1, &mut end_eval, &mut stats));
-        let err = scaled_error(&[&k1, &k3, &k4, &k5, &k6, &k7], dt, &scale, tau) * inv_tol;
+        let trial = pair.attempt(&mut rhs, &norm, (t, dt, t1), &y0, &k1, &mut end_eval);
+        let err = trial.error * inv_tol;
         let negative_film = end_eval.films[..film_count].iter().position(|f| f.h <= 0.0);
-        if let Some(i) = negative_film {
-            reason = format!(
-                "film {i} would become negative (h = {:.3e} m) at t = {t1:.6e} s",
-                end_eval.films[i].h
-            );
-        } else if !err.is_finite() {
-            reason = format!("non-finite error estimate at t = {t1:.6e} s");
-        }
         if negative_film.is_some() || !err.is_finite() {
             stats.rejected_steps += 1;
             controller.last_rejected = true;
             dt *= 0.25;
             if dt < settings.min_step {
+                let reason = match negative_film {
+                    Some(i) => format!(
+                        "film {i} would become negative (h = {:.3e} m) at t = {t1:.6e} s",
+                        end_eval.films[i].h
+                    ),
+                    None => format!("non-finite error estimate at t = {t1:.6e} s"),
+                };
                 return Err(SimulationError::StepSizeTooSmall {
                     time: t,
                     step: dt,
@@ -220,46 +373,50 @@ pub fn integrate<const N: usize, S: Dynamics<N>, O: StepObserver<N>>(
             }
             continue;
         }
-        if stiffness_estimate((&k6, &k7), (&y6, &y1), &scale, tau) * dt > 3.25 {
+        if trial.stiffness > P::STABILITY_BOUNDARY {
             stats.stiff_steps += 1;
         }
-        let rq = dense_coefficients(
-            &y0.0,
-            &y1.0,
-            [&k1.0, &k2.0, &k3.0, &k4.0, &k5.0, &k6.0, &k7.0],
-            dt,
-        );
-        let rv = dense_coefficients(
-            &y0.1,
-            &y1.1,
-            [&k1.1, &k2.1, &k3.1, &k4.1, &k5.1, &k6.1, &k7.1],
-            dt,
-        );
         let next = StepState {
             t: t1,
-            q: y1.0,
-            v: y1.1,
-            a: k7.1,
+            q: trial.y1.0,
+            v: trial.y1.1,
+            a: trial.k_end.1,
         };
+        let dense = pair.dense(&mut rhs, (t, dt), &y0, &trial);
         let step = Step {
             prev: &state,
             next: &next,
-            dense: Dense::Quartic { q: &rq, v: &rv },
+            dense,
         };
         accept_step(&step, dt, &end_eval, floor, &mut stats, observer)?;
         state = next;
-        k1 = k7;
+        k1 = trial.k_end;
         dt /= controller.accepted(err);
-        reason.clear();
     }
+    stats.force_evaluations = rhs.evaluations;
     if stats.steps == 0 {
         stats.smallest_step_s = 0.0;
     }
     Ok(stats)
 }
 
-/// The PI step-size controller of DOPRI5 (exponents 0.2 - 0.75 beta and beta, safety 0.9).
+/// The constants of a pair's PI step-size controller (Hairer's DOPRI5 and DOP853 codes):
+/// the next step is dt / fac with fac = err^expo / err_old^beta / 0.9, kept within
+/// [smallest_divisor, largest_divisor].
+pub(super) struct ControlConstants {
+    /// The exponent of the last error.
+    pub(super) expo: f64,
+    /// The exponent of the last accepted error (0: a pure I controller).
+    pub(super) beta: f64,
+    /// The largest divisor (the step shrinks at most by this factor).
+    pub(super) largest_divisor: f64,
+    /// The smallest divisor (the step grows at most by its inverse).
+    pub(super) smallest_divisor: f64,
+}
+
+/// The PI step-size controller.
 struct Controller {
+    constants: ControlConstants,
     /// The error of the last accepted step (at least 1e-4).
     fac_old: f64,
     /// Whether the last attempt was rejected (then the step may not grow).
@@ -267,21 +424,28 @@ struct Controller {
 }
 
 impl Controller {
-    const BETA: f64 = 0.04;
-    const EXPO: f64 = 0.2 - Self::BETA * 0.75;
     const SAFETY: f64 = 0.9;
 
-    /// The divisor of the step after a rejection with error `err` > 1 (at most 5).
-    fn rejected(&mut self, err: f64) -> f64 {
-        self.last_rejected = true;
-        (err.powf(Self::EXPO) / Self::SAFETY).min(5.0)
+    fn new(constants: ControlConstants) -> Controller {
+        Controller {
+            constants,
+            fac_old: 1e-4,
+            last_rejected: false,
+        }
     }
 
-    /// The divisor of the step after an accepted step with error `err` <= 1 (0.2 to 10 x
-    /// growth, no growth right after a rejection).
+    /// The divisor of the step after a rejection with error `err` > 1.
+    fn rejected(&mut self, err: f64) -> f64 {
+        self.last_rejected = true;
+        (err.powf(self.constants.expo) / Self::SAFETY).min(self.constants.largest_divisor)
+    }
+
+    /// The divisor of the step after an accepted step with error `err` <= 1 (no growth right
+    /// after a rejection).
     fn accepted(&mut self, err: f64) -> f64 {
-        let fac =
-            (err.powf(Self::EXPO) / self.fac_old.powf(Self::BETA) / Self::SAFETY).clamp(0.1, 5.0);
+        let c = &self.constants;
+        let fac = (err.powf(c.expo) / self.fac_old.powf(c.beta) / Self::SAFETY)
+            .clamp(c.smallest_divisor, c.largest_divisor);
         self.fac_old = err.max(1e-4);
         let grow = if self.last_rejected {
             fac.max(1.0)
@@ -293,48 +457,102 @@ impl Controller {
     }
 }
 
-/// The error norm of the module docs before the division by tol L: the largest scaled
-/// component of the difference between the 5th- and embedded 4th-order solutions,
-/// dt sum_i E_i k_i over the stages `k` = k1, k3, k4, k5, k6, k7.
-fn scaled_error<const N: usize>(
-    k: &[&Pair<N>; 6],
-    dt: f64,
-    scale: &SVector<f64, N>,
-    tau: f64,
-) -> f64 {
-    let mut e = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros());
-    for (c, k) in [E1, E3, E4, E5, E6, E7].into_iter().zip(k) {
-        e.0.axpy(dt * c, &k.0, 1.0);
-        e.1.axpy(dt * c, &k.1, 1.0);
-    }
-    let mut err: f64 = 0.0;
-    for i in 0..N {
-        err = err
-            .max((e.0[i] * scale[i]).abs())
-            .max((tau * e.1[i] * scale[i]).abs());
-    }
-    err
+/// What a pair keeps between its attempt and its continuous extension: the K stage
+/// derivatives of the last attempt (k[i] is stage i + 1) and the R coefficients of the
+/// extension of the coordinates and of the velocities over the last accepted step.
+pub(super) struct Stages<const N: usize, const K: usize, const R: usize> {
+    pub(super) k: [Pair<N>; K],
+    pub(super) r: ([SVector<f64, N>; R], [SVector<f64, N>; R]),
 }
 
-/// DOPRI5's estimate of the spectral radius rho = |k7 - k6| / |y7 - y6| from the last two
-/// stages (same point in time), in the scaled norm; 0 when the two states coincide.
-fn stiffness_estimate<const N: usize>(
-    (k6, k7): (&Pair<N>, &Pair<N>),
-    (y6, y7): (&Pair<N>, &Pair<N>),
-    scale: &SVector<f64, N>,
-    tau: f64,
-) -> f64 {
-    let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..N {
-        let s = scale[i];
-        let dq = (k7.0[i] - k6.0[i]) * s;
-        let dv = (k7.1[i] - k6.1[i]) * s * tau;
-        num += dq * dq + dv * dv;
-        let yq = (y7.0[i] - y6.0[i]) * s;
-        let yv = (y7.1[i] - y6.1[i]) * s * tau;
-        den += yq * yq + yv * yv;
+impl<const N: usize, const K: usize, const R: usize> Default for Stages<N, K, R> {
+    fn default() -> Self {
+        let zero = SVector::zeros();
+        Stages {
+            k: [(zero, zero); K],
+            r: ([zero; R], [zero; R]),
+        }
     }
-    if den > 0.0 { (num / den).sqrt() } else { 0.0 }
+}
+
+/// Dormand-Prince 5(4): six stages and Hairer's five coefficients of its extension.
+#[derive(Default)]
+struct Dopri5<const N: usize>(Stages<N, 6, 5>);
+
+impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
+    const CONTROL: ControlConstants = ControlConstants {
+        expo: 0.2 - 0.04 * 0.75,
+        beta: 0.04,
+        largest_divisor: 5.0,
+        smallest_divisor: 0.1,
+    };
+    const STABILITY_BOUNDARY: f64 = 3.25;
+
+    fn attempt<S: Dynamics<N>>(
+        &mut self,
+        rhs: &mut Rhs<'_, N, S>,
+        norm: &Norm<N>,
+        (t, dt, t1): (f64, f64, f64),
+        y0: &Pair<N>,
+        k1: &Pair<N>,
+        end: &mut Evaluation<N>,
+    ) -> Trial<N> {
+        let k1 = *k1;
+        let stage = |c: &[(f64, &Pair<N>)]| combine(y0, dt, c);
+        let k2 = rhs.stage(t + C2 * dt, &stage(&[(A21, &k1)]));
+        let k3 = rhs.stage(t + C3 * dt, &stage(&[(A31, &k1), (A32, &k2)]));
+        let k4 = rhs.stage(t + C4 * dt, &stage(&[(A41, &k1), (A42, &k2), (A43, &k3)]));
+        let y5 = stage(&[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]);
+        let k5 = rhs.stage(t + C5 * dt, &y5);
+        let y6 = stage(&[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
+        let k6 = rhs.stage(t1, &y6);
+        let y1 = stage(&[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+        let k7 = rhs.at(t1, &y1, end);
+        // The difference of the 5th- and embedded 4th-order solutions, dt sum_i E_i k_i.
+        let e = [
+            (E1, &k1),
+            (E3, &k3),
+            (E4, &k4),
+            (E5, &k5),
+            (E6, &k6),
+            (E7, &k7),
+        ];
+        let zero = SVector::zeros();
+        let error = norm.max(&combine(&(zero, zero), dt, &e));
+        let stiffness = dt * norm.spectral_radius((&k6, &k7), (&y6, &y1));
+        self.0.k = [k1, k2, k3, k4, k5, k6];
+        Trial {
+            y1,
+            k_end: k7,
+            error,
+            stiffness,
+        }
+    }
+
+    fn dense<S: Dynamics<N>>(
+        &mut self,
+        _rhs: &mut Rhs<'_, N, S>,
+        (_, dt): (f64, f64),
+        y0: &Pair<N>,
+        trial: &Trial<N>,
+    ) -> Dense<'_, N> {
+        let Stages { k, r } = &mut self.0;
+        let [k1, k2, k3, k4, k5, k6] = k;
+        let k7 = &trial.k_end;
+        r.0 = dense_coefficients(
+            &y0.0,
+            &trial.y1.0,
+            [&k1.0, &k2.0, &k3.0, &k4.0, &k5.0, &k6.0, &k7.0],
+            dt,
+        );
+        r.1 = dense_coefficients(
+            &y0.1,
+            &trial.y1.1,
+            [&k1.1, &k2.1, &k3.1, &k4.1, &k5.1, &k6.1, &k7.1],
+            dt,
+        );
+        Dense::Quartic { q: &r.0, v: &r.1 }
+    }
 }
 
 /// Coefficients r0..r4 of Hairer's continuous extension (contd5) of one component block over

@@ -1,11 +1,13 @@
 //! Time integration of M a = F(t, q, v).
 //!
 //! [`newmark`] is the paper's linear acceleration method; [`adaptive`] the error-controlled
-//! Dormand-Prince 5(4) pair with its dense output. Integrators report every accepted step to
+//! Dormand-Prince 5(4) pair with its dense output, and [`dop853`] the 8th-order pair of the
+//! same authors in the same step loop. Integrators report every accepted step to
 //! a [`StepObserver`] as a [`Step`], which carries the step's own interpolant; the observer
 //! samples the output with it, accumulates metrics and may stop the run.
 
 pub mod adaptive;
+pub mod dop853;
 pub mod newmark;
 
 /// The old path of [`crate::batch`] (batches run whole simulations, above the integrators),
@@ -81,6 +83,36 @@ pub enum Dense<'a, const N: usize> {
         /// Coefficients r0..r4 of the velocities.
         v: &'a [SVector<f64, N>; 5],
     },
+    /// The same alternating form with eight coefficients, Hairer's DOP853 extension:
+    /// y(theta) = r0 + theta (r1 + (1 - theta) (r2 + theta (r3 + (1 - theta) (r4 + theta (r5
+    /// + (1 - theta) (r6 + theta r7)))))).
+    Septic {
+        /// Coefficients r0..r7 of the coordinates.
+        q: &'a [SVector<f64, N>; 8],
+        /// Coefficients r0..r7 of the velocities.
+        v: &'a [SVector<f64, N>; 8],
+    },
+}
+
+/// The alternating form of [`Dense`] at theta: r0 + theta (r1 + (1 - theta) (r2 + ...)),
+/// with its derivative in theta.
+fn alternating<const N: usize>(
+    r: &[SVector<f64, N>],
+    th: f64,
+) -> (SVector<f64, N>, SVector<f64, N>) {
+    let n = r.len();
+    let (mut p, mut dp) = (r[n - 1], SVector::zeros());
+    for i in (0..n - 1).rev() {
+        // Even positions multiply by theta, odd ones by 1 - theta.
+        let (f, df) = if i % 2 == 0 {
+            (th, 1.0)
+        } else {
+            (1.0 - th, -1.0)
+        };
+        dp = p * df + dp * f;
+        p = r[i] + p * f;
+    }
+    (p, dp)
 }
 
 /// One accepted step with its interpolant.
@@ -115,6 +147,12 @@ impl<const N: usize> Step<'_, N> {
                 );
                 let a = (v[1] + v[2] * b2 + v[3] * b3 + v[4] * b4) / dt;
                 (value(q), value(v), a)
+            }
+            Dense::Septic { q, v } => {
+                let dt = self.next.t - self.prev.t;
+                let th = ((t - self.prev.t) / dt).clamp(0.0, 1.0);
+                let (v, dv) = alternating(v, th);
+                (alternating(q, th).0, v, dv / dt)
             }
         }
     }

@@ -28,7 +28,7 @@ use flate2::read::GzDecoder;
 use flate2::write::GzEncoder;
 use model::metrics::Impact;
 use model::simulate::TimeHistories;
-use model::spectrum::{Spectra, SpectrumSettings};
+use model::spectrum::Spectra;
 use model::timefreq::TimeFrequencyMap;
 use model::{MODEL_VERSION, SimulationResult};
 use serde::Deserialize;
@@ -86,8 +86,7 @@ fn full_spectra(th: &TimeHistories) -> Spectra {
         .iter()
         .filter(|(name, _)| model::analysis::is_spectrum_channel(name))
         .map(|(name, x)| (name.clone(), x.as_slice()));
-    model::spectrum::spectra(th.sample_rate_hz, channels, &SpectrumSettings::default())
-        .unwrap_or_default()
+    model::spectrum::spectra(th.sample_rate_hz, channels).unwrap_or_default()
 }
 
 impl RunData {

@@ -412,13 +412,76 @@ async fn channel(
     Ok(answer)
 }
 
-/// The time-frequency map of one time-history channel on the fine grid, computed on demand
-/// by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
-/// frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
-/// bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
-/// reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
-/// unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
-/// too large for it (about 37 000 cells a channel for the reference run).
+/// Query of the time-frequency map.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+#[allow(
+    dead_code,
+    reason = "describes the query for OpenAPI; parsed by hand to name every bad value"
+)]
+struct TimeFrequencyParams {
+    /// `stft` (default): Hann short-time FFT on a linear grid; `morlet`: Morlet continuous
+    /// wavelet transform on a logarithmic grid (as the paper's measured maps, Fig. 7).
+    #[param(schema_with = map_transforms)]
+    transform: Option<String>,
+}
+
+/// The transforms of the time-frequency map, `stft` first (the default).
+const TRANSFORMS: [&str; 2] = ["stft", "morlet"];
+
+/// The schema of `transform`: its values, `stft` by default.
+fn map_transforms() -> utoipa::openapi::Object {
+    use utoipa::openapi::schema::{ObjectBuilder, SchemaType, Type};
+    ObjectBuilder::new()
+        .schema_type(SchemaType::new(Type::String))
+        .enum_values(Some(TRANSFORMS))
+        .default(Some(json!(TRANSFORMS[0])))
+        .build()
+}
+
+/// The transform a time-frequency query asks for, or every bad parameter named.
+fn parse_transform(raw: &HashMap<String, String>) -> Result<&'static str, Vec<FieldError>> {
+    let allowed = TRANSFORMS.join(", ");
+    let mut keys: Vec<&String> = raw.keys().filter(|k| *k != "transform").collect();
+    keys.sort();
+    let mut errors: Vec<FieldError> = keys
+        .into_iter()
+        .map(|k| FieldError {
+            field: k.clone(),
+            message: "is not a parameter of the time-frequency map; the parameter is transform"
+                .into(),
+        })
+        .collect();
+    let transform = match raw.get("transform") {
+        None => TRANSFORMS[0],
+        Some(v) => match TRANSFORMS.iter().find(|t| **t == v.as_str()) {
+            Some(t) => *t,
+            None => {
+                errors.push(FieldError {
+                    field: "transform".into(),
+                    message: format!("must be one of {allowed}, got {v:?}"),
+                });
+                TRANSFORMS[0]
+            }
+        },
+    };
+    if errors.is_empty() {
+        Ok(transform)
+    } else {
+        Err(errors)
+    }
+}
+
+/// The time-frequency map of one time-history channel, computed on demand by the model from
+/// the stored samples, as levels in dB re the ISO 1683 reference of the channel's quantity
+/// (`model::levels`; a unit without one: re 1 of the unit). `transform=stft` (default):
+/// the fine grid (`model::analysis::fine_map`: Hann short-time FFT, frames of a quarter of
+/// the record up to 512 samples, hop of an eighth of a frame, every bin up to the Nyquist
+/// frequency, the spectra's range). `transform=morlet`: a Morlet continuous wavelet
+/// transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
+/// 50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
+/// `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
+/// 37 000 and 65 000 cells a channel for the reference run).
 #[utoipa::path(
     get,
     path = "/api/v1/simulations/{id}/time-frequency/{name}",
@@ -426,15 +489,20 @@ async fn channel(
     params(
         ("id" = String, Path, description = "Job id"),
         ("name" = String, Path, description = "Time-history channel, e.g. `accel_x1`"),
+        TimeFrequencyParams
     ),
     responses(
-        (status = OK, description = "The map: JSON `{channel, unit, method, window_len, hop, \
-            resolution_hz, time_s, frequency_hz, level_db, max_level_db, reference, label, \
-            reference_source, amplitude}`; `level_db[time][frequency]` in dB re `reference` \
-            (peak amplitude of each frame's Hann spectrum, 0.01 dB, null where it is zero); \
-            `time_s` from the first sample of the record", body = Object),
-        (status = BAD_REQUEST, description = "A query parameter (this endpoint has none)",
-            body = Problem, content_type = "application/problem+json"),
+        (status = OK, description = "The map: JSON `{channel, unit, method (the transform), \
+            frequency_spacing, time_s, frequency_hz, level_db, max_level_db, reference, label, \
+            reference_source, amplitude}` and the transform's settings (`stft`: `window_len`, \
+            `hop`, `resolution_hz`; `morlet`: `omega0`, `min_frequency_hz`, \
+            `max_frequency_hz`); `level_db[time][frequency]` in dB re `reference` (peak \
+            amplitude: of each frame's Hann spectrum, or the largest wavelet magnitude in each \
+            time column; 0.01 dB, null where it is zero); `time_s` from the first sample of \
+            the record", body = Object),
+        (status = BAD_REQUEST, description = "A bad query parameter (named, with its value and \
+            the allowed values), or a record too short for the map", body = Problem,
+            content_type = "application/problem+json"),
         (status = NOT_FOUND, description = "No such job or channel", body = Problem,
             content_type = "application/problem+json"),
         (status = CONFLICT, description = "Not succeeded (yet)", body = Problem,
@@ -447,24 +515,13 @@ async fn time_frequency(
     query: Result<Query<HashMap<String, String>>, QueryRejection>,
 ) -> Result<Response, ApiError> {
     let Query(raw) = query?;
-    if !raw.is_empty() {
-        let mut keys: Vec<&String> = raw.keys().collect();
-        keys.sort();
-        return Err(ApiError::BadParameters(
-            keys.into_iter()
-                .map(|k| FieldError {
-                    field: k.clone(),
-                    message: "is not a parameter of the time-frequency map; it has none".into(),
-                })
-                .collect(),
-        ));
-    }
+    let transform = parse_transform(&raw).map_err(ApiError::BadParameters)?;
     let path = artifact(&state, &id, TIME_HISTORIES).await?;
-    let body = blocking(move || fine_map_of(&path, &name)).await?;
+    let body = blocking(move || map_of(&path, &name, transform)).await?;
     Ok(json_response(&body))
 }
 
-fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
+fn map_of(path: &std::path::Path, name: &str, transform: &str) -> Result<Value, ApiError> {
     use model::levels::{Amplitude, Quantity, level_db};
     let table = columns::TableFile::open(path).map_err(columns_error)?;
     let names = table.names();
@@ -484,7 +541,11 @@ fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
     table
         .for_each_in_window("time_s", name, 0..axis.count, |_, v| x.extend_from_slice(v))
         .map_err(columns_error)?;
-    let map = model::analysis::fine_map(&x, fs).map_err(|e| {
+    let map = match transform {
+        "morlet" => model::analysis::morlet_map(&x, fs),
+        _ => model::analysis::fine_map(&x, fs),
+    }
+    .map_err(|e| {
         ApiError::BadParameters(vec![FieldError {
             field: "name".into(),
             message: format!("{name}: no time-frequency map ({e})"),
@@ -516,20 +577,33 @@ fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
                 .collect()
         })
         .collect();
-    let settings = model::analysis::map_settings(x.len(), true);
     let sig = |v: &[f64]| -> Vec<f64> {
         v.iter()
             .map(|&t| round_sig(t, SIGNIFICANT_DIGITS + 2))
             .collect()
     };
-    Ok(json!({
+    let settings = if transform == "morlet" {
+        let m = model::analysis::morlet_settings(x.len(), fs);
+        json!({
+            "frequency_spacing": "logarithmic",
+            "omega0": m.omega0,
+            "min_frequency_hz": m.min_frequency_hz,
+            "max_frequency_hz": m.max_frequency_hz,
+        })
+    } else {
+        let s = model::analysis::map_settings(x.len(), true);
+        json!({
+            "frequency_spacing": "linear",
+            "window_len": s.window_len,
+            "hop": s.hop,
+            "resolution_hz": fs / s.window_len as f64,
+        })
+    };
+    let mut body = json!({
         "channel": name,
         "unit": unit,
         "method": map.method,
         "amplitude": Amplitude::Peak,
-        "window_len": settings.window_len,
-        "hop": settings.hop,
-        "resolution_hz": fs / settings.window_len as f64,
         "time_s": sig(&map.time_s),
         "frequency_hz": sig(&map.frequency_hz),
         "level_db": level,
@@ -537,7 +611,11 @@ fn fine_map_of(path: &std::path::Path, name: &str) -> Result<Value, ApiError> {
         "reference": reference,
         "label": label,
         "reference_source": source,
-    }))
+    });
+    if let (Some(body), Value::Object(settings)) = (body.as_object_mut(), settings) {
+        body.extend(settings);
+    }
+    Ok(body)
 }
 
 fn columns_error(e: ColumnsError) -> ApiError {

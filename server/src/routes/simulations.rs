@@ -303,7 +303,7 @@ async fn submit(
 /// The service's own limit on the size of a result (the model allows far more).
 fn check_output_size(gearbox: &model::Gearbox, max_samples: u64) -> Result<(), ApiError> {
     let sim = &gearbox.config().simulation;
-    let samples = ((sim.duration_s - sim.discard_s) * sim.sample_rate_hz).floor() + 1.0;
+    let samples = sim.output_samples();
     if samples > max_samples as f64 {
         return Err(ApiError::Validation(vec![model::FieldError {
             field: "simulation.duration_s".to_string(),

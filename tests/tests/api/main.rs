@@ -10,4 +10,5 @@ mod openapi;
 mod persistence;
 mod requests;
 mod results;
+mod schema;
 mod studies;

@@ -221,6 +221,152 @@ async fn the_fine_time_frequency_map_covers_the_spectra_in_levels_re_the_referen
     );
 }
 
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// The largest level of every frequency row over the map's time columns, dB.
+fn profile(map: &Value) -> Vec<f64> {
+    let rows = map["level_db"].as_array().unwrap();
+    let nf = map["frequency_hz"].as_array().unwrap().len();
+    (0..nf)
+        .map(|j| {
+            rows.iter()
+                .filter_map(|r| r[j].as_f64())
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect()
+}
+
+#[tokio::test]
+async fn the_morlet_map_is_on_a_log_grid_with_its_ridge_where_the_stft_map_peaks() {
+    use model::analysis::{MORLET_CELLS, MORLET_OMEGA0};
+    let app = spawn_app().await;
+    let id = finished(&app, "morlet map").await;
+    let s = app
+        .get_json(&format!("/api/v1/simulations/{id}/result"))
+        .await;
+    let stft = app
+        .get_json(&format!("/api/v1/simulations/{id}/time-frequency/accel_x1"))
+        .await;
+    let m = app
+        .get_json(&format!(
+            "/api/v1/simulations/{id}/time-frequency/accel_x1?transform=morlet"
+        ))
+        .await;
+    assert_eq!(m["method"], "morlet");
+    assert_eq!(m["frequency_spacing"], "logarithmic");
+    assert_eq!(stft["method"], "stft", "the default is unchanged");
+    for key in ["reference", "label", "unit", "amplitude"] {
+        assert_eq!(
+            m[key], stft[key],
+            "{key}: the same reference as the STFT map"
+        );
+    }
+    // rows: increasing with equal ratios (to the 7 significant digits sent), from the lowest
+    // row whose envelope deviation w0 / (2 pi f) is an eighth of the 0.19 s record (above
+    // 50 Hz here) to fs / 2 / (1 + 2 / w0), below the Nyquist frequency
+    let fs = s["time_histories"]["sample_rate_hz"].as_f64().unwrap();
+    let n = s["time_histories"]["sample_count"].as_f64().unwrap();
+    let f = floats(&m["frequency_hz"]);
+    assert_eq!(f.len(), MORLET_CELLS);
+    let ratio = f[1] / f[0];
+    assert!(ratio > 1.0);
+    for w in f.windows(2) {
+        assert!((w[1] / w[0] / ratio - 1.0).abs() < 1e-6, "{w:?}");
+    }
+    let sigma = MORLET_OMEGA0 / (2.0 * std::f64::consts::PI * f[0]);
+    assert!(
+        (sigma / (n / fs / 8.0) - 1.0).abs() < 1e-6,
+        "lowest row {} Hz",
+        f[0]
+    );
+    assert!(f[0] > 50.0);
+    let top = fs / 2.0 / (1.0 + 2.0 / MORLET_OMEGA0);
+    assert!((f[f.len() - 1] / top - 1.0).abs() < 1e-6 && top < fs / 2.0);
+    assert_eq!(m["omega0"], MORLET_OMEGA0);
+    // columns: at most 256, increasing, inside the record; every level a finite number (a
+    // vibrating shaft has no zero wavelet magnitude, the only documented null)
+    let t = floats(&m["time_s"]);
+    assert!(
+        t.len() <= MORLET_CELLS && t.len() > MORLET_CELLS / 2,
+        "{}",
+        t.len()
+    );
+    assert!(t.windows(2).all(|w| w[1] > w[0]));
+    assert!(t[0] >= 0.0 && t[t.len() - 1] <= n / fs);
+    let rows = m["level_db"].as_array().unwrap();
+    assert_eq!(rows.len(), t.len());
+    let mut largest = f64::NEG_INFINITY;
+    for row in rows {
+        let row = row.as_array().unwrap();
+        assert_eq!(row.len(), f.len());
+        for v in row {
+            let v = v.as_f64().unwrap_or_else(|| panic!("not a level: {v}"));
+            largest = largest.max(v);
+        }
+    }
+    assert_eq!(largest, m["max_level_db"].as_f64().unwrap());
+    // the ridge: the row of the map's largest level (the first output shaft's x mode near
+    // 1775 Hz for this run) lies on a peak of the STFT map, within one STFT bin (23.4 Hz):
+    // the STFT map's largest level over time per bin has a local maximum there, within
+    // 3 dB of the STFT map's largest level
+    let wavelet = profile(&m);
+    let j = (0..f.len())
+        .max_by(|&a, &b| wavelet[a].total_cmp(&wavelet[b]))
+        .unwrap();
+    let bins = floats(&stft["frequency_hz"]);
+    let levels = profile(&stft);
+    let near: Vec<usize> = (1..bins.len() - 1)
+        .filter(|&k| levels[k] >= levels[k - 1] && levels[k] >= levels[k + 1])
+        .filter(|&k| (bins[k] - f[j]).abs() <= stft["resolution_hz"].as_f64().unwrap())
+        .collect();
+    let stft_max = stft["max_level_db"].as_f64().unwrap();
+    assert!(
+        near.iter().any(|&k| levels[k] >= stft_max - 3.0),
+        "wavelet ridge at {} Hz ({} dB); STFT peaks near it: {:?}, its largest {stft_max} dB",
+        f[j],
+        wavelet[j],
+        near.iter()
+            .map(|&k| (bins[k], levels[k]))
+            .collect::<Vec<_>>()
+    );
+    // bad requests: another transform, an unknown parameter beside a good one
+    let r = app
+        .get(&format!(
+            "/api/v1/simulations/{id}/time-frequency/accel_x1?transform=wavelet"
+        ))
+        .await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    assert!(
+        r.headers()["content-type"]
+            .to_str()
+            .unwrap()
+            .starts_with("application/problem+json")
+    );
+    let body: Value = r.json().await.unwrap();
+    let e = &body["errors"][0];
+    assert_eq!(e["field"], "transform", "{body}");
+    let says = e["message"].as_str().unwrap();
+    assert!(
+        says.contains("stft, morlet") && says.contains("\"wavelet\""),
+        "{body}"
+    );
+    let r = app
+        .get(&format!(
+            "/api/v1/simulations/{id}/time-frequency/accel_x1?transform=morlet&rows=5"
+        ))
+        .await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(body["errors"][0]["field"], "rows", "{body}");
+    assert_eq!(body["errors"].as_array().unwrap().len(), 1, "{body}");
+}
+
 #[tokio::test]
 async fn a_wheel_angle_about_its_mean_rotation_is_the_angle_minus_its_line() {
     let app = spawn_app().await;
@@ -394,7 +540,10 @@ async fn the_new_endpoints_are_in_the_openapi_document_with_their_query_paramete
             "/api/v1/simulations/{id}/audio.wav",
             &["channel", "a_weighting", "rate_hz"][..],
         ),
-        ("/api/v1/simulations/{id}/time-frequency/{name}", &[][..]),
+        (
+            "/api/v1/simulations/{id}/time-frequency/{name}",
+            &["transform"][..],
+        ),
     ] {
         let op = &spec["paths"][path]["get"];
         let listed = op["parameters"]
@@ -409,4 +558,16 @@ async fn the_new_endpoints_are_in_the_openapi_document_with_their_query_paramete
         }
         assert!(op["responses"]["400"].is_object(), "{path}");
     }
+    let transform =
+        spec["paths"]["/api/v1/simulations/{id}/time-frequency/{name}"]["get"]["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == "transform")
+            .unwrap();
+    assert_eq!(
+        transform["schema"]["enum"],
+        serde_json::json!(["stft", "morlet"])
+    );
+    assert_eq!(transform["schema"]["default"], "stft");
 }

@@ -1,6 +1,8 @@
 //! The OpenAPI document is valid OpenAPI 3.1 and lists every route.
 
-use crate::helpers::spawn_app;
+use crate::helpers::{config, spawn_app};
+use crate::schema::violations;
+use serde_json::{Value, json};
 
 #[tokio::test]
 async fn openapi_document_is_valid_and_complete() {
@@ -152,29 +154,64 @@ async fn the_configuration_schema_has_every_field_and_the_servers_ranges() {
             .unwrap()
             .contains(&serde_json::json!("duration_s"))
     );
-    // Walk every field with a maximum; just above it, the server names that field.
-    let mut ranged = Vec::new();
-    fn walk(s: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<(Vec<String>, f64)>) {
-        if let Some(props) = s["properties"].as_object() {
+    // Walk every field with a maximum, into every form of a field of several (`oneOf`, each
+    // form based on the body of `forms()` that conforms to it); just above the maximum, the
+    // server names that field.
+    type Ranged = (Value, Vec<String>, f64);
+    struct Walk<'a> {
+        doc: &'a Value,
+        bodies: Vec<Value>,
+        out: Vec<Ranged>,
+    }
+    fn walk(w: &mut Walk, s: &Value, base: &Value, path: &mut Vec<String>) {
+        if let Some(forms) = s["oneOf"].as_array() {
+            for form in forms {
+                let body = w
+                    .bodies
+                    .iter()
+                    .find(|b| violations(w.doc, form, at_path(&mut (*b).clone(), path)).is_empty())
+                    .unwrap_or_else(|| panic!("no body of this form of {path:?}: {form}"))
+                    .clone();
+                let mut base = base.clone();
+                *at_path(&mut base, path) = at_path(&mut body.clone(), path).clone();
+                walk(w, form, &base, path);
+            }
+        } else if let Some(props) = s["properties"].as_object() {
             for (k, v) in props {
                 path.push(k.clone());
-                walk(v, path, out);
+                walk(w, v, base, path);
                 path.pop();
             }
         } else if let Some(max) = s["maximum"].as_f64() {
-            out.push((path.clone(), max));
+            w.out.push((base.clone(), path.clone(), max));
         }
     }
-    walk(schema, &mut Vec::new(), &mut ranged);
-    assert!(ranged.len() > 20, "{} ranged fields", ranged.len());
+    fn at_path<'a>(c: &'a mut Value, path: &[String]) -> &'a mut Value {
+        path.iter().fold(c, |at, p| &mut at[p.as_str()])
+    }
     let reference = serde_json::to_value(model::reference_config()).unwrap();
-    for (path, max) in ranged {
-        let mut c = reference.clone();
-        let mut at = &mut c;
-        for p in &path {
-            at = &mut at[p.as_str()];
-        }
-        *at = serde_json::json!(max * 2.0 + 1.0);
+    let mut w = Walk {
+        doc: &doc,
+        bodies: forms(),
+        out: Vec::new(),
+    };
+    walk(&mut w, schema, &reference, &mut Vec::new());
+    let ranged = w.out;
+    assert!(ranged.len() > 20, "{} ranged fields", ranged.len());
+    let fields: Vec<String> = ranged.iter().map(|(_, p, _)| p.join(".")).collect();
+    for other_form in [
+        "gear_pairs.3rd.pinion_clocking_deg",
+        "lubricant.viscosity_temperature.density_kg_m3",
+        "lubricant.viscosity_temperature.oil_temperature_c",
+    ] {
+        assert!(
+            fields.iter().any(|f| f == other_form),
+            "{other_form}: {fields:?}"
+        );
+    }
+    for (base, path, max) in ranged {
+        let mut c = base;
+        *at_path(&mut c, &path) = serde_json::json!(max * 2.0 + 1.0);
         let r = app.post_raw("/api/v1/modal", c.to_string()).await;
         let field = path.join(".");
         assert_eq!(r.status(), 422, "{field} above its maximum {max}");
@@ -260,4 +297,173 @@ async fn the_configuration_schema_has_the_servers_choices_and_lengths() {
         let r = app.post_raw("/api/v1/modal", c.to_string()).await;
         assert_eq!(r.status(), 200, "integrator {choice}");
     }
+}
+
+/// Issue 15: the document describes every form the server accepts, not the reference's only:
+/// the measured excitation (by speed or by angle, serde's internal tag `kind`), the
+/// viscosity-temperature lubricant and the pinions' clocking. A body of each form conforms to
+/// the document and is accepted by the server (202, and 200 from the modal endpoint); bodies
+/// that mix forms are refused by both.
+#[tokio::test]
+async fn every_form_the_server_accepts_is_in_the_document() {
+    let app = spawn_app().await;
+    let doc: Value = app.get_json("/api/openapi.json").await;
+    let schema = &doc["components"]["schemas"]["GearboxConfig"];
+    let props = &schema["properties"];
+    // The forms as the document gives them.
+    let excitation = props["excitation"]["oneOf"]
+        .as_array()
+        .expect("excitation forms");
+    let kinds: Vec<&Value> = excitation
+        .iter()
+        .map(|f| &f["properties"]["kind"]["enum"])
+        .collect();
+    assert_eq!(
+        kinds,
+        [
+            &json!(["fourier"]),
+            &json!(["measured"]),
+            &json!(["measured"])
+        ]
+    );
+    let measured = &excitation[1]["properties"];
+    assert_eq!(measured["time_s"]["minItems"], 4);
+    assert_eq!(measured["speed_rpm"]["items"]["exclusiveMinimum"], 0.0);
+    assert_eq!(measured["speed_rpm"]["items"]["maximum"], 10_000.0);
+    let lubricant = props["lubricant"]["oneOf"]
+        .as_array()
+        .expect("lubricant forms");
+    assert_eq!(lubricant.len(), 2);
+    let line = &lubricant[1]["properties"]["viscosity_temperature"];
+    assert_eq!(line["properties"]["points"]["minItems"], 2);
+    assert_eq!(line["properties"]["points"]["maxItems"], 2);
+    let pair = &props["gear_pairs"]["properties"]["3rd"];
+    let clocking = &pair["properties"]["pinion_clocking_deg"];
+    assert_eq!(
+        (clocking["minimum"].as_f64(), clocking["maximum"].as_f64()),
+        (Some(-360.0), Some(360.0))
+    );
+    let required = pair["required"].as_array().unwrap();
+    for optional in [
+        "pinion_clocking_deg",
+        "reference_coast_film_um",
+        "pinion_inertia_kg_m2",
+    ] {
+        assert!(
+            !required.contains(&json!(optional)),
+            "{optional} is optional"
+        );
+    }
+    assert!(
+        required.contains(&json!("reference_film_um")),
+        "per_mesh needs it"
+    );
+    assert!(
+        props["gear_pairs"]["properties"]["reverse"]["required"]
+            .as_array()
+            .unwrap()
+            .contains(&json!("pinion_inertia_kg_m2"))
+    );
+
+    let document = json!({"$ref": "#/components/schemas/GearboxConfig"});
+    let accepted: Vec<Value> = forms();
+    for body in &accepted {
+        let name = body["name"].as_str().unwrap();
+        assert_eq!(
+            violations(&doc, &document, body),
+            Vec::<String>::new(),
+            "{name}"
+        );
+        app.submit_ok(body).await;
+        let r = app.post_raw("/api/v1/modal", body.to_string()).await;
+        assert_eq!(r.status(), 200, "{name}: {}", r.text().await.unwrap());
+    }
+    let form = form_of;
+    let refused = [
+        (
+            "lubricant",
+            form("both viscosities", &|c| {
+                c["lubricant"]["viscosity_temperature"] =
+                    accepted[3]["lubricant"]["viscosity_temperature"].clone()
+            }),
+        ),
+        (
+            "excitation",
+            form("speed and angle", &|c| {
+                c["excitation"] = accepted[1]["excitation"].clone();
+                c["excitation"]["angle_rad"] = json!([0.0, 1.0, 2.0, 3.0, 4.0]);
+            }),
+        ),
+        (
+            "excitation",
+            form("a measured record with a mean speed", &|c| {
+                c["excitation"] = accepted[1]["excitation"].clone();
+                c["excitation"]["mean_speed_rpm"] = json!(800.0);
+            }),
+        ),
+        (
+            "gear_pairs.6th",
+            form("the 6th pinion clocked", &|c| {
+                c["gear_pairs"]["6th"]["pinion_clocking_deg"] = json!(7.5)
+            }),
+        ),
+    ];
+    for (field, body) in &refused {
+        let name = body["name"].as_str().unwrap();
+        assert!(
+            !violations(&doc, &document, body).is_empty(),
+            "the document allows {name}"
+        );
+        let r = app.submit(body).await;
+        assert_eq!(r.status(), 422, "{name}");
+        let p: Value = r.json().await.unwrap();
+        assert!(
+            p["errors"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|e| e["field"].as_str().unwrap().starts_with(field)),
+            "{name}: {p}"
+        );
+    }
+}
+
+/// The reference (shortened) as `name`, edited.
+fn form_of(name: &str, edit: &dyn Fn(&mut Value)) -> Value {
+    let mut c = config("forms", 0.03);
+    c["name"] = json!(name);
+    edit(&mut c);
+    c
+}
+
+/// A body of every form of the configuration the server accepts, by name: the reference,
+/// the measured excitation by speed and by angle, the viscosity-temperature line, clocked
+/// pinions.
+fn forms() -> Vec<Value> {
+    let form = form_of;
+    vec![
+        form("reference", &|_| {}),
+        form("measured speed", &|c| {
+            c["excitation"] = json!({"kind": "measured",
+                "time_s": [0.0, 0.0095, 0.0189, 0.0284, 0.0378],
+                "speed_rpm": [794.4, 823.1, 794.4, 765.7, 794.4]})
+        }),
+        form("measured angle", &|c| {
+            c["excitation"] = json!({"kind": "measured", "time_s": [0.0, 0.01, 0.02, 0.03],
+                "angle_rad": [0.0, 0.832, 1.664, 2.496]})
+        }),
+        form("viscosity-temperature line", &|c| {
+            c["lubricant"] = json!({"viscosity_temperature": {
+                "points": [{"temperature_c": 40.0, "kinematic_viscosity_cst": 68.0},
+                           {"temperature_c": 100.0, "kinematic_viscosity_cst": 8.6}],
+                "density_kg_m3": 870.0, "oil_temperature_c": 80.0}})
+        }),
+        form("clocked pinions", &|c| {
+            for (id, pair) in c["gear_pairs"].as_object_mut().unwrap() {
+                if id != "6th" {
+                    pair["pinion_clocking_deg"] = json!(7.5);
+                }
+            }
+        }),
+    ]
 }

@@ -75,6 +75,40 @@ async fn wrong_type_is_422_with_the_path() {
     assert_eq!(body["errors"][0]["field"], "gear_pairs.2nd.pinion_teeth");
 }
 
+/// Issue 15: the document's integers are JSON Schema's, for which 13.0 is the integer 13;
+/// the server agrees (202), and still refuses 13.5 with the field, the value and the range.
+#[tokio::test]
+async fn teeth_written_as_floats_without_a_fraction_are_accepted() {
+    let app = spawn_app().await;
+    let mut c = config("teeth as floats", 0.03);
+    for pair in c["gear_pairs"].as_object_mut().unwrap().values_mut() {
+        for teeth in ["pinion_teeth", "wheel_teeth"] {
+            pair[teeth] = json!(pair[teeth].as_u64().unwrap() as f64);
+        }
+    }
+    // serde_json writes a float with its fraction: `"pinion_teeth":13.0`.
+    let teeth = &c["gear_pairs"]["3rd"]["pinion_teeth"];
+    assert!(
+        teeth.is_f64() && teeth.to_string().ends_with(".0"),
+        "{teeth}"
+    );
+    app.submit_ok(&c).await;
+    c["gear_pairs"]["3rd"]["wheel_teeth"] = json!(37.5);
+    let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(is_problem(&r));
+    let body: Value = r.json().await.unwrap();
+    assert_eq!(
+        body["errors"][0]["field"], "gear_pairs.3rd.wheel_teeth",
+        "{body}"
+    );
+    let message = body["errors"][0]["message"].as_str().unwrap();
+    assert!(
+        message.contains("must be a whole number from 0 to 4294967295, got 37.5"),
+        "{message}"
+    );
+}
+
 #[tokio::test]
 async fn malformed_json_is_400_with_the_position() {
     let app = spawn_app().await;
@@ -278,5 +312,35 @@ async fn modal_endpoint_validates_its_input() {
     assert_eq!(
         body["errors"][0]["field"],
         "gear_pairs.4th.reference_film_um"
+    );
+}
+
+/// Issue 15 (the fuzzer): `drag_balance` for a valid gearbox whose 3rd wheel drags far more
+/// than its rolling reaction can carry (a needle clearance of 1e-15 um) answered 422 "the
+/// reference film (0 um) must lie inside the pair's backlash", naming no field. It gets its
+/// modes now, with the 3rd pair's drive film at the film floor, said so per pair.
+#[tokio::test]
+async fn a_drag_balance_below_the_film_floor_still_gives_modes() {
+    let app = spawn_app().await;
+    let mut c = config("modal, heavy drag", 0.03);
+    c["modal"]["reference_film"] = json!("drag_balance");
+    c["gear_pairs"]["3rd"]["needle_bearing"]["radial_clearance_um"] = json!(1e-15);
+    let r = app.post_raw("/api/v1/modal", c.to_string()).await;
+    assert_eq!(r.status(), StatusCode::OK, "{}", r.text().await.unwrap());
+    let got: Value = r.json().await.unwrap();
+    assert_eq!(got["reference_film"], "drag_balance");
+    let third = &got["films"]["3rd"];
+    assert_eq!(third["source"], "film_floor", "{third}");
+    let floor_um = model::reference_config().physics.film_floor_nm * 1e-3;
+    assert_eq!(third["reference_film_um"].as_f64().unwrap(), floor_um);
+    let balance = third["balance_film_um"].as_f64().unwrap();
+    assert!(balance > 0.0 && balance < floor_um, "{balance}");
+    assert_eq!(got["films"]["2nd"]["source"], "drag_balance");
+    assert!(got["films"]["2nd"].get("balance_film_um").is_none());
+    let modes = got["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), model::modal::MODAL_DOF);
+    assert!(
+        modes.iter().all(|m| m["frequency_hz"].is_f64()),
+        "{modes:?}"
     );
 }

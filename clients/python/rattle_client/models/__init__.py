@@ -6,9 +6,15 @@ from .field_error import FieldError
 from .gate import Gate
 from .gate_failure import GateFailure
 from .gearbox_config import GearboxConfig
-from .gearbox_config_excitation import GearboxConfigExcitation
-from .gearbox_config_excitation_kind import GearboxConfigExcitationKind
-from .gearbox_config_excitation_orders_item import GearboxConfigExcitationOrdersItem
+from .gearbox_config_excitation_type_0 import GearboxConfigExcitationType0
+from .gearbox_config_excitation_type_0_kind import GearboxConfigExcitationType0Kind
+from .gearbox_config_excitation_type_0_orders_item import (
+    GearboxConfigExcitationType0OrdersItem,
+)
+from .gearbox_config_excitation_type_1 import GearboxConfigExcitationType1
+from .gearbox_config_excitation_type_1_kind import GearboxConfigExcitationType1Kind
+from .gearbox_config_excitation_type_2 import GearboxConfigExcitationType2
+from .gearbox_config_excitation_type_2_kind import GearboxConfigExcitationType2Kind
 from .gearbox_config_gear_pairs import GearboxConfigGearPairs
 from .gearbox_config_gear_pairs_1_st import GearboxConfigGearPairs1St
 from .gearbox_config_gear_pairs_1_st_needle_bearing import (
@@ -39,7 +45,14 @@ from .gearbox_config_gear_pairs_reverse_needle_bearing import (
     GearboxConfigGearPairsReverseNeedleBearing,
 )
 from .gearbox_config_input_shaft import GearboxConfigInputShaft
-from .gearbox_config_lubricant import GearboxConfigLubricant
+from .gearbox_config_lubricant_type_0 import GearboxConfigLubricantType0
+from .gearbox_config_lubricant_type_1 import GearboxConfigLubricantType1
+from .gearbox_config_lubricant_type_1_viscosity_temperature import (
+    GearboxConfigLubricantType1ViscosityTemperature,
+)
+from .gearbox_config_lubricant_type_1_viscosity_temperature_points_item import (
+    GearboxConfigLubricantType1ViscosityTemperaturePointsItem,
+)
 from .gearbox_config_modal import GearboxConfigModal
 from .gearbox_config_modal_reference_film import GearboxConfigModalReferenceFilm
 from .gearbox_config_output_shafts import GearboxConfigOutputShafts
@@ -107,6 +120,7 @@ from .study_request_type_1_sampling import StudyRequestType1Sampling
 from .study_spec import StudySpec
 from .study_summary import StudySummary
 from .time_frequency_response_200 import TimeFrequencyResponse200
+from .time_frequency_transform import TimeFrequencyTransform
 
 __all__ = (
     "AudioWavRateHz",
@@ -115,9 +129,13 @@ __all__ = (
     "Gate",
     "GateFailure",
     "GearboxConfig",
-    "GearboxConfigExcitation",
-    "GearboxConfigExcitationKind",
-    "GearboxConfigExcitationOrdersItem",
+    "GearboxConfigExcitationType0",
+    "GearboxConfigExcitationType0Kind",
+    "GearboxConfigExcitationType0OrdersItem",
+    "GearboxConfigExcitationType1",
+    "GearboxConfigExcitationType1Kind",
+    "GearboxConfigExcitationType2",
+    "GearboxConfigExcitationType2Kind",
     "GearboxConfigGearPairs",
     "GearboxConfigGearPairs1St",
     "GearboxConfigGearPairs1StNeedleBearing",
@@ -134,7 +152,10 @@ __all__ = (
     "GearboxConfigGearPairsReverse",
     "GearboxConfigGearPairsReverseNeedleBearing",
     "GearboxConfigInputShaft",
-    "GearboxConfigLubricant",
+    "GearboxConfigLubricantType0",
+    "GearboxConfigLubricantType1",
+    "GearboxConfigLubricantType1ViscosityTemperature",
+    "GearboxConfigLubricantType1ViscosityTemperaturePointsItem",
     "GearboxConfigModal",
     "GearboxConfigModalReferenceFilm",
     "GearboxConfigOutputShafts",
@@ -180,4 +201,5 @@ __all__ = (
     "StudySpec",
     "StudySummary",
     "TimeFrequencyResponse200",
+    "TimeFrequencyTransform",
 )

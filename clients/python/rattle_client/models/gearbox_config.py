@@ -8,10 +8,13 @@ from attrs import define as _attrs_define
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.gearbox_config_excitation import GearboxConfigExcitation
+    from ..models.gearbox_config_excitation_type_0 import GearboxConfigExcitationType0
+    from ..models.gearbox_config_excitation_type_1 import GearboxConfigExcitationType1
+    from ..models.gearbox_config_excitation_type_2 import GearboxConfigExcitationType2
     from ..models.gearbox_config_gear_pairs import GearboxConfigGearPairs
     from ..models.gearbox_config_input_shaft import GearboxConfigInputShaft
-    from ..models.gearbox_config_lubricant import GearboxConfigLubricant
+    from ..models.gearbox_config_lubricant_type_0 import GearboxConfigLubricantType0
+    from ..models.gearbox_config_lubricant_type_1 import GearboxConfigLubricantType1
     from ..models.gearbox_config_modal import GearboxConfigModal
     from ..models.gearbox_config_output_shafts import GearboxConfigOutputShafts
     from ..models.gearbox_config_physics import GearboxConfigPhysics
@@ -27,10 +30,15 @@ class GearboxConfig:
     (docs/configuration.md). Units are in the field names where not SI; ranges are those validation checks.
 
         Attributes:
-            excitation (GearboxConfigExcitation):
+            excitation (GearboxConfigExcitationType0 | GearboxConfigExcitationType1 | GearboxConfigExcitationType2): `kind:
+                fourier` (mean speed and engine orders) or `kind: measured` (samples against `time_s`, strictly increasing:
+                `speed_rpm`, or `angle_rad`, of as many samples; the record repeats, so a speed record's last sample equals its
+                first)
             gear_pairs (GearboxConfigGearPairs):
             input_shaft (GearboxConfigInputShaft):
-            lubricant (GearboxConfigLubricant):
+            lubricant (GearboxConfigLubricantType0 | GearboxConfigLubricantType1): Exactly one of `viscosity_pa_s` (the
+                dynamic viscosity) or `viscosity_temperature` (two points of the ASTM D341 line, the density and the oil
+                temperature)
             output_shafts (GearboxConfigOutputShafts):
             simulation (GearboxConfigSimulation):
             modal (GearboxConfigModal | Unset):
@@ -38,10 +46,14 @@ class GearboxConfig:
             physics (GearboxConfigPhysics | Unset):
     """
 
-    excitation: GearboxConfigExcitation
+    excitation: (
+        GearboxConfigExcitationType0
+        | GearboxConfigExcitationType1
+        | GearboxConfigExcitationType2
+    )
     gear_pairs: GearboxConfigGearPairs
     input_shaft: GearboxConfigInputShaft
-    lubricant: GearboxConfigLubricant
+    lubricant: GearboxConfigLubricantType0 | GearboxConfigLubricantType1
     output_shafts: GearboxConfigOutputShafts
     simulation: GearboxConfigSimulation
     modal: GearboxConfigModal | Unset = UNSET
@@ -49,13 +61,31 @@ class GearboxConfig:
     physics: GearboxConfigPhysics | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        excitation = self.excitation.to_dict()
+        from ..models.gearbox_config_excitation_type_0 import (
+            GearboxConfigExcitationType0,
+        )
+        from ..models.gearbox_config_excitation_type_1 import (
+            GearboxConfigExcitationType1,
+        )
+        from ..models.gearbox_config_lubricant_type_0 import GearboxConfigLubricantType0
+
+        excitation: dict[str, Any]
+        if isinstance(self.excitation, GearboxConfigExcitationType0) or isinstance(
+            self.excitation, GearboxConfigExcitationType1
+        ):
+            excitation = self.excitation.to_dict()
+        else:
+            excitation = self.excitation.to_dict()
 
         gear_pairs = self.gear_pairs.to_dict()
 
         input_shaft = self.input_shaft.to_dict()
 
-        lubricant = self.lubricant.to_dict()
+        lubricant: dict[str, Any]
+        if isinstance(self.lubricant, GearboxConfigLubricantType0):
+            lubricant = self.lubricant.to_dict()
+        else:
+            lubricant = self.lubricant.to_dict()
 
         output_shafts = self.output_shafts.to_dict()
 
@@ -94,23 +124,79 @@ class GearboxConfig:
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
-        from ..models.gearbox_config_excitation import GearboxConfigExcitation
+        from ..models.gearbox_config_excitation_type_0 import (
+            GearboxConfigExcitationType0,
+        )
+        from ..models.gearbox_config_excitation_type_1 import (
+            GearboxConfigExcitationType1,
+        )
+        from ..models.gearbox_config_excitation_type_2 import (
+            GearboxConfigExcitationType2,
+        )
         from ..models.gearbox_config_gear_pairs import GearboxConfigGearPairs
         from ..models.gearbox_config_input_shaft import GearboxConfigInputShaft
-        from ..models.gearbox_config_lubricant import GearboxConfigLubricant
+        from ..models.gearbox_config_lubricant_type_0 import GearboxConfigLubricantType0
+        from ..models.gearbox_config_lubricant_type_1 import GearboxConfigLubricantType1
         from ..models.gearbox_config_modal import GearboxConfigModal
         from ..models.gearbox_config_output_shafts import GearboxConfigOutputShafts
         from ..models.gearbox_config_physics import GearboxConfigPhysics
         from ..models.gearbox_config_simulation import GearboxConfigSimulation
 
         d = dict(src_dict)
-        excitation = GearboxConfigExcitation.from_dict(d.pop("excitation"))
+
+        def _parse_excitation(
+            data: object,
+        ) -> (
+            GearboxConfigExcitationType0
+            | GearboxConfigExcitationType1
+            | GearboxConfigExcitationType2
+        ):
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                excitation_type_0 = GearboxConfigExcitationType0.from_dict(data)
+
+                return excitation_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                excitation_type_1 = GearboxConfigExcitationType1.from_dict(data)
+
+                return excitation_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            excitation_type_2 = GearboxConfigExcitationType2.from_dict(data)
+
+            return excitation_type_2
+
+        excitation = _parse_excitation(d.pop("excitation"))
 
         gear_pairs = GearboxConfigGearPairs.from_dict(d.pop("gear_pairs"))
 
         input_shaft = GearboxConfigInputShaft.from_dict(d.pop("input_shaft"))
 
-        lubricant = GearboxConfigLubricant.from_dict(d.pop("lubricant"))
+        def _parse_lubricant(
+            data: object,
+        ) -> GearboxConfigLubricantType0 | GearboxConfigLubricantType1:
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                lubricant_type_0 = GearboxConfigLubricantType0.from_dict(data)
+
+                return lubricant_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            lubricant_type_1 = GearboxConfigLubricantType1.from_dict(data)
+
+            return lubricant_type_1
+
+        lubricant = _parse_lubricant(d.pop("lubricant"))
 
         output_shafts = GearboxConfigOutputShafts.from_dict(d.pop("output_shafts"))
 

@@ -28,13 +28,15 @@ class GearboxConfigGearPairs1St:
         normal_module_mm (float): Unit: mm
         normal_pressure_angle_deg (float): Unit: deg
         pinion_teeth (int):
-        reference_coast_film_um (float): Unit: um
         reference_film_um (float): Unit: um
         wheel_inertia_kg_m2 (float): Unit: kg m^2
+        wheel_profile_shift (float):
         wheel_teeth (int):
         addendum_coefficient (float | Unset):  Default: 1.0.
+        pinion_clocking_deg (float | Unset): Unit: deg
+        pinion_inertia_kg_m2 (float | Unset): Unit: kg m^2
         pinion_profile_shift (float | Unset):  Default: 0.0.
-        wheel_profile_shift (float | Unset):  Default: 0.0.
+        reference_coast_film_um (float | Unset): Unit: um
     """
 
     backlash_um: float
@@ -45,13 +47,15 @@ class GearboxConfigGearPairs1St:
     normal_module_mm: float
     normal_pressure_angle_deg: float
     pinion_teeth: int
-    reference_coast_film_um: float
     reference_film_um: float
     wheel_inertia_kg_m2: float
+    wheel_profile_shift: float
     wheel_teeth: int
     addendum_coefficient: float | Unset = 1.0
+    pinion_clocking_deg: float | Unset = UNSET
+    pinion_inertia_kg_m2: float | Unset = UNSET
     pinion_profile_shift: float | Unset = 0.0
-    wheel_profile_shift: float | Unset = 0.0
+    reference_coast_film_um: float | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         backlash_um = self.backlash_um
@@ -70,19 +74,23 @@ class GearboxConfigGearPairs1St:
 
         pinion_teeth = self.pinion_teeth
 
-        reference_coast_film_um = self.reference_coast_film_um
-
         reference_film_um = self.reference_film_um
 
         wheel_inertia_kg_m2 = self.wheel_inertia_kg_m2
+
+        wheel_profile_shift = self.wheel_profile_shift
 
         wheel_teeth = self.wheel_teeth
 
         addendum_coefficient = self.addendum_coefficient
 
+        pinion_clocking_deg = self.pinion_clocking_deg
+
+        pinion_inertia_kg_m2 = self.pinion_inertia_kg_m2
+
         pinion_profile_shift = self.pinion_profile_shift
 
-        wheel_profile_shift = self.wheel_profile_shift
+        reference_coast_film_um = self.reference_coast_film_um
 
         field_dict: dict[str, Any] = {}
 
@@ -96,18 +104,22 @@ class GearboxConfigGearPairs1St:
                 "normal_module_mm": normal_module_mm,
                 "normal_pressure_angle_deg": normal_pressure_angle_deg,
                 "pinion_teeth": pinion_teeth,
-                "reference_coast_film_um": reference_coast_film_um,
                 "reference_film_um": reference_film_um,
                 "wheel_inertia_kg_m2": wheel_inertia_kg_m2,
+                "wheel_profile_shift": wheel_profile_shift,
                 "wheel_teeth": wheel_teeth,
             }
         )
         if addendum_coefficient is not UNSET:
             field_dict["addendum_coefficient"] = addendum_coefficient
+        if pinion_clocking_deg is not UNSET:
+            field_dict["pinion_clocking_deg"] = pinion_clocking_deg
+        if pinion_inertia_kg_m2 is not UNSET:
+            field_dict["pinion_inertia_kg_m2"] = pinion_inertia_kg_m2
         if pinion_profile_shift is not UNSET:
             field_dict["pinion_profile_shift"] = pinion_profile_shift
-        if wheel_profile_shift is not UNSET:
-            field_dict["wheel_profile_shift"] = wheel_profile_shift
+        if reference_coast_film_um is not UNSET:
+            field_dict["reference_coast_film_um"] = reference_coast_film_um
 
         return field_dict
 
@@ -136,19 +148,23 @@ class GearboxConfigGearPairs1St:
 
         pinion_teeth = d.pop("pinion_teeth")
 
-        reference_coast_film_um = d.pop("reference_coast_film_um")
-
         reference_film_um = d.pop("reference_film_um")
 
         wheel_inertia_kg_m2 = d.pop("wheel_inertia_kg_m2")
+
+        wheel_profile_shift = d.pop("wheel_profile_shift")
 
         wheel_teeth = d.pop("wheel_teeth")
 
         addendum_coefficient = d.pop("addendum_coefficient", UNSET)
 
+        pinion_clocking_deg = d.pop("pinion_clocking_deg", UNSET)
+
+        pinion_inertia_kg_m2 = d.pop("pinion_inertia_kg_m2", UNSET)
+
         pinion_profile_shift = d.pop("pinion_profile_shift", UNSET)
 
-        wheel_profile_shift = d.pop("wheel_profile_shift", UNSET)
+        reference_coast_film_um = d.pop("reference_coast_film_um", UNSET)
 
         gearbox_config_gear_pairs_1_st = cls(
             backlash_um=backlash_um,
@@ -159,13 +175,15 @@ class GearboxConfigGearPairs1St:
             normal_module_mm=normal_module_mm,
             normal_pressure_angle_deg=normal_pressure_angle_deg,
             pinion_teeth=pinion_teeth,
-            reference_coast_film_um=reference_coast_film_um,
             reference_film_um=reference_film_um,
             wheel_inertia_kg_m2=wheel_inertia_kg_m2,
+            wheel_profile_shift=wheel_profile_shift,
             wheel_teeth=wheel_teeth,
             addendum_coefficient=addendum_coefficient,
+            pinion_clocking_deg=pinion_clocking_deg,
+            pinion_inertia_kg_m2=pinion_inertia_kg_m2,
             pinion_profile_shift=pinion_profile_shift,
-            wheel_profile_shift=wheel_profile_shift,
+            reference_coast_film_um=reference_coast_film_um,
         )
 
         return gearbox_config_gear_pairs_1_st

@@ -29,12 +29,13 @@ class GearboxConfigGearPairsReverse:
         normal_pressure_angle_deg (float): Unit: deg
         pinion_inertia_kg_m2 (float): Unit: kg m^2
         pinion_teeth (int):
-        reference_coast_film_um (float): Unit: um
         reference_film_um (float): Unit: um
         wheel_inertia_kg_m2 (float): Unit: kg m^2
         wheel_teeth (int):
         addendum_coefficient (float | Unset):  Default: 1.0.
+        pinion_clocking_deg (float | Unset): Unit: deg
         pinion_profile_shift (float | Unset):  Default: 0.0.
+        reference_coast_film_um (float | Unset): Unit: um
         wheel_profile_shift (float | Unset):  Default: 0.0.
     """
 
@@ -47,12 +48,13 @@ class GearboxConfigGearPairsReverse:
     normal_pressure_angle_deg: float
     pinion_inertia_kg_m2: float
     pinion_teeth: int
-    reference_coast_film_um: float
     reference_film_um: float
     wheel_inertia_kg_m2: float
     wheel_teeth: int
     addendum_coefficient: float | Unset = 1.0
+    pinion_clocking_deg: float | Unset = UNSET
     pinion_profile_shift: float | Unset = 0.0
+    reference_coast_film_um: float | Unset = UNSET
     wheel_profile_shift: float | Unset = 0.0
 
     def to_dict(self) -> dict[str, Any]:
@@ -74,8 +76,6 @@ class GearboxConfigGearPairsReverse:
 
         pinion_teeth = self.pinion_teeth
 
-        reference_coast_film_um = self.reference_coast_film_um
-
         reference_film_um = self.reference_film_um
 
         wheel_inertia_kg_m2 = self.wheel_inertia_kg_m2
@@ -84,7 +84,11 @@ class GearboxConfigGearPairsReverse:
 
         addendum_coefficient = self.addendum_coefficient
 
+        pinion_clocking_deg = self.pinion_clocking_deg
+
         pinion_profile_shift = self.pinion_profile_shift
+
+        reference_coast_film_um = self.reference_coast_film_um
 
         wheel_profile_shift = self.wheel_profile_shift
 
@@ -101,7 +105,6 @@ class GearboxConfigGearPairsReverse:
                 "normal_pressure_angle_deg": normal_pressure_angle_deg,
                 "pinion_inertia_kg_m2": pinion_inertia_kg_m2,
                 "pinion_teeth": pinion_teeth,
-                "reference_coast_film_um": reference_coast_film_um,
                 "reference_film_um": reference_film_um,
                 "wheel_inertia_kg_m2": wheel_inertia_kg_m2,
                 "wheel_teeth": wheel_teeth,
@@ -109,8 +112,12 @@ class GearboxConfigGearPairsReverse:
         )
         if addendum_coefficient is not UNSET:
             field_dict["addendum_coefficient"] = addendum_coefficient
+        if pinion_clocking_deg is not UNSET:
+            field_dict["pinion_clocking_deg"] = pinion_clocking_deg
         if pinion_profile_shift is not UNSET:
             field_dict["pinion_profile_shift"] = pinion_profile_shift
+        if reference_coast_film_um is not UNSET:
+            field_dict["reference_coast_film_um"] = reference_coast_film_um
         if wheel_profile_shift is not UNSET:
             field_dict["wheel_profile_shift"] = wheel_profile_shift
 
@@ -143,8 +150,6 @@ class GearboxConfigGearPairsReverse:
 
         pinion_teeth = d.pop("pinion_teeth")
 
-        reference_coast_film_um = d.pop("reference_coast_film_um")
-
         reference_film_um = d.pop("reference_film_um")
 
         wheel_inertia_kg_m2 = d.pop("wheel_inertia_kg_m2")
@@ -153,7 +158,11 @@ class GearboxConfigGearPairsReverse:
 
         addendum_coefficient = d.pop("addendum_coefficient", UNSET)
 
+        pinion_clocking_deg = d.pop("pinion_clocking_deg", UNSET)
+
         pinion_profile_shift = d.pop("pinion_profile_shift", UNSET)
+
+        reference_coast_film_um = d.pop("reference_coast_film_um", UNSET)
 
         wheel_profile_shift = d.pop("wheel_profile_shift", UNSET)
 
@@ -167,12 +176,13 @@ class GearboxConfigGearPairsReverse:
             normal_pressure_angle_deg=normal_pressure_angle_deg,
             pinion_inertia_kg_m2=pinion_inertia_kg_m2,
             pinion_teeth=pinion_teeth,
-            reference_coast_film_um=reference_coast_film_um,
             reference_film_um=reference_film_um,
             wheel_inertia_kg_m2=wheel_inertia_kg_m2,
             wheel_teeth=wheel_teeth,
             addendum_coefficient=addendum_coefficient,
+            pinion_clocking_deg=pinion_clocking_deg,
             pinion_profile_shift=pinion_profile_shift,
+            reference_coast_film_um=reference_coast_film_um,
             wheel_profile_shift=wheel_profile_shift,
         )
 

@@ -5,6 +5,8 @@ from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
 
+from ..types import UNSET, Unset
+
 T = TypeVar("T", bound="GearboxConfigOutputShaftsShaft2BearingsItemY")
 
 
@@ -13,30 +15,31 @@ class GearboxConfigOutputShaftsShaft2BearingsItemY:
     """
     Attributes:
         clearance_um (float): Unit: um
-        exponent (float):
         stiffness (float): Unit: N/m^n
+        exponent (float | Unset):  Default: 1.11.
     """
 
     clearance_um: float
-    exponent: float
     stiffness: float
+    exponent: float | Unset = 1.11
 
     def to_dict(self) -> dict[str, Any]:
         clearance_um = self.clearance_um
 
-        exponent = self.exponent
-
         stiffness = self.stiffness
+
+        exponent = self.exponent
 
         field_dict: dict[str, Any] = {}
 
         field_dict.update(
             {
                 "clearance_um": clearance_um,
-                "exponent": exponent,
                 "stiffness": stiffness,
             }
         )
+        if exponent is not UNSET:
+            field_dict["exponent"] = exponent
 
         return field_dict
 
@@ -45,14 +48,14 @@ class GearboxConfigOutputShaftsShaft2BearingsItemY:
         d = dict(src_dict)
         clearance_um = d.pop("clearance_um")
 
-        exponent = d.pop("exponent")
-
         stiffness = d.pop("stiffness")
+
+        exponent = d.pop("exponent", UNSET)
 
         gearbox_config_output_shafts_shaft_2_bearings_item_y = cls(
             clearance_um=clearance_um,
-            exponent=exponent,
             stiffness=stiffness,
+            exponent=exponent,
         )
 
         return gearbox_config_output_shafts_shaft_2_bearings_item_y

@@ -2,6 +2,7 @@ from enum import StrEnum
 
 
 class GearboxConfigSimulationIntegrator(StrEnum):
+    DOP853 = "dop853"
     DOPRI5 = "dopri5"
     NEWMARK = "newmark"
 

@@ -8,13 +8,26 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.problem import Problem
 from ...models.time_frequency_response_200 import TimeFrequencyResponse200
-from ...types import Response
+from ...models.time_frequency_transform import TimeFrequencyTransform
+from ...types import UNSET, Response, Unset
 
 
 def _get_kwargs(
     id: str,
     name: str,
+    *,
+    transform: TimeFrequencyTransform | Unset = TimeFrequencyTransform.STFT,
 ) -> dict[str, Any]:
+
+    params: dict[str, Any] = {}
+
+    json_transform: str | Unset = UNSET
+    if not isinstance(transform, Unset):
+        json_transform = transform.value
+
+    params["transform"] = json_transform
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
     _kwargs: dict[str, Any] = {
         "method": "get",
@@ -22,6 +35,7 @@ def _get_kwargs(
             id=quote(str(id), safe=""),
             name=quote(str(name), safe=""),
         ),
+        "params": params,
     }
 
     return _kwargs
@@ -77,18 +91,23 @@ def sync_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    transform: TimeFrequencyTransform | Unset = TimeFrequencyTransform.STFT,
 ) -> Response[Problem | TimeFrequencyResponse200]:
-    """The time-frequency map of one time-history channel on the fine grid, computed on demand
-    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
-    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
-    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
-    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
-    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
-    too large for it (about 37 000 cells a channel for the reference run).
+    """The time-frequency map of one time-history channel, computed on demand by the model from
+    the stored samples, as levels in dB re the ISO 1683 reference of the channel's quantity
+    (`model::levels`; a unit without one: re 1 of the unit). `transform=stft` (default):
+    the fine grid (`model::analysis::fine_map`: Hann short-time FFT, frames of a quarter of
+    the record up to 512 samples, hop of an eighth of a frame, every bin up to the Nyquist
+    frequency, the spectra's range). `transform=morlet`: a Morlet continuous wavelet
+    transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
+    50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
+    `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
+    37 000 and 65 000 cells a channel for the reference run).
 
     Args:
         id (str):
         name (str):
+        transform (TimeFrequencyTransform | Unset):  Default: TimeFrequencyTransform.STFT.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -101,6 +120,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         id=id,
         name=name,
+        transform=transform,
     )
 
     response = client.get_httpx_client().request(
@@ -115,18 +135,23 @@ def sync(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    transform: TimeFrequencyTransform | Unset = TimeFrequencyTransform.STFT,
 ) -> Problem | TimeFrequencyResponse200 | None:
-    """The time-frequency map of one time-history channel on the fine grid, computed on demand
-    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
-    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
-    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
-    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
-    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
-    too large for it (about 37 000 cells a channel for the reference run).
+    """The time-frequency map of one time-history channel, computed on demand by the model from
+    the stored samples, as levels in dB re the ISO 1683 reference of the channel's quantity
+    (`model::levels`; a unit without one: re 1 of the unit). `transform=stft` (default):
+    the fine grid (`model::analysis::fine_map`: Hann short-time FFT, frames of a quarter of
+    the record up to 512 samples, hop of an eighth of a frame, every bin up to the Nyquist
+    frequency, the spectra's range). `transform=morlet`: a Morlet continuous wavelet
+    transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
+    50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
+    `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
+    37 000 and 65 000 cells a channel for the reference run).
 
     Args:
         id (str):
         name (str):
+        transform (TimeFrequencyTransform | Unset):  Default: TimeFrequencyTransform.STFT.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -140,6 +165,7 @@ def sync(
         id=id,
         name=name,
         client=client,
+        transform=transform,
     ).parsed
 
 
@@ -148,18 +174,23 @@ async def asyncio_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    transform: TimeFrequencyTransform | Unset = TimeFrequencyTransform.STFT,
 ) -> Response[Problem | TimeFrequencyResponse200]:
-    """The time-frequency map of one time-history channel on the fine grid, computed on demand
-    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
-    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
-    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
-    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
-    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
-    too large for it (about 37 000 cells a channel for the reference run).
+    """The time-frequency map of one time-history channel, computed on demand by the model from
+    the stored samples, as levels in dB re the ISO 1683 reference of the channel's quantity
+    (`model::levels`; a unit without one: re 1 of the unit). `transform=stft` (default):
+    the fine grid (`model::analysis::fine_map`: Hann short-time FFT, frames of a quarter of
+    the record up to 512 samples, hop of an eighth of a frame, every bin up to the Nyquist
+    frequency, the spectra's range). `transform=morlet`: a Morlet continuous wavelet
+    transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
+    50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
+    `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
+    37 000 and 65 000 cells a channel for the reference run).
 
     Args:
         id (str):
         name (str):
+        transform (TimeFrequencyTransform | Unset):  Default: TimeFrequencyTransform.STFT.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -172,6 +203,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         id=id,
         name=name,
+        transform=transform,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -184,18 +216,23 @@ async def asyncio(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    transform: TimeFrequencyTransform | Unset = TimeFrequencyTransform.STFT,
 ) -> Problem | TimeFrequencyResponse200 | None:
-    """The time-frequency map of one time-history channel on the fine grid, computed on demand
-    by the model from the stored samples (`model::analysis::fine_map`: Hann short-time FFT,
-    frames of a quarter of the record up to 512 samples, hop of an eighth of a frame, every
-    bin up to the Nyquist frequency, the spectra's range), as levels in dB re the ISO 1683
-    reference of the channel's quantity (`model::levels`; a unit without one: re 1 of the
-    unit). The summary's `time_frequency` holds the same maps on a coarse grid; this one is
-    too large for it (about 37 000 cells a channel for the reference run).
+    """The time-frequency map of one time-history channel, computed on demand by the model from
+    the stored samples, as levels in dB re the ISO 1683 reference of the channel's quantity
+    (`model::levels`; a unit without one: re 1 of the unit). `transform=stft` (default):
+    the fine grid (`model::analysis::fine_map`: Hann short-time FFT, frames of a quarter of
+    the record up to 512 samples, hop of an eighth of a frame, every bin up to the Nyquist
+    frequency, the spectra's range). `transform=morlet`: a Morlet continuous wavelet
+    transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
+    50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
+    `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
+    37 000 and 65 000 cells a channel for the reference run).
 
     Args:
         id (str):
         name (str):
+        transform (TimeFrequencyTransform | Unset):  Default: TimeFrequencyTransform.STFT.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -210,5 +247,6 @@ async def asyncio(
             id=id,
             name=name,
             client=client,
+            transform=transform,
         )
     ).parsed

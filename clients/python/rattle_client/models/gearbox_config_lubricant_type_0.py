@@ -5,11 +5,11 @@ from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
 
-T = TypeVar("T", bound="GearboxConfigLubricant")
+T = TypeVar("T", bound="GearboxConfigLubricantType0")
 
 
 @_attrs_define
-class GearboxConfigLubricant:
+class GearboxConfigLubricantType0:
     """
     Attributes:
         viscosity_pa_s (float): Unit: Pa s
@@ -35,8 +35,8 @@ class GearboxConfigLubricant:
         d = dict(src_dict)
         viscosity_pa_s = d.pop("viscosity_pa_s")
 
-        gearbox_config_lubricant = cls(
+        gearbox_config_lubricant_type_0 = cls(
             viscosity_pa_s=viscosity_pa_s,
         )
 
-        return gearbox_config_lubricant
+        return gearbox_config_lubricant_type_0

@@ -1,8 +1,8 @@
 from enum import StrEnum
 
 
-class GearboxConfigExcitationKind(StrEnum):
-    FOURIER = "fourier"
+class GearboxConfigExcitationType2Kind(StrEnum):
+    MEASURED = "measured"
 
     def __str__(self) -> str:
         return str(self.value)

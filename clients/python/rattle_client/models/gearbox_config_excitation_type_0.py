@@ -5,29 +5,31 @@ from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 from attrs import define as _attrs_define
 
-from ..models.gearbox_config_excitation_kind import GearboxConfigExcitationKind
+from ..models.gearbox_config_excitation_type_0_kind import (
+    GearboxConfigExcitationType0Kind,
+)
 
 if TYPE_CHECKING:
-    from ..models.gearbox_config_excitation_orders_item import (
-        GearboxConfigExcitationOrdersItem,
+    from ..models.gearbox_config_excitation_type_0_orders_item import (
+        GearboxConfigExcitationType0OrdersItem,
     )
 
 
-T = TypeVar("T", bound="GearboxConfigExcitation")
+T = TypeVar("T", bound="GearboxConfigExcitationType0")
 
 
 @_attrs_define
-class GearboxConfigExcitation:
+class GearboxConfigExcitationType0:
     """
     Attributes:
-        kind (GearboxConfigExcitationKind):
+        kind (GearboxConfigExcitationType0Kind):
         mean_speed_rpm (float): Unit: rpm
-        orders (list[GearboxConfigExcitationOrdersItem]):
+        orders (list[GearboxConfigExcitationType0OrdersItem]):
     """
 
-    kind: GearboxConfigExcitationKind
+    kind: GearboxConfigExcitationType0Kind
     mean_speed_rpm: float
-    orders: list[GearboxConfigExcitationOrdersItem]
+    orders: list[GearboxConfigExcitationType0OrdersItem]
 
     def to_dict(self) -> dict[str, Any]:
         kind = self.kind.value
@@ -53,26 +55,28 @@ class GearboxConfigExcitation:
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
-        from ..models.gearbox_config_excitation_orders_item import (
-            GearboxConfigExcitationOrdersItem,
+        from ..models.gearbox_config_excitation_type_0_orders_item import (
+            GearboxConfigExcitationType0OrdersItem,
         )
 
         d = dict(src_dict)
-        kind = GearboxConfigExcitationKind(d.pop("kind"))
+        kind = GearboxConfigExcitationType0Kind(d.pop("kind"))
 
         mean_speed_rpm = d.pop("mean_speed_rpm")
 
         orders = []
         _orders = d.pop("orders")
         for orders_item_data in _orders:
-            orders_item = GearboxConfigExcitationOrdersItem.from_dict(orders_item_data)
+            orders_item = GearboxConfigExcitationType0OrdersItem.from_dict(
+                orders_item_data
+            )
 
             orders.append(orders_item)
 
-        gearbox_config_excitation = cls(
+        gearbox_config_excitation_type_0 = cls(
             kind=kind,
             mean_speed_rpm=mean_speed_rpm,
             orders=orders,
         )
 
-        return gearbox_config_excitation
+        return gearbox_config_excitation_type_0

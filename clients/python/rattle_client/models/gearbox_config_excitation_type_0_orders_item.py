@@ -5,21 +5,23 @@ from typing import Any, Self, TypeVar
 
 from attrs import define as _attrs_define
 
-T = TypeVar("T", bound="GearboxConfigExcitationOrdersItem")
+from ..types import UNSET, Unset
+
+T = TypeVar("T", bound="GearboxConfigExcitationType0OrdersItem")
 
 
 @_attrs_define
-class GearboxConfigExcitationOrdersItem:
+class GearboxConfigExcitationType0OrdersItem:
     """
     Attributes:
         amplitude_rpm (float): Unit: rpm
         order (float):
-        phase_deg (float): Unit: deg
+        phase_deg (float | Unset): Unit: deg Default: 0.0.
     """
 
     amplitude_rpm: float
     order: float
-    phase_deg: float
+    phase_deg: float | Unset = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         amplitude_rpm = self.amplitude_rpm
@@ -34,9 +36,10 @@ class GearboxConfigExcitationOrdersItem:
             {
                 "amplitude_rpm": amplitude_rpm,
                 "order": order,
-                "phase_deg": phase_deg,
             }
         )
+        if phase_deg is not UNSET:
+            field_dict["phase_deg"] = phase_deg
 
         return field_dict
 
@@ -47,12 +50,12 @@ class GearboxConfigExcitationOrdersItem:
 
         order = d.pop("order")
 
-        phase_deg = d.pop("phase_deg")
+        phase_deg = d.pop("phase_deg", UNSET)
 
-        gearbox_config_excitation_orders_item = cls(
+        gearbox_config_excitation_type_0_orders_item = cls(
             amplitude_rpm=amplitude_rpm,
             order=order,
             phase_deg=phase_deg,
         )
 
-        return gearbox_config_excitation_orders_item
+        return gearbox_config_excitation_type_0_orders_item

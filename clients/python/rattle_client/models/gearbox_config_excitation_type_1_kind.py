@@ -1,0 +1,8 @@
+from enum import StrEnum
+
+
+class GearboxConfigExcitationType1Kind(StrEnum):
+    MEASURED = "measured"
+
+    def __str__(self) -> str:
+        return str(self.value)
