@@ -37,6 +37,48 @@ def request(url, body=None):
         return json.load(r)
 
 
+TICK = os.sysconf("SC_CLK_TCK")
+
+
+def cpu_s(pid, children=False):
+    """CPU seconds (user + system) of process `pid`, with its reaped children's if asked."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    ticks = int(fields[11]) + int(fields[12])
+    if children:
+        ticks += int(fields[13]) + int(fields[14])
+    return ticks / TICK
+
+
+def postgres_cpu_s():
+    """CPU seconds of every PostgreSQL process, the exited backends' through the postmaster."""
+    total = 0.0
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/comm") as f:
+                if f.read().strip() != "postgres":
+                    continue
+            with open(f"/proc/{entry}/stat") as f:
+                ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+        except OSError:
+            continue
+        total += cpu_s(entry, children=ppid != 0 and not is_postgres(ppid))
+    return total
+
+
+def is_postgres(pid):
+    try:
+        with open(f"/proc/{pid}/comm") as f:
+            return f.read().strip() == "postgres"
+    except OSError:
+        return False
+
+
 def fresh_database(admin, name):
     subprocess.run(["psql", admin, "-q", "-c", f"CREATE DATABASE {name}"], check=True)
     return admin.rsplit("/", 1)[0] + "/" + name
@@ -56,6 +98,8 @@ def run_study(admin, workers, members, duration_s, tag):
             spec = {"name": f"bench {tag}", "kind": "grid", "base": base,
                     "parameters": [{"path": "excitation.mean_speed_rpm",
                                     "values": [650 + 5 * i for i in range(members)]}]}
+            pg0 = postgres_cpu_s()
+            own0 = time.process_time()
             t0 = time.monotonic()
             study = request(f"{url}/api/v1/studies", spec)
             while True:
@@ -66,7 +110,9 @@ def run_study(admin, workers, members, duration_s, tag):
             elapsed = time.monotonic() - t0
             if s["status"] != "succeeded":
                 sys.exit(f"study ended {s['status']}")
-            return elapsed
+            cpu = {"workers": sum(cpu_s(p.pid) for p in procs), "server": cpu_s(server.pid),
+                   "postgres": postgres_cpu_s() - pg0, "poller": time.process_time() - own0}
+            return elapsed, cpu
         finally:
             for p in [server, *procs]:
                 p.kill()
@@ -82,13 +128,16 @@ def main():
     admin = os.environ["RATTLE_TEST_POSTGRES"]
     ratios, one, two = [], [], []
     for k in range(a.pairs):
-        t1 = run_study(admin, 1, a.members, a.duration, f"{k}_1")
-        t2 = run_study(admin, 2, a.members, a.duration, f"{k}_2")
+        t1, c1 = run_study(admin, 1, a.members, a.duration, f"{k}_1")
+        t2, c2 = run_study(admin, 2, a.members, a.duration, f"{k}_2")
         one.append(t1)
         two.append(t2)
         ratios.append(t1 / t2)
         print(f"pair {k + 1}: 1 worker {t1:.2f} s, 2 workers {t2:.2f} s, ratio {t1 / t2:.2f}",
               flush=True)
+        for n, c in ((1, c1), (2, c2)):
+            print(f"  CPU s with {n}: " + ", ".join(f"{k} {v:.2f}" for k, v in c.items()),
+                  flush=True)
     print(f"{a.members} members of {a.duration} s: median 1 worker {statistics.median(one):.2f} s, "
           f"2 workers {statistics.median(two):.2f} s, median ratio {statistics.median(ratios):.2f}")
 

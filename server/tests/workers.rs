@@ -117,10 +117,11 @@ async fn fresh_database() -> String {
     );
     sqlx::any::install_default_drivers();
     let pool = AnyPool::connect(&admin).await.expect("PostgreSQL answers");
-    let name = format!(
-        "rattle_w{}",
-        std::process::id() as u64 * 1000 + rand_suffix()
-    );
+    // The tests of this binary run in parallel: a counter, not the clock, keeps their names
+    // apart (two calls within one clock tick once asked for the same database).
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = format!("rattle_w{}_{n}", std::process::id());
     sqlx::query(&format!("CREATE DATABASE {name}"))
         .execute(&pool)
         .await
@@ -128,14 +129,6 @@ async fn fresh_database() -> String {
     pool.close().await;
     let (base, _) = admin.rsplit_once('/').unwrap();
     format!("{base}/{name}")
-}
-
-fn rand_suffix() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap()
-        .subsec_nanos() as u64
-        % 1000
 }
 
 fn config(name: &str, duration_s: f64) -> Value {
