@@ -151,9 +151,14 @@ def keep_viscosity_line(line):
         line["density_kg_m3"], line["oil_temperature_c"] = 870.0, 60.0
 
 
+# model/src/ranges.rs MEASURED_SPEED's maximum, 10 000 rpm, in rad/s.
+FASTEST_RAD_S = 10_000.0 * math.pi / 30.0
+
+
 def keep_measured_record(excitation):
     """check_excitation (measured): times strictly increasing, as many values as times, a
-    speed record that repeats (its last sample its first), an angle that increases."""
+    speed record that repeats (its last sample its first), an angle that increases no
+    faster than the fastest speed."""
     times = excitation["time_s"]
     # Samples at least 1 us apart, a record of at most 3600 s (MIN_SAMPLE_INTERVAL_S,
     # MAX_RECORD_S).
@@ -172,9 +177,13 @@ def keep_measured_record(excitation):
         values = (values + [values[-1]] * n)[:n] if values else [800.0] * n
         if name == "speed_rpm":
             values[-1] = values[0]
-        elif any(b <= a for a, b in zip(values, values[1:])):
-            distinct = sorted(set(values))
-            values = distinct if len(distinct) == n else [0.1 * i for i in range(n)]
+        elif any(b <= a for a, b in zip(values, values[1:])) or any(
+            (b - a) / (tb - ta) > FASTEST_RAD_S
+            for a, b, ta, tb in zip(values, values[1:], times, times[1:])
+        ):
+            # check_angle_record: increasing, at most 10 000 rpm between samples (the values'
+            # own range, +-1e7 rad, is the document's); a steady 764 rpm otherwise.
+            values = [80.0 * (t - times[0]) for t in times]
         excitation[name] = values
 
 

@@ -150,6 +150,8 @@ table! {
     ORDER_PHASE = closed("excitation.orders[].phase_deg", -3600.0, 3600.0, "deg");
     MEASURED_SAMPLES = count("excitation.time_s", Kind::Items, 4.0, 1_000_000.0);
     MEASURED_SPEED = above("excitation.speed_rpm[]", 0.0, 10_000.0, "rpm");
+    // An hour at the fastest speed is 3.8e6 rad.
+    MEASURED_ANGLE = closed("excitation.angle_rad[]", -1e7, 1e7, "rad");
     FILM_FLOOR = closed("physics.film_floor_nm", 0.01, 100.0, "nm");
     IMPACT_LEVEL = closed("physics.impact_level_um", 0.01, 1000.0, "um");
     REARM_LEVEL = closed("physics.rearm_level_um", 0.01, 1000.0, "um");

@@ -10,6 +10,7 @@ use crate::config::{
     SimulationConfig, ValidationErrors,
 };
 use crate::ranges::{self as t, Kind, Range};
+use std::f64::consts::PI;
 
 #[derive(Default)]
 struct Checker {
@@ -554,16 +555,53 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                             );
                         }
                     }
-                } else if let Some(i) = v
-                    .windows(2)
-                    .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
-                {
-                    c.push(
-                        format!("excitation.angle_rad[{}]", i + 1),
-                        "the angle must increase (the input shaft turns forwards)",
-                    );
+                } else {
+                    check_angle_record(c, time_s, v);
                 }
             }
+        }
+    }
+}
+
+/// A measured angle record: every sample inside its range, the angle increasing (the input
+/// shaft turns forwards), and no faster between two samples than the fastest speed a
+/// measured speed record may give. Unbounded values (a fuzzer sent -1.8e308 rad) made the
+/// input's spline overflow and the linearised model non-finite.
+fn check_angle_record(c: &mut Checker, time_s: &[f64], angle: &[f64]) {
+    for (i, &x) in angle.iter().enumerate() {
+        if !c.range(&format!("excitation.angle_rad[{i}]"), x, &t::MEASURED_ANGLE) {
+            return;
+        }
+    }
+    if let Some(i) = angle
+        .windows(2)
+        .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
+        c.push(
+            format!("excitation.angle_rad[{}]", i + 1),
+            "the angle must increase (the input shaft turns forwards)",
+        );
+        return;
+    }
+    let fastest = t::MEASURED_SPEED.max * PI / 30.0;
+    let intervals = angle.windows(2).zip(time_s.windows(2)).enumerate();
+    for (i, (a, t)) in intervals {
+        let speed = (a[1] - a[0]) / (t[1] - t[0]);
+        if speed > fastest {
+            c.push(
+                format!("excitation.angle_rad[{}]", i + 1),
+                format!(
+                    "the input may turn at most {} rpm ({fastest:.1} rad/s) between two \
+                     samples, got {:.6e} rad/s from {} rad at {} s to {} rad at {} s",
+                    t::MEASURED_SPEED.max,
+                    speed,
+                    a[0],
+                    t[0],
+                    a[1],
+                    t[1]
+                ),
+            );
+            return;
         }
     }
 }

@@ -66,6 +66,7 @@ fn every_row_names_a_field() {
         "lubricant.viscosity_temperature.oil_temperature_c",
         "excitation.time_s",
         "excitation.speed_rpm[]",
+        "excitation.angle_rad[]",
     ];
     for r in ranges::RANGES {
         assert!(

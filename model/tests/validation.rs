@@ -465,3 +465,44 @@ fn a_measured_record_needs_samples_1_us_apart_and_at_most_an_hour() {
         );
     }
 }
+
+/// A measured angle record inside +-1e7 rad and turning at most 10 000 rpm between samples
+/// (the fuzzer's record from -1.8e308 rad made the linearised model non-finite: 422 on
+/// `modal`, a field-less failure where the input should have been refused).
+#[test]
+fn a_measured_angle_record_is_bounded_in_value_and_speed() {
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    let times = vec![0.0, 0.01, 0.02, 0.03, 0.04];
+    let record = |angle: Vec<f64>| {
+        serde_json::json!({"kind": "measured", "time_s": times, "angle_rad": angle})
+    };
+    // 83.2 rad/s = 794.4 rpm, the reference's mean speed.
+    v["excitation"] = record(times.iter().map(|t| 83.2 * t).collect());
+    let gearbox = Gearbox::from_json(&v.to_string()).expect("a steady 794 rpm record");
+    model::modal::modal(&gearbox).expect("its modes");
+    for (angle, field, words) in [
+        (
+            vec![-1.797e308, -3.3e16, -1.7e16, 0.01, 68.0],
+            "excitation.angle_rad[0]",
+            "from -10000000 to 10000000 rad, got -1797",
+        ),
+        (
+            vec![0.0, 0.8, 1.6, 2.4, 13.0],
+            "excitation.angle_rad[4]",
+            "at most 10000 rpm (1047.2 rad/s) between two samples, got 1.060000e3 rad/s",
+        ),
+        (
+            vec![0.0, 0.8, 0.8, 2.4, 3.2],
+            "excitation.angle_rad[2]",
+            "must increase",
+        ),
+    ] {
+        v["excitation"] = record(angle.clone());
+        let e = Gearbox::from_json(&v.to_string()).unwrap_err();
+        assert!(
+            e.0.iter()
+                .any(|e| e.field == field && e.message.contains(words)),
+            "{angle:?}: {e:?}"
+        );
+    }
+}
