@@ -100,16 +100,22 @@ def run_study(admin, workers, members, duration_s, tag):
                                     "values": [650 + 5 * i for i in range(members)]}]}
             pg0 = postgres_cpu_s()
             own0 = time.process_time()
-            t0 = time.monotonic()
             study = request(f"{url}/api/v1/studies", spec)
+            # Poll seldom (each answer costs the server and this script CPU that the workers
+            # would otherwise have); the time is the database's, from the first member's
+            # submission to the last one's end (milliseconds, `now_ms`).
             while True:
                 s = request(f"{url}/api/v1/studies/{study['id']}")
                 if s["status"] not in ("queued", "running"):
                     break
-                time.sleep(0.05)
-            elapsed = time.monotonic() - t0
+                time.sleep(0.5)
             if s["status"] != "succeeded":
                 sys.exit(f"study ended {s['status']}")
+            span = subprocess.run(
+                ["psql", db, "-tA", "-c",
+                 "SELECT MAX(finished_at) - MIN(created_at) FROM simulations"],
+                check=True, capture_output=True, text=True).stdout
+            elapsed = int(span) / 1000
             cpu = {"workers": sum(cpu_s(p.pid) for p in procs), "server": cpu_s(server.pid),
                    "postgres": postgres_cpu_s() - pg0, "poller": time.process_time() - own0}
             return elapsed, cpu
