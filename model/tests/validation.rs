@@ -473,9 +473,7 @@ fn a_measured_record_needs_samples_1_us_apart_and_at_most_an_hour() {
 fn a_measured_angle_record_is_bounded_in_value_and_speed() {
     let mut v: Value = serde_json::to_value(reference_config()).unwrap();
     let times = vec![0.0, 0.01, 0.02, 0.03, 0.04];
-    let record = |angle: Vec<f64>| {
-        serde_json::json!({"kind": "measured", "time_s": times, "angle_rad": angle})
-    };
+    let record = |angle: Vec<f64>| serde_json::json!({"kind": "measured", "time_s": times, "angle_rad": angle});
     // 83.2 rad/s = 794.4 rpm, the reference's mean speed.
     v["excitation"] = record(times.iter().map(|t| 83.2 * t).collect());
     let gearbox = Gearbox::from_json(&v.to_string()).expect("a steady 794 rpm record");
