@@ -585,8 +585,8 @@ fn check_angle_record(c: &mut Checker, time_s: &[f64], angle: &[f64]) {
     }
     let fastest = t::MEASURED_SPEED.max * PI / 30.0;
     let intervals = angle.windows(2).zip(time_s.windows(2)).enumerate();
-    for (i, (a, t)) in intervals {
-        let speed = (a[1] - a[0]) / (t[1] - t[0]);
+    for (i, (a, at)) in intervals {
+        let speed = (a[1] - a[0]) / (at[1] - at[0]);
         if speed > fastest {
             c.push(
                 format!("excitation.angle_rad[{}]", i + 1),
@@ -596,9 +596,9 @@ fn check_angle_record(c: &mut Checker, time_s: &[f64], angle: &[f64]) {
                     t::MEASURED_SPEED.max,
                     speed,
                     a[0],
-                    t[0],
+                    at[0],
                     a[1],
-                    t[1]
+                    at[1]
                 ),
             );
             return;
