@@ -58,15 +58,9 @@ fn parse(raw: &HashMap<String, String>) -> Result<AudioQuery, Vec<FieldError>> {
             message,
         })
     };
-    for key in raw.keys() {
-        if !["channel", "a_weighting", "rate_hz"].contains(&key.as_str()) {
-            bad(
-                key,
-                "is not a parameter of the audio; the parameters are channel, a_weighting and \
-                 rate_hz"
-                    .into(),
-            );
-        }
+    let allowed = ["channel", "a_weighting", "rate_hz"];
+    for e in super::unknown_parameters(raw, "the audio", &allowed) {
+        bad(&e.field, e.message);
     }
     let channel = raw.get("channel").cloned().unwrap_or_default();
     if channel.is_empty() {

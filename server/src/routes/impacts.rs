@@ -14,7 +14,6 @@ use axum::extract::rejection::QueryRejection;
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, header};
 use axum::response::{IntoResponse, Response};
-use model::FieldError;
 use serde::Deserialize;
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -42,24 +41,12 @@ struct ImpactsParams {
 
 /// Whether the answer is CSV: `format`, else the `Accept` header.
 fn wants_csv(raw: &HashMap<String, String>, headers: &HeaderMap) -> Result<bool, ApiError> {
-    let mut errors = Vec::new();
-    for key in raw.keys().filter(|k| k.as_str() != "format") {
-        errors.push(FieldError {
-            field: key.clone(),
-            message: "is not a parameter of the impact log; the parameter is format".into(),
-        });
-    }
-    let csv = match raw.get("format").map(String::as_str) {
-        Some("csv") => true,
-        Some("json") => false,
-        Some(other) => {
-            errors.push(FieldError {
-                field: "format".into(),
-                message: format!("must be one of json, csv, got {other:?}"),
-            });
-            false
-        }
-        None => headers
+    let mut errors = super::unknown_parameters(raw, "the impact log", &["format"]);
+    let format = super::choice(raw, "format", &["json", "csv"]).map_err(|e| errors.push(e));
+    let csv = match format {
+        Ok(Some(f)) => f == "csv",
+        Err(()) => false,
+        Ok(None) => headers
             .get_all(header::ACCEPT)
             .iter()
             .filter_map(|v| v.to_str().ok())

@@ -105,3 +105,49 @@ pub fn router(state: AppState) -> Router {
         .layer(TraceLayer::new_for_http())
         .with_state(state)
 }
+
+/// The query parameters of `raw` that are not in `allowed`, each named as not a parameter of
+/// `what` with the ones it has (in name order, so that the answer does not depend on the
+/// map's order). Shared by every endpoint that parses its query by hand.
+pub(crate) fn unknown_parameters(
+    raw: &std::collections::HashMap<String, String>,
+    what: &str,
+    allowed: &[&str],
+) -> Vec<model::FieldError> {
+    let has = match allowed {
+        [one] => format!("the parameter is {one}"),
+        [rest @ .., last] => format!("the parameters are {} and {last}", rest.join(", ")),
+        [] => "it has none".to_string(),
+    };
+    let mut keys: Vec<&String> = raw
+        .keys()
+        .filter(|k| !allowed.contains(&k.as_str()))
+        .collect();
+    keys.sort();
+    keys.into_iter()
+        .map(|k| model::FieldError {
+            field: k.clone(),
+            message: format!("is not a parameter of {what}; {has}"),
+        })
+        .collect()
+}
+
+/// The value of query parameter `key`, one of `choices` (`None` when it is absent), or the
+/// error that names it, its value and the choices.
+pub(crate) fn choice(
+    raw: &std::collections::HashMap<String, String>,
+    key: &str,
+    choices: &[&'static str],
+) -> Result<Option<&'static str>, model::FieldError> {
+    let Some(v) = raw.get(key) else {
+        return Ok(None);
+    };
+    choices
+        .iter()
+        .find(|c| **c == v.as_str())
+        .map(|c| Some(*c))
+        .ok_or_else(|| model::FieldError {
+            field: key.to_string(),
+            message: format!("must be one of {}, got {v:?}", choices.join(", ")),
+        })
+}

@@ -305,17 +305,9 @@ fn parse_query(
             message,
         })
     };
-    for key in raw.keys() {
-        if ![r.from_key, r.to_key, "points", "format"].contains(&key.as_str()) {
-            bad(
-                key,
-                format!(
-                    "is not a parameter of this channel; the parameters are {}, {}, points \
-                     and format",
-                    r.from_key, r.to_key
-                ),
-            );
-        }
+    let allowed = [r.from_key, r.to_key, "points", "format"];
+    for e in super::unknown_parameters(raw, "this channel", &allowed) {
+        bad(&e.field, e.message);
     }
     let mut number = |key: &str| {
         let text = raw.get(key)?;
@@ -441,30 +433,13 @@ fn map_transforms() -> utoipa::openapi::Object {
 
 /// The transform a time-frequency query asks for, or every bad parameter named.
 fn parse_transform(raw: &HashMap<String, String>) -> Result<&'static str, Vec<FieldError>> {
-    let allowed = TRANSFORMS.join(", ");
-    let mut keys: Vec<&String> = raw.keys().filter(|k| *k != "transform").collect();
-    keys.sort();
-    let mut errors: Vec<FieldError> = keys
-        .into_iter()
-        .map(|k| FieldError {
-            field: k.clone(),
-            message: "is not a parameter of the time-frequency map; the parameter is transform"
-                .into(),
+    let mut errors = super::unknown_parameters(raw, "the time-frequency map", &["transform"]);
+    let transform = super::choice(raw, "transform", &TRANSFORMS)
+        .unwrap_or_else(|e| {
+            errors.push(e);
+            None
         })
-        .collect();
-    let transform = match raw.get("transform") {
-        None => TRANSFORMS[0],
-        Some(v) => match TRANSFORMS.iter().find(|t| **t == v.as_str()) {
-            Some(t) => *t,
-            None => {
-                errors.push(FieldError {
-                    field: "transform".into(),
-                    message: format!("must be one of {allowed}, got {v:?}"),
-                });
-                TRANSFORMS[0]
-            }
-        },
-    };
+        .unwrap_or(TRANSFORMS[0]);
     if errors.is_empty() {
         Ok(transform)
     } else {
