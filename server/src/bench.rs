@@ -115,11 +115,38 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
     let mut out = String::new();
     let window = if options.quick { 0.005 } else { 0.02 };
     let rate = 48_000.0;
-    let w = |out: &mut String, s: String| {
-        eprintln!("{s}");
-        let _ = writeln!(out, "{s}");
-    };
     // 1. Converged reference.
+    let reference = converged_reference(&mut out, options, window, rate)?;
+    // 2. Every setting against it.
+    let rows = accuracy_table(&mut out, options, window, rate, &reference)?;
+    cheapest_at_target(&mut out, &rows, window);
+    // 3. A full run with the default integrator.
+    let (duration, discard) = if options.quick {
+        (0.1, 0.02)
+    } else {
+        (1.0, 0.2)
+    };
+    let full = full_runs(&mut out, options, duration, discard)?;
+    // 4. Batch throughput.
+    batch_throughput(&mut out, options)?;
+    // 5. Writing the result of the full run in each format.
+    emit(&mut out, write_costs(&full.result, duration, full.wall)?);
+    Ok(out)
+}
+
+/// Appends `s` and a newline to `out`, and prints it to stderr as it comes.
+fn emit(out: &mut String, s: String) {
+    eprintln!("{s}");
+    let _ = writeln!(out, "{s}");
+}
+
+/// Section 1: the converged reference, checked by a looser tolerance and by dop853.
+fn converged_reference(
+    out: &mut String,
+    options: BenchOptions,
+    window: f64,
+    rate: f64,
+) -> Result<Timed, String> {
     let reference_tol = if options.quick { 1e-9 } else { 1e-11 };
     let reference = timed(
         &gearbox(Setting::Dopri5(reference_tol), window, 0.0, rate),
@@ -137,8 +164,8 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         0.0,
     )?;
     let (lo, xo) = other.result.max_trajectory_difference(&reference.result);
-    w(
-        &mut out,
+    emit(
+        out,
         format!(
             "## Converged reference: first {:.0} ms, dopri5 tol={reference_tol:.0e}\n\n\
              Tolerance x10 changes it by {:.4} nm along the lines of action, {:.4} nm laterally; \
@@ -151,8 +178,12 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             xo * 1e9
         ),
     );
-    // 2. Every setting against it.
-    let settings: Vec<Setting> = if options.quick {
+    Ok(reference)
+}
+
+/// The integrator settings of the accuracy table.
+fn accuracy_settings(options: BenchOptions) -> Vec<Setting> {
+    if options.quick {
         vec![Setting::Newmark(1e-6), Setting::Dopri5(1e-6)]
     } else {
         vec![
@@ -174,9 +205,45 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             Setting::Dop853(1e-8),
             Setting::Dop853(1e-9),
         ]
-    };
-    w(
-        &mut out,
+    }
+}
+
+/// One row of the accuracy table: mean wall and CPU time of a run, its largest errors (m).
+struct AccuracyRow {
+    setting: Setting,
+    wall: f64,
+    line_error: f64,
+    lateral_error: f64,
+    cpu: Option<f64>,
+}
+
+/// The cells both cost tables start with: the setting, times and counts of `run`.
+fn cost_cells(setting: Setting, run: &Timed, duration: f64) -> String {
+    let st = &run.result.solver;
+    format!(
+        "| {} | {:.3} | {} | {:.3e} | {:.3e} | {} | {} |",
+        setting.label(),
+        run.wall / duration,
+        run.cpu
+            .map_or("-".to_string(), |c| format!("{:.3}", c / duration)),
+        st.force_evaluations as f64 / duration,
+        st.steps as f64 / duration,
+        st.rejected_steps,
+        st.stiff_steps,
+    )
+}
+
+/// Section 2: every setting over the first `window` s against the reference; its rows.
+fn accuracy_table(
+    out: &mut String,
+    options: BenchOptions,
+    window: f64,
+    rate: f64,
+    reference: &Timed,
+) -> Result<Vec<AccuracyRow>, String> {
+    let settings = accuracy_settings(options);
+    emit(
+        out,
         format!(
             "## Accuracy and cost over the first {:.0} ms\n\n\
              | integrator | wall s / sim s | cpu s / sim s | evaluations / sim s | steps / sim s | rejected | stiff steps | line of action error, nm | lateral error, nm |\n\
@@ -191,32 +258,35 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             if options.quick { 0.0 } else { 0.5 },
         )?;
         let (l, x) = r.result.max_trajectory_difference(&reference.result);
-        let st = &r.result.solver;
-        w(
-            &mut out,
+        emit(
+            out,
             format!(
-                "| {} | {:.3} | {} | {:.3e} | {:.3e} | {} | {} | {:.4} | {:.4} |",
-                s.label(),
-                r.wall / window,
-                r.cpu
-                    .map_or("-".to_string(), |c| format!("{:.3}", c / window)),
-                st.force_evaluations as f64 / window,
-                st.steps as f64 / window,
-                st.rejected_steps,
-                st.stiff_steps,
+                "{} {:.4} | {:.4} |",
+                cost_cells(*s, &r, window),
                 l * 1e9,
                 x * 1e9
             ),
         );
-        rows.push((*s, r.wall, l, x, r.cpu));
+        rows.push(AccuracyRow {
+            setting: *s,
+            wall: r.wall,
+            line_error: l,
+            lateral_error: x,
+            cpu: r.cpu,
+        });
     }
+    Ok(rows)
+}
+
+/// The lines comparing the cheapest runs at the target accuracy, after the accuracy table.
+fn cheapest_at_target(out: &mut String, rows: &[AccuracyRow], window: f64) {
     // The cheapest run of each method that meets the target accuracy (1 nm, 0.1 nm),
     // against the cheapest dopri5 run that does.
     let cheapest = |method: fn(&Setting) -> bool| {
         rows.iter()
-            .filter(|r| method(&r.0))
-            .filter(|r| r.2 <= 1e-9 && r.3 <= 0.1e-9)
-            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .filter(|r| method(&r.setting))
+            .filter(|r| r.line_error <= 1e-9 && r.lateral_error <= 0.1e-9)
+            .min_by(|a, b| a.wall.total_cmp(&b.wall))
     };
     let dopri5 = cheapest(|s| matches!(s, Setting::Dopri5(_)));
     let others: [fn(&Setting) -> bool; 2] = [
@@ -229,25 +299,28 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
                 "Cheapest runs at the target accuracy (1 nm / 0.1 nm over {:.0} ms): {} takes \
                  {:.1}x the wall time ({}x the CPU time) of {}.",
                 window * 1e3,
-                n.0.label(),
-                n.1 / d.1,
-                match (n.4, d.4) {
+                n.setting.label(),
+                n.wall / d.wall,
+                match (n.cpu, d.cpu) {
                     (Some(a), Some(b)) if b > 0.0 => format!("{:.1}", a / b),
                     _ => "-".to_string(),
                 },
-                d.0.label()
+                d.setting.label()
             ),
             _ => "No run of one of the methods met the target accuracy.".to_string(),
         };
-        w(&mut out, format!("\n{line}"));
+        emit(out, format!("\n{line}"));
     }
-    w(&mut out, String::new());
-    // 3. A full run with the default integrator.
-    let (duration, discard) = if options.quick {
-        (0.1, 0.02)
-    } else {
-        (1.0, 0.2)
-    };
+    emit(out, String::new());
+}
+
+/// Section 3: full runs of the reference gearbox; returns the default integrator's run.
+fn full_runs(
+    out: &mut String,
+    options: BenchOptions,
+    duration: f64,
+    discard: f64,
+) -> Result<Timed, String> {
     // The default, and dop853 at the loosest tolerance that meets the 20 ms targets.
     let mut table = String::from(
         "| integrator | wall s / sim s | cpu s / sim s | evaluations / sim s | steps / sim s | rejected | stiff steps | smallest step, s | largest step, s |\n\
@@ -262,26 +335,22 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
         let st = &run.result.solver;
         let _ = write!(
             table,
-            "\n| {} | {:.3} | {} | {:.3e} | {:.3e} | {} | {} | {:.2e} | {:.2e} |",
-            setting.label(),
-            run.wall / duration,
-            run.cpu
-                .map_or("-".to_string(), |c| format!("{:.3}", c / duration)),
-            st.force_evaluations as f64 / duration,
-            st.steps as f64 / duration,
-            st.rejected_steps,
-            st.stiff_steps,
+            "\n{} {:.2e} | {:.2e} |",
+            cost_cells(setting, &run, duration),
             st.smallest_step_s,
             st.largest_step_s,
         );
         full.get_or_insert(run);
     }
-    let full = full.expect("the default run");
-    w(
-        &mut out,
+    emit(
+        out,
         format!("## Full run: reference gearbox, {duration} s (discard {discard} s)\n\n{table}\n"),
     );
-    // 4. Batch throughput.
+    Ok(full.expect("the default run"))
+}
+
+/// Section 4: the throughput of a small batch of runs on 1 and 2 worker threads.
+fn batch_throughput(out: &mut String, options: BenchOptions) -> Result<(), String> {
     let (runs, run_length) = if options.quick { (4, 0.02) } else { (8, 0.5) };
     let batch: Vec<Gearbox> = (0..runs)
         .map(|i| {
@@ -315,15 +384,13 @@ pub fn run(options: BenchOptions) -> Result<String, String> {
             throughput / b
         );
     }
-    w(
-        &mut out,
+    emit(
+        out,
         format!(
             "## Batch: {runs} runs of {run_length} s (dopri5 tol=1e-6), `simulate_batch`\n\n{table}\n"
         ),
     );
-    // 5. Writing the result of the full run in each format.
-    w(&mut out, write_costs(&full.result, duration, full.wall)?);
-    Ok(out)
+    Ok(())
 }
 
 /// Wall time and size of writing `result` (a run of `duration` simulated seconds that took

@@ -24,6 +24,7 @@ pub fn validation_report(gearbox: &Gearbox) -> Result<String, String> {
     Ok(render(gearbox, &run, &shipped, &run_mean, &drag))
 }
 
+/// The report's Markdown, one section after another.
 fn render(
     gearbox: &Gearbox,
     run: &SimulationResult,
@@ -31,9 +32,21 @@ fn render(
     run_mean: &ModalResult,
     drag: &ModalResult,
 ) -> String {
-    let sim = &gearbox.config().simulation;
     let mut s = String::new();
     let w = &mut s;
+    introduction(w, gearbox, run);
+    mesh_frequencies(w, shipped);
+    natural_frequencies(w, shipped, run_mean, drag);
+    all_modes(w, shipped, run_mean, drag);
+    reference_films(w, shipped, run_mean, drag);
+    spectral_peaks(w, gearbox, run, shipped);
+    rattle_metrics(w, run);
+    s
+}
+
+/// The title, and what generated the report from which run.
+fn introduction(w: &mut String, gearbox: &Gearbox, run: &SimulationResult) {
+    let sim = &gearbox.config().simulation;
     let _ = writeln!(w, "# Validation: the paper beside the model\n");
     let _ = writeln!(
         w,
@@ -50,7 +63,10 @@ fn render(
             .unwrap_or_default(),
         sim.discard_s
     );
+}
 
+/// Section "Mesh frequencies": the paper's Table 1 beside the model's.
+fn mesh_frequencies(w: &mut String, shipped: &ModalResult) {
     let _ = writeln!(w, "## Mesh frequencies (paper Table 1)\n");
     let _ = writeln!(
         w,
@@ -60,7 +76,15 @@ fn render(
         let f = shipped.mesh_frequencies_hz[&id];
         let _ = writeln!(w, "| {id} | {paper:.0} | {f:.1} | {} |", diff(f, paper));
     }
+}
 
+/// Section "Natural frequencies", its start: the paper's modes beside the three models'.
+fn natural_frequencies(
+    w: &mut String,
+    shipped: &ModalResult,
+    run_mean: &ModalResult,
+    drag: &ModalResult,
+) {
     let _ = writeln!(
         w,
         "\n## Natural frequencies of the linearised model (paper section 4)\n"
@@ -96,6 +120,10 @@ fn render(
             opt(d)
         );
     }
+}
+
+/// Every mode of the three linearisations side by side, with its dominant coordinate.
+fn all_modes(w: &mut String, shipped: &ModalResult, run_mean: &ModalResult, drag: &ModalResult) {
     let _ = writeln!(w, "\nAll modes (dominant coordinate by kinetic energy):\n");
     let _ = writeln!(w, "| shipped | run mean | drag balance |\n|---|---|---|");
     let list = |r: &ModalResult| -> Vec<String> {
@@ -114,6 +142,15 @@ fn render(
     for i in 0..a.len() {
         let _ = writeln!(w, "| {} | {} | {} |", a[i], b[i], c[i]);
     }
+}
+
+/// The reference films of the three linearisations, and why the run's films are taken.
+fn reference_films(
+    w: &mut String,
+    shipped: &ModalResult,
+    run_mean: &ModalResult,
+    drag: &ModalResult,
+) {
     let _ = writeln!(
         w,
         "\nReference films of the three choices (um, drive / coast; for the run mean, the films \
@@ -144,7 +181,16 @@ fn render(
          Both flanks stiffen a rattling pair (the wheel hits both), so the linearisation takes \
          both flanks' films from the run.\n"
     );
+}
 
+/// Section "Spectral peaks": the shaft channels' peaks beside Fig. 5 and the linearisation.
+fn spectral_peaks(
+    w: &mut String,
+    gearbox: &Gearbox,
+    run: &SimulationResult,
+    shipped: &ModalResult,
+) {
+    let sim = &gearbox.config().simulation;
     let _ = writeln!(
         w,
         "## Spectral peaks of the nonlinear response (paper Fig. 5)\n"
@@ -182,7 +228,10 @@ fn render(
         });
         let _ = writeln!(w, "- `{ch}`: {}", peaks.join(", "));
     }
+}
 
+/// Section "Rattle metrics": each gear's impacts, films and rattle, and the solver's counts.
+fn rattle_metrics(w: &mut String, run: &SimulationResult) {
     let _ = writeln!(w, "\n## Rattle metrics\n");
     let _ = writeln!(
         w,
@@ -209,5 +258,4 @@ fn render(
         run.solver.rejected_steps,
         run.solver.smallest_step_s
     );
-    s
 }

@@ -597,6 +597,7 @@ fn columns_error(e: ColumnsError) -> ApiError {
     ApiError::internal(e)
 }
 
+/// One channel's window of the table at `path`, answered as JSON or little-endian floats.
 fn read_channel(
     path: &std::path::Path,
     name: &str,
@@ -604,6 +605,24 @@ fn read_channel(
     q: &ChannelQuery,
 ) -> Result<Response, ApiError> {
     let table = columns::TableFile::open(path).map_err(columns_error)?;
+    require_channel(&table, name, r)?;
+    let axis = table.axis(r.axis).map_err(columns_error)?;
+    let (from, to) = checked_window(&axis, r, q)?;
+    let rows = rows_between(&axis, from, to);
+    let buckets = q.points.map(|p| p as usize).filter(|&p| rows.len() > 2 * p);
+    let unit = table.unit(&r.column).unwrap_or_default();
+    let data = read_rows(&table, r, axis.count, rows.clone(), buckets)?;
+    Ok(channel_response(
+        name,
+        r,
+        q,
+        &axis,
+        ChannelWindow { rows, unit, data },
+    ))
+}
+
+/// Not found, naming the table's channels, unless the table has the channel of `r`.
+fn require_channel(table: &columns::TableFile, name: &str, r: &ChannelRef) -> Result<(), ApiError> {
     let names = table.names();
     if !names.iter().skip(1).any(|n| *n == r.column) {
         let prefix = if r.file == SPECTRA {
@@ -621,7 +640,15 @@ fn read_channel(
             list.join(", ")
         )));
     }
-    let axis = table.axis(r.axis).map_err(columns_error)?;
+    Ok(())
+}
+
+/// The window's start and end on the axis (default its ends), or every bad bound named.
+fn checked_window(
+    axis: &columns::Axis,
+    r: &ChannelRef,
+    q: &ChannelQuery,
+) -> Result<(f64, f64), ApiError> {
     let (lo, hi) = (axis.first, axis.last);
     let mut errors = Vec::new();
     let mut check = |key: &str, v: Option<f64>| {
@@ -646,28 +673,65 @@ fn read_channel(
     if !errors.is_empty() {
         return Err(ApiError::BadParameters(errors));
     }
-    // Rows whose axis value lies in [from, to] (the axis is uniform).
-    let step = axis.step;
-    let rows = if step > 0.0 {
+    Ok((from, to))
+}
+
+/// Rows whose axis value lies in [from, to] (the axis is uniform).
+fn rows_between(axis: &columns::Axis, from: f64, to: f64) -> std::ops::Range<usize> {
+    let (lo, step) = (axis.first, axis.step);
+    if step > 0.0 {
         let i0 = ((from - lo) / step - 1e-9).ceil().max(0.0) as usize;
         let i1 = ((to - lo) / step + 1e-9).floor().max(0.0) as usize;
         i0..(i1 + 1).min(axis.count)
     } else {
         0..axis.count
-    };
-    let n = rows.len();
-    let first = rows.start;
-    let buckets = q.points.map(|p| p as usize).filter(|&p| n > 2 * p);
-    let unit = table.unit(&r.column).unwrap_or_default();
+    }
+}
+
+/// What is read of a channel's window: every sample, or an envelope.
+enum WindowData {
+    /// The samples and their axis values.
+    Samples(columns::ColumnWindow),
+    /// The envelope so far, and the axis value at the start of each bucket.
+    Envelope(EnvelopeBuilder, Vec<f64>),
+}
+
+impl WindowData {
+    /// The axis value of the first sample or bucket (none for an empty window).
+    fn axis_start(&self) -> Option<f64> {
+        match self {
+            WindowData::Envelope(_, starts) => starts.first().copied(),
+            WindowData::Samples(window) => window.axis.first().copied(),
+        }
+    }
+}
+
+/// A channel's window as read: its rows of the table, the channel's unit and the data.
+struct ChannelWindow {
+    rows: std::ops::Range<usize>,
+    unit: String,
+    data: WindowData,
+}
+
+/// Reads the rows `rows` (of `total`) of the channel, as samples or as `buckets` buckets.
+fn read_rows(
+    table: &columns::TableFile,
+    r: &ChannelRef,
+    total: usize,
+    rows: std::ops::Range<usize>,
+    buckets: Option<usize>,
+) -> Result<WindowData, ApiError> {
     // An envelope is built batch by batch: memory stays that of the answer.
-    let mut envelope_rows = buckets.map(|b| (EnvelopeBuilder::new(n, b), Vec::new()));
-    let mut window = columns::ColumnWindow {
-        first,
-        axis: Vec::new(),
-        values: Vec::new(),
+    let mut data = match buckets {
+        Some(b) => WindowData::Envelope(EnvelopeBuilder::new(rows.len(), b), Vec::new()),
+        None => WindowData::Samples(columns::ColumnWindow {
+            first: rows.start,
+            axis: Vec::new(),
+            values: Vec::new(),
+        }),
     };
-    let mut take = |a: &[f64], v: &[f64]| match &mut envelope_rows {
-        Some((builder, starts)) => {
+    let mut take = |a: &[f64], v: &[f64]| match &mut data {
+        WindowData::Envelope(builder, starts) => {
             for (x, y) in a.iter().zip(v) {
                 builder.push(*y);
                 if builder.buckets() > starts.len() {
@@ -675,7 +739,7 @@ fn read_channel(
                 }
             }
         }
-        None => {
+        WindowData::Samples(window) => {
             window.axis.extend_from_slice(a);
             window.values.extend_from_slice(v);
         }
@@ -683,12 +747,9 @@ fn read_channel(
     if r.about_mean_rotation {
         // the line is fitted to the whole record (the same for every window), then the
         // window is taken from the angle about it
-        let (mut t, mut phi) = (
-            Vec::with_capacity(axis.count),
-            Vec::with_capacity(axis.count),
-        );
+        let (mut t, mut phi) = (Vec::with_capacity(total), Vec::with_capacity(total));
         table
-            .for_each_in_window(r.axis, &r.column, 0..axis.count, |a, v| {
+            .for_each_in_window(r.axis, &r.column, 0..total, |a, v| {
                 t.extend_from_slice(a);
                 phi.extend_from_slice(v);
             })
@@ -700,37 +761,29 @@ fn read_channel(
             .for_each_in_window(r.axis, &r.column, rows, take)
             .map_err(columns_error)?;
     }
-    let axis_start = match &envelope_rows {
-        Some((_, starts)) => starts.first().copied(),
-        None => window.axis.first().copied(),
-    };
-    let headers = |layout: &str, count: usize, dtype: &str| {
-        let mut h = HeaderMap::new();
-        let mut put = |k: &'static str, v: String| {
-            if let Ok(v) = HeaderValue::from_str(&v) {
-                h.insert(k, v);
-            }
-        };
-        put("x-rattle-dtype", dtype.to_string());
-        put("x-rattle-layout", layout.to_string());
-        put("x-rattle-values", count.to_string());
-        put("x-rattle-first-index", first.to_string());
-        put("x-rattle-window-samples", n.to_string());
-        put("x-rattle-axis-start", axis_start.unwrap_or(lo).to_string());
-        put("x-rattle-axis-step", step.to_string());
-        put("x-rattle-unit", unit.clone());
-        h
-    };
+    Ok(data)
+}
+
+/// The answer: the window as JSON, or its values as little-endian floats with headers.
+fn channel_response(
+    name: &str,
+    r: &ChannelRef,
+    q: &ChannelQuery,
+    axis: &columns::Axis,
+    window: ChannelWindow,
+) -> Response {
+    let (first, n) = (window.rows.start, window.rows.len());
+    let axis_start = window.data.axis_start();
     let mut body = json!({
         "channel": name,
-        "unit": unit,
+        "unit": window.unit,
         "axis": r.axis,
         "first_index": first,
         "sample_count": n,
         "total_count": axis.count,
     });
-    let values: Vec<f64> = match envelope_rows {
-        Some((builder, starts)) => {
+    let (layout, values): (&str, Vec<f64>) = match window.data {
+        WindowData::Envelope(builder, starts) => {
             let e = builder.finish();
             body["envelope"] = json!(true);
             body["buckets"] = json!(e.starts.len());
@@ -738,30 +791,54 @@ fn read_channel(
             if q.format == Format::Json {
                 body["min"] = json!(e.min);
                 body["max"] = json!(e.max);
-                return Ok(json_response(&body));
+                return json_response(&body);
             }
-            e.min
+            let values = e
+                .min
                 .iter()
                 .zip(&e.max)
                 .flat_map(|(a, b)| [*a, *b])
-                .collect()
+                .collect();
+            ("min-max", values)
         }
-        None => {
+        WindowData::Samples(samples) => {
             body["envelope"] = json!(false);
             if q.format == Format::Json {
-                body[r.axis] = json!(window.axis);
-                body["values"] = json!(window.values);
-                return Ok(json_response(&body));
+                body[r.axis] = json!(samples.axis);
+                body["values"] = json!(samples.values);
+                return json_response(&body);
             }
-            window.values
+            ("samples", samples.values)
         }
     };
-    let layout = if buckets.is_some() {
-        "min-max"
-    } else {
-        "samples"
-    };
-    let (dtype, bytes): (&str, Vec<u8>) = match q.format {
+    let (dtype, bytes) = little_endian(&values, q.format);
+    let mut response = (
+        [
+            (header::CONTENT_TYPE, "application/octet-stream"),
+            (header::CACHE_CONTROL, IMMUTABLE),
+        ],
+        bytes,
+    )
+        .into_response();
+    response.headers_mut().extend(rattle_headers([
+        ("x-rattle-dtype", dtype.to_string()),
+        ("x-rattle-layout", layout.to_string()),
+        ("x-rattle-values", values.len().to_string()),
+        ("x-rattle-first-index", first.to_string()),
+        ("x-rattle-window-samples", n.to_string()),
+        (
+            "x-rattle-axis-start",
+            axis_start.unwrap_or(axis.first).to_string(),
+        ),
+        ("x-rattle-axis-step", axis.step.to_string()),
+        ("x-rattle-unit", window.unit),
+    ]));
+    response
+}
+
+/// `values` as little-endian `float32` (for `f32`) or `float64`, with the type's name.
+fn little_endian(values: &[f64], format: Format) -> (&'static str, Vec<u8>) {
+    match format {
         Format::F32 => (
             "float32",
             values
@@ -773,19 +850,18 @@ fn read_channel(
             "float64",
             values.iter().flat_map(|v| v.to_le_bytes()).collect(),
         ),
-    };
-    let mut response = (
-        [
-            (header::CONTENT_TYPE, "application/octet-stream"),
-            (header::CACHE_CONTROL, IMMUTABLE),
-        ],
-        bytes,
-    )
-        .into_response();
-    response
-        .headers_mut()
-        .extend(headers(layout, values.len(), dtype));
-    Ok(response)
+    }
+}
+
+/// The `X-Rattle-*` headers of a binary answer (a value not valid in a header left out).
+fn rattle_headers<const N: usize>(fields: [(&'static str, String); N]) -> HeaderMap {
+    let mut h = HeaderMap::new();
+    for (k, v) in fields {
+        if let Ok(v) = HeaderValue::from_str(&v) {
+            h.insert(k, v);
+        }
+    }
+    h
 }
 
 fn json_response(body: &Value) -> Response {
