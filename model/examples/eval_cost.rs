@@ -53,8 +53,9 @@ fn main() {
                 start.elapsed().as_secs_f64() * 1e9 / (rounds * states.len()) as f64
             })
             .collect();
+        let fastest = per_eval.iter().copied().fold(f64::INFINITY, f64::min);
         println!(
-            "{name}: {:.1} ns per evaluation (median of {repeats}, {} states)",
+            "{name}: {:.1} ns per evaluation (median of {repeats}, {} states; fastest {fastest:.1} ns)",
             median(per_eval),
             states.len()
         );

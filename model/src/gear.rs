@@ -17,6 +17,7 @@
 
 use crate::config::{ContactLength, FrictionArm, GearPairConfig, SqueezeLoad};
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Involute function inv(alpha) = tan(alpha) - alpha.
 pub fn involute(alpha: f64) -> f64 {
@@ -360,7 +361,7 @@ struct Cell {
 
 impl Cell {
     /// Every sum at local coordinate `s`.
-    #[inline]
+    #[inline(always)]
     fn values(&self, s: f64) -> [f64; SUM_COUNT] {
         let c = &self.coef;
         std::array::from_fn(|k| c[0][k] + s * (c[1][k] + s * (c[2][k] + s * c[3][k])))
@@ -398,6 +399,37 @@ pub struct FlankTable {
     /// For each of `bins` equal bins of the period, the first cell that overlaps it.
     bin_cell: Vec<u32>,
     inv_bin_width: f64,
+    /// The cell of the last look-up, tried first (see [`CellHint`]).
+    hint: CellHint,
+}
+
+/// The cell a [`FlankTable`] found last. Between two evaluations of a run the phase moves by
+/// about half a cell (forwards on the drive flank, backwards on the coast flank), so the next
+/// look-up usually lands in that cell or a neighbour; trying those first replaces the
+/// dependent loads of the bin search by comparisons whose operands are already in cache. The
+/// hint changes only the search, never the cell found (each phase lies in exactly one cell),
+/// so results do not depend on it. Relaxed atomics keep the table shareable between threads;
+/// on x86-64 they are plain moves.
+#[derive(Debug, Default)]
+struct CellHint(AtomicU32);
+
+impl CellHint {
+    #[inline(always)]
+    fn get(&self) -> usize {
+        self.0.load(Ordering::Relaxed) as usize
+    }
+
+    #[inline(always)]
+    fn set(&self, cell: usize) {
+        // A table has a few hundred cells: the index fits.
+        self.0.store(cell as u32, Ordering::Relaxed);
+    }
+}
+
+impl Clone for CellHint {
+    fn clone(&self) -> Self {
+        CellHint(AtomicU32::new(self.0.load(Ordering::Relaxed)))
+    }
 }
 
 /// Default number of cells per mesh cycle of a [`FlankTable`].
@@ -501,11 +533,12 @@ impl FlankTable {
             cells: table_cells,
             bin_cell,
             inv_bin_width: 1.0 / bin_width,
+            hint: CellHint::default(),
         }
     }
 
     /// The cell and local coordinate of pinion angle `theta`.
-    #[inline]
+    #[inline(always)]
     fn locate(&self, theta: f64) -> (&Cell, f64) {
         let x = self.phase0 + self.phase_rate * theta;
         // x mod period; the truncating cast is one instruction where floor() is a call.
@@ -516,6 +549,30 @@ impl FlankTable {
         if !(0.0..self.period).contains(&p) {
             p = p.clamp(0.0, self.period * (1.0 - f64::EPSILON));
         }
+        // The last cell or a neighbour, else the bins. `starts` ends with +inf, so
+        // `starts[h + 1]` is in bounds and `starts[h + 2]` is read only when it is.
+        let h = self.hint.get();
+        let c = if self.starts[h] <= p {
+            if p < self.starts[h + 1] {
+                h
+            } else if p < self.starts[h + 2] {
+                h + 1
+            } else {
+                self.search(p)
+            }
+        } else if h > 0 && self.starts[h - 1] <= p {
+            h - 1
+        } else {
+            self.search(p)
+        };
+        self.hint.set(c);
+        let cell = &self.cells[c];
+        (cell, (p - self.starts[c]) * cell.inv_width)
+    }
+
+    /// The cell holding phase `p` in [0, period), by the bins.
+    #[inline]
+    fn search(&self, p: f64) -> usize {
         let bin = ((p * self.inv_bin_width) as usize).min(self.bin_cell.len() - 1);
         let mut c = self.bin_cell[bin] as usize;
         // Branch-free for the one start a bin may hold (the outcome is a coin toss, which a
@@ -524,12 +581,11 @@ impl FlankTable {
         while self.starts[c + 1] <= p {
             c += 1;
         }
-        let cell = &self.cells[c];
-        (cell, (p - self.starts[c]) * cell.inv_width)
+        c
     }
 
     /// The sums at pinion angle `theta` (rad, driving sense).
-    #[inline]
+    #[inline(always)]
     pub fn sums(&self, theta: f64) -> FlankSums {
         let (cell, s) = self.locate(theta);
         array_to_sums(&cell.values(s))

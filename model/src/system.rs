@@ -271,6 +271,8 @@ pub struct System<const N: usize> {
     film_floor: f64,
     /// Evaluate the flank sums exactly instead of from the tables (for tests).
     exact_contact_sums: bool,
+    /// Run the force-only path with the AVX2 instructions when the processor has them.
+    wide_instructions: bool,
 }
 
 /// The unit vectors (x, y) of a frame in the global plane.
@@ -673,6 +675,7 @@ impl<const N: usize> System<N> {
             film_floor: physics.film_floor_nm * 1e-9,
             physics,
             exact_contact_sums: false,
+            wide_instructions: true,
         }
     }
 
@@ -681,6 +684,14 @@ impl<const N: usize> System<N> {
     /// tests that prove the two equivalent.
     pub fn use_exact_contact_sums(&mut self, exact: bool) {
         self.exact_contact_sums = exact;
+    }
+
+    /// Whether the force-only evaluation may use the AVX2 instructions where the processor has
+    /// them (the default), or keeps to baseline x86-64. Both give bit-identical results (the
+    /// same operations in the same order, only more of them per instruction; Rust never fuses a
+    /// multiply and an add); for the test and the benchmark that show it.
+    pub fn use_wide_instructions(&mut self, wide: bool) {
+        self.wide_instructions = wide;
     }
 
     /// The meshes, in film order.
@@ -972,6 +983,41 @@ impl<const N: usize> System<N> {
         v: &SVector<f64, N>,
         out: &mut Evaluation<N>,
     ) {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide_instructions && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.evaluate_forces_avx2(t, q, v, out);
+            }
+            return;
+        }
+        self.forces(t, q, v, out);
+    }
+
+    /// [`Self::forces`] compiled for AVX2 (four lanes for the cubics of the flank tables and the
+    /// film arithmetic, against SSE2's two). Not FMA: a fused multiply-add rounds once where
+    /// the baseline rounds twice, and the results must not depend on the machine.
+    ///
+    /// # Safety
+    ///
+    /// The processor must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
+    unsafe fn evaluate_forces_avx2(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        v: &SVector<f64, N>,
+        out: &mut Evaluation<N>,
+    ) {
+        self.forces(t, q, v, out);
+    }
+
+    /// The body of [`Self::evaluate_forces`], inlined into each instruction-set variant.
+    #[inline(always)]
+    fn forces(&self, t: f64, q: &SVector<f64, N>, v: &SVector<f64, N>, out: &mut Evaluation<N>) {
         let input = self.excitation.eval(t);
         out.input = input;
         out.force.fill(0.0);
