@@ -11,7 +11,12 @@
 # inside its backlash, ...) are kept by scripts/fuzz_hooks.py on the valid requests only; each
 # names the rule of validation it stands for.
 #
-#   bash scripts/fuzz.sh [SECONDS]     # default 60; builds target/release/rattle (or RATTLE_BIN)
+#   bash scripts/fuzz.sh [SECONDS]     # default 60; builds target/debug/rattle (or RATTLE_BIN)
+#
+# The default binary is the test build (the dev profile, optimised, with debug assertions and
+# overflow checks: a panic they raise is a 5xx the fuzzer reports), so that the test command
+# compiles the server once; the 10-minute runs of docs/service.md set RATTLE_BIN to a release
+# build, which generates more cases in the time.
 #
 # The server runs with one worker, a short queue and a 2 s job time limit, so that the valid
 # configurations it accepts (some would run for hours) hold the machine for seconds; the
@@ -26,9 +31,9 @@ if ! schemathesis --version 2>/dev/null | grep -q "$version"; then
     || python3 -m pip install --quiet --break-system-packages "schemathesis==$version"
 fi
 if [ -z "${RATTLE_BIN:-}" ]; then  # the current code, not a stale binary
-  (cd "$root" && cargo build --release --quiet -p rattle-server --bin rattle)
+  (cd "$root" && cargo build --quiet -p rattle-server --bin rattle)
 fi
-bin="${RATTLE_BIN:-$root/target/release/rattle}"
+bin="${RATTLE_BIN:-$root/target/debug/rattle}"
 work="$(mktemp -d)"
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 "$bin" serve --addr 127.0.0.1:0 --data-dir "$work/data" --web-dir "$root/web" --workers 1 \
