@@ -49,8 +49,10 @@ pub const FINE_MAP_CELLS: usize = 1024;
 /// Spectra, peaks and maps of a run.
 #[derive(Debug, Clone, Default)]
 pub struct Analysis {
-    /// Spectra for plotting.
+    /// Spectra for plotting (max-pooled to at most [`MAX_SPECTRUM_POINTS`] per channel).
     pub spectra: Spectra,
+    /// The same spectra at full resolution (frequency step 1 / recorded time).
+    pub full_spectra: Spectra,
     /// Peaks per spectrum channel, largest first.
     pub peaks: BTreeMap<String, Vec<Peak>>,
     /// The firing comb of each spectrum grouped into resonances, strongest first
@@ -69,6 +71,16 @@ pub fn is_spectrum_channel(name: &str) -> bool {
         || (name.starts_with("accel_phi_"))
 }
 
+/// The spectra of every spectrum channel of `histories` at full resolution.
+pub fn full_spectra(histories: &TimeHistories) -> Result<Spectra, SpectrumError> {
+    let channels = histories
+        .channels
+        .iter()
+        .filter(|(name, _)| is_spectrum_channel(name))
+        .map(|(name, x)| (name.clone(), x.as_slice()));
+    spectra(histories.sample_rate_hz, channels)
+}
+
 /// Computes spectra, peaks, and the maps of the shaft accelerations and `map_channels`; with
 /// `comb` (engine and firing frequency, Hz), the resonances of the firing comb too.
 pub fn analyse(
@@ -85,12 +97,7 @@ pub fn analyse(
         ));
         return out;
     }
-    let channels = histories
-        .channels
-        .iter()
-        .filter(|(name, _)| is_spectrum_channel(name))
-        .map(|(name, x)| (name.clone(), x.as_slice()));
-    match spectra(fs, channels) {
+    match full_spectra(histories) {
         Ok(full) => {
             out.peaks = full.peaks(&PeakOptions::default());
             if let Some((engine_hz, firing_hz)) = comb {
@@ -110,6 +117,7 @@ pub fn analyse(
                     .collect();
             }
             out.spectra = full.decimated(MAX_SPECTRUM_POINTS, f64::INFINITY);
+            out.full_spectra = full;
         }
         Err(e) => out.warnings.push(format!("no spectra: {e}")),
     }

@@ -55,6 +55,11 @@ pub struct SimulationResult {
     pub geometry: BTreeMap<MeshId, MeshSummary>,
     /// One-sided amplitude spectra (see [`crate::analysis`]).
     pub spectra: Spectra,
+    /// The same spectra at full resolution, for the files of a stored run (the service's
+    /// `*.spectra.parquet`); not part of the JSON document, whose `spectra` are the pooled
+    /// ones above.
+    #[serde(skip)]
+    pub full_spectra: Spectra,
     /// The largest peaks of each spectrum channel.
     pub peaks: BTreeMap<String, Vec<Peak>>,
     /// The order axis: engine speed, firing order and harmonics, mesh orders
@@ -362,6 +367,7 @@ pub fn simulate_with(
         solver,
         geometry,
         spectra: analysis.spectra,
+        full_spectra: analysis.full_spectra,
         peaks: analysis.peaks,
         orders: Some(orders),
         resonances: analysis.resonances,

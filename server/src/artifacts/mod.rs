@@ -75,20 +75,6 @@ pub struct RunData {
     pub impacts: Option<Vec<Impact>>,
 }
 
-/// The spectra of a run at full resolution (the model's definition, see `model::analysis`):
-/// empty when the record is too short.
-fn full_spectra(th: &TimeHistories) -> Spectra {
-    if th.time_s.len() < 16 {
-        return Spectra::default();
-    }
-    let channels = th
-        .channels
-        .iter()
-        .filter(|(name, _)| model::analysis::is_spectrum_channel(name))
-        .map(|(name, x)| (name.clone(), x.as_slice()));
-    model::spectrum::spectra(th.sample_rate_hz, channels).unwrap_or_default()
-}
-
 impl RunData {
     /// SHA-256 (hex) of the sampled data: sample rate, times and every channel's values
     /// (little-endian bytes, channels in name order). Equal for a recomputed run exactly
@@ -121,6 +107,7 @@ impl RunData {
             solver,
             geometry,
             spectra: _,
+            full_spectra,
             peaks,
             orders,
             resonances,
@@ -146,7 +133,7 @@ impl RunData {
         light.insert("warnings".into(), serde_json::to_value(warnings)?);
         Ok(RunData {
             light,
-            spectra: full_spectra(&time_histories),
+            spectra: full_spectra,
             time_histories,
             time_frequency,
             impacts: Some(impacts),
@@ -198,7 +185,8 @@ impl RunData {
             .collect();
         Ok(RunData {
             light: rest,
-            spectra: full_spectra(&time_histories),
+            // Empty when the record is too short for a spectrum.
+            spectra: model::analysis::full_spectra(&time_histories).unwrap_or_default(),
             time_histories,
             time_frequency,
             impacts,
