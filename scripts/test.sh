@@ -16,10 +16,15 @@ fi
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+# Every later stage reuses that build. Cargo unifies the features of the shared dependencies
+# over the packages it builds, so `-p` (one package) instead of `--workspace` selects other
+# features and compiles sqlx, the model and the server again (6-7 minutes on a clean clone);
+# the binary is the one `cargo test --workspace` left in target/debug.
+export RATTLE_BIN="$PWD/target/debug/rattle"
 # The same API suite against PostgreSQL, and the servers-and-workers tests (issue 12), beside
 # a throwaway cluster (Debian's postgresql is installed when missing).
-scripts/with-postgres.sh bash -c 'cargo test -p rattle-e2e --test api \
-  && cargo test -p rattle-server --test workers -- --ignored'
+scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
+  && cargo test --workspace --test workers -- --ignored'
 cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
 bash clients/python/check.sh   # the generated Python client is current and works
 bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)

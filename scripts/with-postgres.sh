@@ -5,7 +5,7 @@
 # command with RATTLE_TEST_POSTGRES=postgres://rattle@127.0.0.1:PORT/postgres (superuser,
 # trust authentication: the tests create a database each), then stops and removes it.
 #
-#   scripts/with-postgres.sh cargo test -p rattle-e2e --test api
+#   scripts/with-postgres.sh cargo test --workspace --test api
 set -euo pipefail
 if ! ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1; then
   echo "with-postgres: installing Debian's postgresql"

@@ -25,6 +25,11 @@
 //!   the wheel forwards; coast flank: the other side of the backlash.
 //! - The bearing reaction A (eq 18) is what the shaft passes to the housing; it acts on the
 //!   shaft as -A.
+//! - The model adds no dependence on the processor to its results (a stored run is
+//!   recomputed and checked by its SHA-256): no fused multiply-add, and the AVX2 variant of
+//!   the force evaluation does the baseline's operations in the same order
+//!   (`system::System::use_wide_instructions`). Only the C library's `sin`, `cos` and `pow`
+//!   pick their own code per processor.
 
 pub mod analysis;
 pub mod batch;
