@@ -205,9 +205,12 @@ pub struct Written {
     pub artifact_bytes: u64,
 }
 
-/// Gzip of `bytes` (level 6: the summary is written once and read often).
+/// Gzip of `bytes`, at level 1. The summary is written once per run, inside the run's time
+/// budget for its output, and served as stored: for the reference run's 413 kB, level 6 took
+/// about 5x level 1's time (26 ms against 5 ms, zlib) for a row 18 % smaller (121 kB against
+/// 147 kB), far inside the 2 MB per run of the database's bar (`docs/performance.md`).
 pub fn gzip(bytes: &[u8]) -> Result<Vec<u8>, std::io::Error> {
-    let mut encoder = GzEncoder::new(Vec::with_capacity(bytes.len() / 3), Compression::new(6));
+    let mut encoder = GzEncoder::new(Vec::with_capacity(bytes.len() / 3), Compression::fast());
     encoder.write_all(bytes)?;
     encoder.finish()
 }

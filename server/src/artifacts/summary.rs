@@ -81,13 +81,53 @@ pub fn group_of(name: &str) -> &'static str {
 }
 
 /// `x` rounded to `digits` significant digits (plot resolution); non-finite stays as is.
+///
+/// The value is the double nearest to the decimal that `format!("{:.*e}")` writes, i.e.
+/// [`round_sig_by_text`]'s, bit for bit (tested), without the text where that is certain: a
+/// summary rounds about 10^5 values (the pooled maps and spectra), and the text took most of
+/// its time.
 pub fn round_sig(x: f64, digits: usize) -> f64 {
     if !x.is_finite() || x == 0.0 {
         return x;
     }
+    round_sig_by_arithmetic(x, digits).unwrap_or_else(|| round_sig_by_text(x, digits))
+}
+
+/// [`round_sig`] through the decimal text.
+fn round_sig_by_text(x: f64, digits: usize) -> f64 {
     format!("{:.*e}", digits.saturating_sub(1), x)
         .parse()
         .unwrap_or(x)
+}
+
+/// [`round_sig`] by scaling with an exact power of ten, where that gives the same double:
+/// `m = x 10^k` (one rounding: with at most 9 digits within 1e9 * 2^-53 = 1.1e-7 of the
+/// exact product) has its leading digit in the right place and is not within 1e-6 of a half
+/// (where the text's rounding could go the other way), and `round(m) / 10^k` is one correctly
+/// rounded operation on exact operands, so it is the double nearest to the decimal. `None`
+/// where that is not certain.
+fn round_sig_by_arithmetic(x: f64, digits: usize) -> Option<f64> {
+    /// 10^0 to 10^22: the powers of ten that a double holds exactly.
+    const POW10: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    if !(1..=9).contains(&digits) {
+        return None;
+    }
+    let exponent = x.abs().log10().floor() as i64;
+    let k = digits as i64 - 1 - exponent;
+    let power = *POW10.get(usize::try_from(k.unsigned_abs()).ok()?)?;
+    let m = if k >= 0 { x * power } else { x / power };
+    let whole = m.round();
+    let lowest = POW10[digits - 1];
+    if ((m - m.trunc()).abs() - 0.5).abs() < 1e-6
+        || whole.abs() < lowest
+        || whole.abs() > 10.0 * lowest
+    {
+        return None;
+    }
+    Some(if k >= 0 { whole / power } else { whole * power })
 }
 
 /// Consecutive ranges pooling `n` items into at most `max` groups of equal size (the last
@@ -347,6 +387,40 @@ mod tests {
         assert_eq!(round_sig(-98_765.432_1, 5), -98_765.0);
         assert_eq!(round_sig(0.0, 5), 0.0);
         assert!(round_sig(f64::NAN, 5).is_nan());
+    }
+
+    #[test]
+    fn rounding_by_arithmetic_gives_the_text_s_double() {
+        // Log-uniform magnitudes from 1e-30 to 1e30, both signs, and values near halves and
+        // near powers of ten, where the arithmetic must give way to the text.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut by_arithmetic = 0;
+        for i in 0..200_000 {
+            let u = next();
+            let x = match i % 4 {
+                0 | 1 => 10f64.powf(60.0 * u - 30.0),
+                2 => (12_345.0 + (u * 1e4).round() + 0.5) * 10f64.powi((i % 41) - 20),
+                _ => 10f64.powi((i % 41) - 20) * (1.0 + (u - 0.5) * 1e-12),
+            };
+            let x = if i % 3 == 0 { -x } else { x };
+            for digits in [3, 5, 7] {
+                let text = round_sig_by_text(x, digits);
+                assert_eq!(
+                    round_sig(x, digits).to_bits(),
+                    text.to_bits(),
+                    "{x:e}, {digits}"
+                );
+                by_arithmetic += usize::from(round_sig_by_arithmetic(x, digits).is_some());
+            }
+        }
+        // The arithmetic answers most values (else it would not be worth having).
+        assert!(by_arithmetic > 400_000, "{by_arithmetic} of 600 000");
     }
 
     #[test]
