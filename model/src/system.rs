@@ -271,8 +271,22 @@ pub struct System<const N: usize> {
     film_floor: f64,
     /// Evaluate the flank sums exactly instead of from the tables (for tests).
     exact_contact_sums: bool,
-    /// Run the force-only path with the AVX2 instructions when the processor has them.
+    /// Run the force-only path with the AVX2 instructions: true only where the processor has
+    /// them ([`avx2_detected`]), which is what makes that path safe to call.
     wide_instructions: bool,
+}
+
+/// Whether the processor has AVX2, for the force-only path's wide variant (detected once per
+/// assembled system, not per evaluation).
+fn avx2_detected() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 /// The unit vectors (x, y) of a frame in the global plane.
@@ -675,7 +689,7 @@ impl<const N: usize> System<N> {
             film_floor: physics.film_floor_nm * 1e-9,
             physics,
             exact_contact_sums: false,
-            wide_instructions: true,
+            wide_instructions: avx2_detected(),
         }
     }
 
@@ -691,7 +705,7 @@ impl<const N: usize> System<N> {
     /// same operations in the same order, only more of them per instruction; Rust never fuses a
     /// multiply and an add); for the test and the benchmark that show it.
     pub fn use_wide_instructions(&mut self, wide: bool) {
-        self.wide_instructions = wide;
+        self.wide_instructions = wide && avx2_detected();
     }
 
     /// The meshes, in film order.
@@ -984,8 +998,9 @@ impl<const N: usize> System<N> {
         out: &mut Evaluation<N>,
     ) {
         #[cfg(target_arch = "x86_64")]
-        if self.wide_instructions && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, checked just above.
+        if self.wide_instructions {
+            // SAFETY: `wide_instructions` is set only where the processor has AVX2 (its
+            // field's invariant, kept by `assemble` and `use_wide_instructions`).
             #[allow(unsafe_code)]
             unsafe {
                 self.evaluate_forces_avx2(t, q, v, out);
