@@ -71,8 +71,20 @@ pub fn is_spectrum_channel(name: &str) -> bool {
         || (name.starts_with("accel_phi_"))
 }
 
-/// The spectra of every spectrum channel of `histories` at full resolution.
+/// Fewest samples of a recorded window that gets spectra and maps.
+pub const MIN_ANALYSIS_SAMPLES: usize = 16;
+
+/// The spectra of every spectrum channel of `histories` at full resolution (an error for a
+/// window of fewer than [`MIN_ANALYSIS_SAMPLES`]).
 pub fn full_spectra(histories: &TimeHistories) -> Result<Spectra, SpectrumError> {
+    let n = histories.time_s.len();
+    if n < MIN_ANALYSIS_SAMPLES {
+        return Err(SpectrumError::TooShort {
+            what: "the recorded window".into(),
+            len: n,
+            min: MIN_ANALYSIS_SAMPLES,
+        });
+    }
     let channels = histories
         .channels
         .iter()
@@ -91,9 +103,10 @@ pub fn analyse(
     let mut out = Analysis::default();
     let fs = histories.sample_rate_hz;
     let n = histories.time_s.len();
-    if n < 16 {
+    if n < MIN_ANALYSIS_SAMPLES {
         out.warnings.push(format!(
-            "no spectra: the recorded window has {n} samples, at least 16 are needed"
+            "no spectra: the recorded window has {n} samples, at least {MIN_ANALYSIS_SAMPLES} are \
+             needed"
         ));
         return out;
     }

@@ -185,7 +185,7 @@ impl RunData {
             .collect();
         Ok(RunData {
             light: rest,
-            // Empty when the record is too short for a spectrum.
+            // Empty when the record is too short for spectra.
             spectra: model::analysis::full_spectra(&time_histories).unwrap_or_default(),
             time_histories,
             time_frequency,
