@@ -14,7 +14,20 @@ if ! python3 -c 'import pyarrow' 2>/dev/null; then
     || python3 -m pip install --quiet --break-system-packages pyarrow
 fi
 cargo fmt --all -- --check
-cargo clippy --workspace --all-targets -- -D warnings
+# Clippy lints the workspace's crates while the test build compiles them: clippy-driver (a
+# full rustc with the lints) is the workspace's compiler, and CLIPPY_ARGS is how `cargo
+# clippy -- -D warnings` passes its arguments to it. The same lints on the same targets as
+# `cargo clippy --workspace --all-targets -- -D warnings`, without clippy's separate check
+# build of every dependency (about 5 minutes on a clean clone: docs/performance.md, "Test
+# time"). Exported for every later stage, so that none compiles the workspace again.
+RUSTC_WORKSPACE_WRAPPER="$(rustup which clippy-driver 2>/dev/null || command -v clippy-driver || true)"
+if [ ! -x "$RUSTC_WORKSPACE_WRAPPER" ]; then
+  echo "tests: clippy-driver not found (rustup component add clippy)" >&2
+  exit 1
+fi
+export RUSTC_WORKSPACE_WRAPPER
+export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+cargo test --workspace --all-targets --no-run
 cargo test --workspace
 # Every later stage reuses that build. Cargo unifies the features of the shared dependencies
 # over the packages it builds, so `-p` (one package) instead of `--workspace` selects other
@@ -25,7 +38,9 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
 # a throwaway cluster (Debian's postgresql is installed when missing).
 scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
   && cargo test --workspace --test workers -- --ignored'
-cargo test --release -p rattle-model --test ensemble   # the full-run statistics, release only
+# The full-run statistics against the reference ensemble (71 full runs, ignored by default):
+# the test build's binary, no release build of its own.
+cargo test --workspace --test ensemble -- --ignored
 bash clients/python/check.sh   # the generated Python client is current and works
 bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
 bash tests/browser/run.sh

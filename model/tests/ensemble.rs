@@ -6,9 +6,10 @@
 //! ensemble: 64 members of Dormand-Prince at tol 1e-8 (100 x tighter than the default, 30 x
 //! more accurate over the first 20 ms: `docs/performance.md`), each from its own start.
 //!
-//! **A release-mode check.** The test is ignored in debug builds (71 full runs cost minutes
-//! there); `scripts/test.sh` runs it with `cargo test --release -p rattle-model --test
-//! ensemble` (about half a minute on two free cores).
+//! **Ignored by default** (71 full runs: about 45 s on two cores in the test build, whose
+//! workspace is optimised at level 1 and its dependencies at 2); `scripts/test.sh` runs it
+//! with `cargo test --workspace --test ensemble -- --ignored`, the binary the workspace's test
+//! build has compiled (a release build of its own cost about 1 m 45 s on a clean clone).
 //!
 //! What is asserted, and why it is not the issue's bar word for word. Issue 4 asks for every
 //! statistic of a default run inside the range of the reference ensemble. A run that is
@@ -43,10 +44,7 @@ const DEFAULT_TOLERANCE: f64 = 1e-6;
 const MAX_OUTSIDE_RATIO: f64 = 2.5;
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "release-mode check: scripts/test.sh runs it with cargo test --release"
-)]
+#[ignore = "71 full runs, about 45 s: scripts/test.sh runs it with --ignored"]
 fn full_run_statistics_of_the_default_integrator_match_the_reference_ensemble() {
     let gearbox = reference_gearbox();
     assert_eq!(gearbox.config().simulation.tolerance, DEFAULT_TOLERANCE);
