@@ -322,11 +322,27 @@ pub struct LubricantConfig {
 pub struct ViscosityTemperatureConfig {
     /// Two points of (temperature, kinematic viscosity), usually 40 C and 100 C from the
     /// oil's data sheet.
+    #[serde(deserialize_with = "two_points")]
     pub points: [ViscosityPoint; 2],
     /// Density, kg/m^3 (typical 850-900), taken constant.
     pub density_kg_m3: f64,
     /// Bulk oil temperature of the run, C (typical -20 to 120).
     pub oil_temperature_c: f64,
+}
+
+/// Reads `points`, refusing any other count than two with the count given (serde_json's own
+/// error for a third point of a two-element array is "trailing characters").
+fn two_points<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> Result<[ViscosityPoint; 2], D::Error> {
+    let points = Vec::<ViscosityPoint>::deserialize(deserializer)?;
+    let count = points.len();
+    <[ViscosityPoint; 2]>::try_from(points).map_err(|_| {
+        serde::de::Error::invalid_length(
+            count,
+            &"exactly 2 points of the viscosity-temperature line",
+        )
+    })
 }
 
 impl ViscosityTemperatureConfig {

@@ -75,6 +75,44 @@ async fn wrong_type_is_422_with_the_path() {
     assert_eq!(body["errors"][0]["field"], "gear_pairs.2nd.pinion_teeth");
 }
 
+/// The viscosity-temperature line takes exactly two points; any other count is refused with
+/// the field, the count and what is allowed (a third point used to get serde_json's
+/// "trailing characters").
+#[tokio::test]
+async fn a_viscosity_line_of_other_than_two_points_is_named_with_its_count() {
+    let app = spawn_app().await;
+    let point = |t: f64, nu: f64| json!({"temperature_c": t, "kinematic_viscosity_cst": nu});
+    for (count, points) in [
+        (
+            3,
+            vec![point(40.0, 68.0), point(70.0, 20.0), point(100.0, 8.6)],
+        ),
+        (1, vec![point(40.0, 68.0)]),
+    ] {
+        let mut c = config("viscosity points", 0.03);
+        c["lubricant"] = json!({"viscosity_temperature": {
+            "points": points,
+            "density_kg_m3": 870.0,
+            "oil_temperature_c": 60.0,
+        }});
+        let r = app.submit(&c).await;
+        assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+        assert!(is_problem(&r));
+        let body: Value = r.json().await.unwrap();
+        assert_eq!(
+            body["errors"][0]["field"], "lubricant.viscosity_temperature.points",
+            "{body}"
+        );
+        let message = body["errors"][0]["message"].as_str().unwrap();
+        assert!(
+            message.contains(&format!(
+                "invalid length {count}, expected exactly 2 points"
+            )),
+            "{message}"
+        );
+    }
+}
+
 /// Issue 15: the document's integers are JSON Schema's, for which 13.0 is the integer 13;
 /// the server agrees (202), and still refuses 13.5 with the field, the value and the range.
 #[tokio::test]
