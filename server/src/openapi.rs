@@ -280,7 +280,8 @@ fn form_schema(
 
 /// Whether a field may be left out, and then its default.
 enum Presence {
-    /// Without it the document is refused (by the parser or by validation).
+    /// Without it the document is refused: by the parser, or by validation at the field
+    /// itself or at the object holding it (`lubricant`: "give exactly one of ...").
     Required,
     /// Without it the document is valid; the default the parser gives it, if any (an
     /// optional field with no default is absent from the parsed configuration).
@@ -288,7 +289,11 @@ enum Presence {
 }
 
 /// Whether the field at `path` of `root` (a valid configuration) may be left out: `root`
-/// without it, parsed and validated.
+/// without it, parsed and validated. A validation error elsewhere does not make the field
+/// required: it is a relation of the reference's values (the 1st pair's wheel profile shift
+/// of -0.3 left out, its default 0 makes that pair's tips too large for its centre
+/// distance), not a property of the field. Inside a list (`orders[]`) any validation error
+/// still counts.
 fn presence(root: &serde_json::Value, path: &[String]) -> Presence {
     let mut doc = root.clone();
     let Some((last, parents)) = path.split_last() else {
@@ -297,10 +302,22 @@ fn presence(root: &serde_json::Value, path: &[String]) -> Presence {
     if let Some(parent) = value_at(&mut doc, parents).and_then(|p| p.as_object_mut()) {
         parent.remove(last);
     }
-    let Ok(gearbox) = model::Gearbox::from_json(&doc.to_string()) else {
+    let Ok(config) = model::config::GearboxConfig::from_json(&doc.to_string()) else {
         return Presence::Required;
     };
-    let mut parsed = serde_json::to_value(gearbox.config()).unwrap_or_default();
+    let mut parsed = serde_json::to_value(&config).unwrap_or_default();
+    if let Err(errors) = config.validate() {
+        let (field, parent) = (path.join("."), parents.join("."));
+        let in_list = path.iter().any(|key| key.ends_with("[]"));
+        if in_list
+            || errors
+                .0
+                .iter()
+                .any(|e| e.field == field || e.field == parent)
+        {
+            return Presence::Required;
+        }
+    }
     Presence::Optional(value_at(&mut parsed, path).map(|v| v.take()))
 }
 

@@ -358,6 +358,16 @@ async fn every_form_the_server_accepts_is_in_the_document() {
         required.contains(&json!("reference_film_um")),
         "per_mesh needs it"
     );
+    // A field the parser gives a default is optional in every pair, also where leaving it
+    // out of the reference breaks a relation with another field (the 1st pair's wheel shift
+    // of -0.3, without which its tips are too large for its centre distance).
+    for (name, pair) in props["gear_pairs"]["properties"].as_object().unwrap() {
+        for shift in ["pinion_profile_shift", "wheel_profile_shift"] {
+            let required = pair["required"].as_array().unwrap();
+            assert!(!required.contains(&json!(shift)), "{name}.{shift}");
+            assert_eq!(pair["properties"][shift]["default"], 0.0, "{name}.{shift}");
+        }
+    }
     assert!(
         props["gear_pairs"]["properties"]["reverse"]["required"]
             .as_array()

@@ -30,13 +30,13 @@ class GearboxConfigGearPairs1St:
         pinion_teeth (int):
         reference_film_um (float): Unit: um
         wheel_inertia_kg_m2 (float): Unit: kg m^2
-        wheel_profile_shift (float):
         wheel_teeth (int):
         addendum_coefficient (float | Unset):  Default: 1.0.
         pinion_clocking_deg (float | Unset): Unit: deg
         pinion_inertia_kg_m2 (float | Unset): Unit: kg m^2
         pinion_profile_shift (float | Unset):  Default: 0.0.
         reference_coast_film_um (float | Unset): Unit: um
+        wheel_profile_shift (float | Unset):  Default: 0.0.
     """
 
     backlash_um: float
@@ -49,13 +49,13 @@ class GearboxConfigGearPairs1St:
     pinion_teeth: int
     reference_film_um: float
     wheel_inertia_kg_m2: float
-    wheel_profile_shift: float
     wheel_teeth: int
     addendum_coefficient: float | Unset = 1.0
     pinion_clocking_deg: float | Unset = UNSET
     pinion_inertia_kg_m2: float | Unset = UNSET
     pinion_profile_shift: float | Unset = 0.0
     reference_coast_film_um: float | Unset = UNSET
+    wheel_profile_shift: float | Unset = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         backlash_um = self.backlash_um
@@ -78,8 +78,6 @@ class GearboxConfigGearPairs1St:
 
         wheel_inertia_kg_m2 = self.wheel_inertia_kg_m2
 
-        wheel_profile_shift = self.wheel_profile_shift
-
         wheel_teeth = self.wheel_teeth
 
         addendum_coefficient = self.addendum_coefficient
@@ -91,6 +89,8 @@ class GearboxConfigGearPairs1St:
         pinion_profile_shift = self.pinion_profile_shift
 
         reference_coast_film_um = self.reference_coast_film_um
+
+        wheel_profile_shift = self.wheel_profile_shift
 
         field_dict: dict[str, Any] = {}
 
@@ -106,7 +106,6 @@ class GearboxConfigGearPairs1St:
                 "pinion_teeth": pinion_teeth,
                 "reference_film_um": reference_film_um,
                 "wheel_inertia_kg_m2": wheel_inertia_kg_m2,
-                "wheel_profile_shift": wheel_profile_shift,
                 "wheel_teeth": wheel_teeth,
             }
         )
@@ -120,6 +119,8 @@ class GearboxConfigGearPairs1St:
             field_dict["pinion_profile_shift"] = pinion_profile_shift
         if reference_coast_film_um is not UNSET:
             field_dict["reference_coast_film_um"] = reference_coast_film_um
+        if wheel_profile_shift is not UNSET:
+            field_dict["wheel_profile_shift"] = wheel_profile_shift
 
         return field_dict
 
@@ -152,8 +153,6 @@ class GearboxConfigGearPairs1St:
 
         wheel_inertia_kg_m2 = d.pop("wheel_inertia_kg_m2")
 
-        wheel_profile_shift = d.pop("wheel_profile_shift")
-
         wheel_teeth = d.pop("wheel_teeth")
 
         addendum_coefficient = d.pop("addendum_coefficient", UNSET)
@@ -166,6 +165,8 @@ class GearboxConfigGearPairs1St:
 
         reference_coast_film_um = d.pop("reference_coast_film_um", UNSET)
 
+        wheel_profile_shift = d.pop("wheel_profile_shift", UNSET)
+
         gearbox_config_gear_pairs_1_st = cls(
             backlash_um=backlash_um,
             centre_distance_mm=centre_distance_mm,
@@ -177,13 +178,13 @@ class GearboxConfigGearPairs1St:
             pinion_teeth=pinion_teeth,
             reference_film_um=reference_film_um,
             wheel_inertia_kg_m2=wheel_inertia_kg_m2,
-            wheel_profile_shift=wheel_profile_shift,
             wheel_teeth=wheel_teeth,
             addendum_coefficient=addendum_coefficient,
             pinion_clocking_deg=pinion_clocking_deg,
             pinion_inertia_kg_m2=pinion_inertia_kg_m2,
             pinion_profile_shift=pinion_profile_shift,
             reference_coast_film_um=reference_coast_film_um,
+            wheel_profile_shift=wheel_profile_shift,
         )
 
         return gearbox_config_gear_pairs_1_st
