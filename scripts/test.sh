@@ -18,7 +18,7 @@ cargo fmt --all -- --check
 # full rustc with the lints) is the workspace's compiler, and CLIPPY_ARGS is how `cargo
 # clippy -- -D warnings` passes its arguments to it. The same lints on the same targets as
 # `cargo clippy --workspace --all-targets -- -D warnings`, without clippy's separate check
-# build of every dependency (about 5 minutes on a clean clone: docs/performance.md, "Test
+# build of every dependency (6 m 56 s less on a clean clone: docs/performance.md, "Test
 # time"). Exported for every later stage, so that none compiles the workspace again.
 RUSTC_WORKSPACE_WRAPPER="$(rustup which clippy-driver 2>/dev/null || command -v clippy-driver || true)"
 if [ ! -x "$RUSTC_WORKSPACE_WRAPPER" ]; then
