@@ -384,7 +384,8 @@ fn two_bearings_of_one_name_are_refused() {
 }
 
 /// The range table's `lubricant.viscosity_temperature.points` (exactly 2 entries, as the
-/// OpenAPI document says) is the parser's: one point or three are refused naming the list.
+/// OpenAPI document says) is the parser's: one point or three are refused naming the list
+/// and the count.
 #[test]
 fn a_viscosity_temperature_line_has_exactly_two_points() {
     let mut v: Value = serde_json::to_value(reference_config()).unwrap();
@@ -414,14 +415,10 @@ fn a_viscosity_temperature_line_has_exactly_two_points() {
                 .starts_with("lubricant.viscosity_temperature.points"),
             "{n} points: {e:?}"
         );
-        // serde's words: "invalid length 1, expected an array of length 2" for one point;
-        // "trailing characters" for a third.
-        let words = if n == 1 {
-            "expected an array of length 2"
-        } else {
-            "trailing"
-        };
-        assert!(e.0[0].message.contains(words), "{n} points: {e:?}");
+        // The count given and the count allowed (serde_json's own words for a third point
+        // of a two-element array were "trailing characters").
+        let words = format!("invalid length {n}, expected exactly 2 points");
+        assert!(e.0[0].message.contains(&words), "{n} points: {e:?}");
     }
 }
 
