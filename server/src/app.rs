@@ -4,6 +4,7 @@
 use crate::artifacts::Artifacts;
 use crate::jobs::store::{Backend, JOBS_CHANNEL, redact};
 use crate::jobs::{Runner, Store, worker};
+use crate::maps::MapCache;
 use crate::routes;
 use crate::settings::Settings;
 use std::io::{IsTerminal, Write};
@@ -28,6 +29,9 @@ pub struct App {
     /// version, or by computing the run again): one at a time, and a second request for
     /// the same run finds it done.
     pub restoring: Mutex<()>,
+    /// The time-frequency maps computed on demand: stored once per run, channel and
+    /// transform, at most one computation per core at a time.
+    pub maps: MapCache,
     /// Running jobs and the workers' wake-up.
     pub runner: Arc<Runner>,
     /// Serialises "is the queue full?" with the insert that follows, so that the queue
@@ -228,6 +232,7 @@ pub async fn start(settings: Settings) -> Result<RunningServer, StartError> {
         tokens: settings.tokens(),
         artifacts,
         restoring: Mutex::new(()),
+        maps: MapCache::new(std::thread::available_parallelism().map_or(1, |n| n.get())),
         settings,
         store,
         runner,

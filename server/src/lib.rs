@@ -29,6 +29,7 @@ pub mod edge;
 pub mod error;
 pub mod gearbox_body;
 pub mod jobs;
+pub mod maps;
 pub mod openapi;
 pub mod routes;
 pub mod settings;

@@ -6,10 +6,12 @@
 //! - `time-histories.parquet`: `time_s` and every time-history channel;
 //! - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
 //! - `impacts.json`: the impact log (`{"count": n, "impacts": [...]}`, the model's
-//!   [`model::metrics::Impact`] records), for runs of a model that records it.
+//!   [`model::metrics::Impact`] records), for runs of a model that records it;
+//! - `map-{transform}-{channel}.json.gz`: a time-frequency map answered once, kept for the
+//!   next request ([`crate::maps`]); written when first asked for, not with the run.
 //!
-//! Both are written once, when the run finishes, into a temporary directory that is renamed
-//! into place, so a reader never sees half a run. The channel endpoint reads one column of
+//! The tables and the log are written once, when the run finishes, into a temporary
+//! directory that is renamed into place, so a reader never sees half a run. The channel endpoint reads one column of
 //! the row groups a window touches; the Parquet downloads are the files themselves; CSV is
 //! made from them batch by batch. Everything here is blocking file I/O and CPU work: call
 //! it from `spawn_blocking`.

@@ -1,7 +1,8 @@
 //! The result of a succeeded job: the summary, its channels on demand (full samples or a
 //! min/max envelope of any window), and the bulk data as Parquet files and CSV.
 //!
-//! The summary is stored gzip-compressed and sent as it is to clients that accept gzip;
+//! The summary is stored gzip-compressed and sent as it is to clients that accept gzip, and
+//! so are the time-frequency maps, each compressed once when it is computed (`crate::maps`);
 //! Parquet files are sent from disk as they are (their columns are zstd-compressed
 //! inside); CSV is written and, when accepted, gzip-compressed on a blocking thread. So no
 //! answer of this module is compressed on the async threads.
@@ -10,10 +11,11 @@ use crate::app::AppState;
 use crate::artifacts::columns::{self, ColumnsError};
 use crate::artifacts::summary::{SIGNIFICANT_DIGITS, SPECTRUM_PREFIX, db, round_sig, vibration_of};
 use crate::artifacts::{
-    PARQUET_MEDIA_TYPE, RunData, SPECTRA, TIME_HISTORIES, Written, csv, gunzip,
+    PARQUET_MEDIA_TYPE, RunData, SPECTRA, TIME_HISTORIES, Written, csv, gunzip, gzip,
 };
 use crate::error::{ApiError, Problem};
 use crate::jobs::Status;
+use crate::maps::MapCache;
 use crate::openapi::SummarySchema;
 use crate::routes::simulations::find;
 use axum::body::Body;
@@ -207,12 +209,18 @@ async fn result(
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let gz = summary_gz(&state, &id).await?;
+    gzip_json(gz, &headers).await
+}
+
+/// A stored gzip JSON document as the answer: sent as it is to a client that accepts gzip,
+/// decompressed on a blocking thread for one that does not.
+async fn gzip_json(gz: Vec<u8>, headers: &HeaderMap) -> Result<Response, ApiError> {
     let common = [
         (header::CONTENT_TYPE, "application/json"),
         (header::CACHE_CONTROL, IMMUTABLE),
         (header::VARY, "accept-encoding"),
     ];
-    if accepts_gzip(&headers) {
+    if accepts_gzip(headers) {
         return Ok((common, [(header::CONTENT_ENCODING, "gzip")], gz).into_response());
     }
     let json = blocking(move || gunzip(&gz).map_err(ApiError::internal)).await?;
@@ -456,7 +464,10 @@ fn parse_transform(raw: &HashMap<String, String>) -> Result<&'static str, Vec<Fi
 /// transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
 /// 50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
 /// `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
-/// 37 000 and 65 000 cells a channel for the reference run).
+/// 37 000 and 65 000 cells a channel for the reference run). Each map is computed once and
+/// then answered from its stored file, also after a restart (at most one computation per
+/// core at a time; concurrent requests for one map share its computation); the header
+/// `X-Rattle-Map` says which.
 #[utoipa::path(
     get,
     path = "/api/v1/simulations/{id}/time-frequency/{name}",
@@ -474,7 +485,9 @@ fn parse_transform(raw: &HashMap<String, String>) -> Result<&'static str, Vec<Fi
             `max_frequency_hz`); `level_db[time][frequency]` in dB re `reference` (peak \
             amplitude: of each frame's Hann spectrum, or the largest wavelet magnitude in each \
             time column; 0.01 dB, null where it is zero); `time_s` from the first sample of \
-            the record", body = Object),
+            the record", body = Object,
+            headers(("X-Rattle-Map" = String, description = "`computed` for this request, \
+                or `stored`: the file of an earlier computation"))),
         (status = BAD_REQUEST, description = "A bad query parameter (named, with its value and \
             the allowed values), or a record too short for the map", body = Problem,
             content_type = "application/problem+json"),
@@ -488,13 +501,28 @@ async fn time_frequency(
     State(state): State<AppState>,
     Path((id, name)): Path<(String, String)>,
     query: Result<Query<HashMap<String, String>>, QueryRejection>,
+    headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let Query(raw) = query?;
     let transform = parse_transform(&raw).map_err(ApiError::BadParameters)?;
     let path = artifact(&state, &id, TIME_HISTORIES).await?;
-    let body = blocking(move || map_of(&path, &name, transform)).await?;
-    Ok(json_response(&body))
+    let file = MapCache::file_name(transform, &name).map(|f| state.artifacts.path(&id, &f));
+    let (gz, source) = state
+        .maps
+        .get_or_compute(file, move || {
+            let body = map_of(&path, &name, transform)?;
+            gzip(body.to_string().as_bytes()).map_err(ApiError::internal)
+        })
+        .await?;
+    let mut response = gzip_json(gz, &headers).await?;
+    response
+        .headers_mut()
+        .insert(MAP_SOURCE, HeaderValue::from_static(source.as_str()));
+    Ok(response)
 }
+
+/// The response header that says whether a map was computed for the request or stored.
+pub const MAP_SOURCE: &str = "x-rattle-map";
 
 fn map_of(path: &std::path::Path, name: &str, transform: &str) -> Result<Value, ApiError> {
     use model::levels::{Amplitude, Quantity, level_db};

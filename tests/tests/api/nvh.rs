@@ -368,6 +368,67 @@ async fn the_morlet_map_is_on_a_log_grid_with_its_ridge_where_the_stft_map_peaks
 }
 
 #[tokio::test]
+async fn a_time_frequency_map_is_computed_once_and_then_answered_from_its_file() {
+    let app = spawn_app().await;
+    let id = finished(&app, "stored maps").await;
+    let path = format!("/api/v1/simulations/{id}/time-frequency/accel_x1?transform=morlet");
+    // Four requests at once: one computes the map, the other three wait for it and are
+    // answered from its file.
+    let ask = || async {
+        let r = app.get(&path).await;
+        assert_eq!(r.status(), StatusCode::OK);
+        let source = r.headers()["x-rattle-map"].to_str().unwrap().to_string();
+        let body: Value = r.json().await.unwrap();
+        (source, body)
+    };
+    let answers = tokio::join!(ask(), ask(), ask(), ask());
+    let answers = [answers.0, answers.1, answers.2, answers.3];
+    let computed = answers.iter().filter(|(s, _)| s == "computed").count();
+    let stored = answers.iter().filter(|(s, _)| s == "stored").count();
+    assert_eq!((computed, stored), (1, 3), "{:?}", answers.map(|a| a.0));
+    let first = &answers[0].1;
+    assert_eq!(first["method"], "morlet");
+    assert!(answers.iter().all(|(_, body)| body == first));
+    let file = app
+        .settings
+        .artifacts_dir()
+        .join(&id)
+        .join("map-morlet-accel_x1.json.gz");
+    assert!(file.is_file(), "{}", file.display());
+    // With gzip accepted: the stored stream itself.
+    let r = app
+        .client
+        .get(format!("{}{path}", app.url))
+        .header("accept-encoding", "gzip")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.headers()["content-encoding"], "gzip");
+    assert_eq!(r.headers()["x-rattle-map"], "stored");
+    let packed = r.bytes().await.unwrap();
+    assert_eq!(packed.as_ref(), std::fs::read(&file).unwrap());
+    let unpacked = rattle_server::artifacts::gunzip(&packed).unwrap();
+    assert_eq!(&serde_json::from_slice::<Value>(&unpacked).unwrap(), first);
+    // Another transform of the channel is another map; the stored one survives a restart.
+    let stft = app
+        .get(&format!("/api/v1/simulations/{id}/time-frequency/accel_x1"))
+        .await;
+    assert_eq!(stft.headers()["x-rattle-map"], "computed");
+    let app = app.shutdown().await.restart().await;
+    let r = app.get(&path).await;
+    assert_eq!(r.headers()["x-rattle-map"], "stored");
+    assert_eq!(&r.json::<Value>().await.unwrap(), first);
+    // A channel that is not there is refused each time, and leaves no file.
+    for _ in 0..2 {
+        let r = app
+            .get(&format!("/api/v1/simulations/{id}/time-frequency/nope"))
+            .await;
+        assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    }
+    assert!(!file.with_file_name("map-stft-nope.json.gz").exists());
+}
+
+#[tokio::test]
 async fn a_wheel_angle_about_its_mean_rotation_is_the_angle_minus_its_line() {
     let app = spawn_app().await;
     let id = finished(&app, "angles").await;

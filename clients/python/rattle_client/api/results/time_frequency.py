@@ -102,7 +102,10 @@ def sync_detailed(
     transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
     50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
     `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
-    37 000 and 65 000 cells a channel for the reference run).
+    37 000 and 65 000 cells a channel for the reference run). Each map is computed once and
+    then answered from its stored file, also after a restart (at most one computation per
+    core at a time; concurrent requests for one map share its computation); the header
+    `X-Rattle-Map` says which.
 
     Args:
         id (str):
@@ -146,7 +149,10 @@ def sync(
     transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
     50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
     `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
-    37 000 and 65 000 cells a channel for the reference run).
+    37 000 and 65 000 cells a channel for the reference run). Each map is computed once and
+    then answered from its stored file, also after a restart (at most one computation per
+    core at a time; concurrent requests for one map share its computation); the header
+    `X-Rattle-Map` says which.
 
     Args:
         id (str):
@@ -185,7 +191,10 @@ async def asyncio_detailed(
     transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
     50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
     `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
-    37 000 and 65 000 cells a channel for the reference run).
+    37 000 and 65 000 cells a channel for the reference run). Each map is computed once and
+    then answered from its stored file, also after a restart (at most one computation per
+    core at a time; concurrent requests for one map share its computation); the header
+    `X-Rattle-Map` says which.
 
     Args:
         id (str):
@@ -227,7 +236,10 @@ async def asyncio(
     transform (`model::analysis::morlet_map`: w0 = 16, 256 rows with equal ratios from
     50 Hz to the Nyquist frequency / 1.125, at most 256 time columns). The summary's
     `time_frequency` holds the STFT maps on a coarse grid; these are too large for it (about
-    37 000 and 65 000 cells a channel for the reference run).
+    37 000 and 65 000 cells a channel for the reference run). Each map is computed once and
+    then answered from its stored file, also after a restart (at most one computation per
+    core at a time; concurrent requests for one map share its computation); the header
+    `X-Rattle-Map` says which.
 
     Args:
         id (str):
