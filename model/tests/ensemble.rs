@@ -7,7 +7,7 @@
 //! more accurate over the first 20 ms: `docs/performance.md`), each from its own start.
 //!
 //! **Ignored by default** (71 full runs: about 45 s on two cores in the test build, whose
-//! workspace is optimised at level 1 and its dependencies at 2); `scripts/test.sh` runs it
+//! workspace and dependencies are optimised at level 1); `scripts/test.sh` runs it
 //! with `cargo test --workspace --test ensemble -- --ignored`, the binary the workspace's test
 //! build has compiled (a release build of its own cost about 1 m 45 s on a clean clone).
 //!
