@@ -426,28 +426,49 @@ struct TimeFrequencyParams {
     transform: Option<String>,
 }
 
-/// The transforms of the time-frequency map, `stft` first (the default).
-const TRANSFORMS: [&str; 2] = ["stft", "morlet"];
+/// The transforms of the time-frequency map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Transform {
+    /// Hann short-time FFT on a linear grid (`model::analysis::fine_map`), the default.
+    Stft,
+    /// Morlet continuous wavelet transform on a logarithmic grid
+    /// (`model::analysis::morlet_map`).
+    Morlet,
+}
+
+impl Transform {
+    /// Every transform, the default first.
+    const ALL: [Transform; 2] = [Transform::Stft, Transform::Morlet];
+
+    /// The name in the query (`transform=...`) and in the stored map's file name.
+    fn as_str(self) -> &'static str {
+        match self {
+            Transform::Stft => "stft",
+            Transform::Morlet => "morlet",
+        }
+    }
+}
 
 /// The schema of `transform`: its values, `stft` by default.
 fn map_transforms() -> utoipa::openapi::Object {
     use utoipa::openapi::schema::{ObjectBuilder, SchemaType, Type};
     ObjectBuilder::new()
         .schema_type(SchemaType::new(Type::String))
-        .enum_values(Some(TRANSFORMS))
-        .default(Some(json!(TRANSFORMS[0])))
+        .enum_values(Some(Transform::ALL.map(Transform::as_str)))
+        .default(Some(json!(Transform::ALL[0].as_str())))
         .build()
 }
 
 /// The transform a time-frequency query asks for, or every bad parameter named.
-fn parse_transform(raw: &HashMap<String, String>) -> Result<&'static str, Vec<FieldError>> {
+fn parse_transform(raw: &HashMap<String, String>) -> Result<Transform, Vec<FieldError>> {
     let mut errors = super::unknown_parameters(raw, "the time-frequency map", &["transform"]);
-    let transform = super::choice(raw, "transform", &TRANSFORMS)
+    let transform = super::choice(raw, "transform", &Transform::ALL.map(Transform::as_str))
         .unwrap_or_else(|e| {
             errors.push(e);
             None
         })
-        .unwrap_or(TRANSFORMS[0]);
+        .and_then(|name| Transform::ALL.into_iter().find(|t| t.as_str() == name))
+        .unwrap_or(Transform::ALL[0]);
     if errors.is_empty() {
         Ok(transform)
     } else {
@@ -506,7 +527,8 @@ async fn time_frequency(
     let Query(raw) = query?;
     let transform = parse_transform(&raw).map_err(ApiError::BadParameters)?;
     let path = artifact(&state, &id, TIME_HISTORIES).await?;
-    let file = MapCache::file_name(transform, &name).map(|f| state.artifacts.path(&id, &f));
+    let file =
+        MapCache::file_name(transform.as_str(), &name).map(|f| state.artifacts.path(&id, &f));
     let (gz, source) = state
         .maps
         .get_or_compute(file, move || {
@@ -524,7 +546,7 @@ async fn time_frequency(
 /// The response header that says whether a map was computed for the request or stored.
 pub const MAP_SOURCE: &str = "x-rattle-map";
 
-fn map_of(path: &std::path::Path, name: &str, transform: &str) -> Result<Value, ApiError> {
+fn map_of(path: &std::path::Path, name: &str, transform: Transform) -> Result<Value, ApiError> {
     use model::levels::{Amplitude, Quantity, level_db};
     let table = columns::TableFile::open(path).map_err(columns_error)?;
     let names = table.names();
@@ -545,8 +567,8 @@ fn map_of(path: &std::path::Path, name: &str, transform: &str) -> Result<Value, 
         .for_each_in_window("time_s", name, 0..axis.count, |_, v| x.extend_from_slice(v))
         .map_err(columns_error)?;
     let map = match transform {
-        "morlet" => model::analysis::morlet_map(&x, fs),
-        _ => model::analysis::fine_map(&x, fs),
+        Transform::Stft => model::analysis::fine_map(&x, fs),
+        Transform::Morlet => model::analysis::morlet_map(&x, fs),
     }
     .map_err(|e| {
         ApiError::BadParameters(vec![FieldError {
@@ -585,22 +607,25 @@ fn map_of(path: &std::path::Path, name: &str, transform: &str) -> Result<Value, 
             .map(|&t| round_sig(t, SIGNIFICANT_DIGITS + 2))
             .collect()
     };
-    let settings = if transform == "morlet" {
-        let m = model::analysis::morlet_settings(x.len(), fs);
-        json!({
-            "frequency_spacing": "logarithmic",
-            "omega0": m.omega0,
-            "min_frequency_hz": m.min_frequency_hz,
-            "max_frequency_hz": m.max_frequency_hz,
-        })
-    } else {
-        let s = model::analysis::map_settings(x.len(), true);
-        json!({
-            "frequency_spacing": "linear",
-            "window_len": s.window_len,
-            "hop": s.hop,
-            "resolution_hz": fs / s.window_len as f64,
-        })
+    let settings = match transform {
+        Transform::Morlet => {
+            let m = model::analysis::morlet_settings(x.len(), fs);
+            json!({
+                "frequency_spacing": "logarithmic",
+                "omega0": m.omega0,
+                "min_frequency_hz": m.min_frequency_hz,
+                "max_frequency_hz": m.max_frequency_hz,
+            })
+        }
+        Transform::Stft => {
+            let s = model::analysis::map_settings(x.len(), true);
+            json!({
+                "frequency_spacing": "linear",
+                "window_len": s.window_len,
+                "hop": s.hop,
+                "resolution_hz": fs / s.window_len as f64,
+            })
+        }
     };
     let mut body = json!({
         "channel": name,
