@@ -1,14 +1,10 @@
 //! Issue 15: who may list, what a body must be, what the page sends and serves, the compute
 //! budget and the time limit, attempts against process deaths, identical submissions.
 
-use crate::helpers::{JOB_WAIT, config, spawn_app, spawn_app_with};
+use crate::helpers::{JOB_WAIT, config, is_problem, spawn_app, spawn_app_with};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 use std::time::Duration;
-
-fn is_problem(r: &reqwest::Response) -> bool {
-    r.headers()["content-type"] == "application/problem+json"
-}
 
 #[tokio::test]
 async fn the_list_needs_a_token_when_tokens_are_set_and_a_run_by_id_does_not() {

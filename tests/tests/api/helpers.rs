@@ -291,3 +291,24 @@ pub fn assert_series_finite(v: &Value, path: &str) -> usize {
         _ => 0,
     }
 }
+
+/// Whether an answer is a problem document (`application/problem+json`, RFC 9457).
+pub fn is_problem(r: &Response) -> bool {
+    r.headers()["content-type"] == "application/problem+json"
+}
+
+/// The problem document of a refused request, after asserting its status and media type.
+pub async fn problem(r: Response, status: StatusCode) -> Value {
+    assert_eq!(r.status(), status, "{}", r.url());
+    assert!(is_problem(&r), "{:?}", r.headers().get("content-type"));
+    r.json().await.expect("a problem document")
+}
+
+/// The first error of a problem document: its field and its message.
+pub fn first_error(body: &Value) -> (&str, &str) {
+    let e = &body["errors"][0];
+    match (e["field"].as_str(), e["message"].as_str()) {
+        (Some(field), Some(message)) => (field, message),
+        _ => panic!("no error with a field and a message in {body}"),
+    }
+}

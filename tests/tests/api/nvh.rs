@@ -2,7 +2,7 @@
 //! WAV file, the levels, orders and resonances of the summary, the fine time-frequency map
 //! and the wheel angles about their mean rotation.
 
-use crate::helpers::{JOB_WAIT, TestApp, config, spawn_app};
+use crate::helpers::{JOB_WAIT, TestApp, config, first_error, problem, spawn_app};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -341,17 +341,9 @@ async fn the_morlet_map_is_on_a_log_grid_with_its_ridge_where_the_stft_map_peaks
             "/api/v1/simulations/{id}/time-frequency/accel_x1?transform=wavelet"
         ))
         .await;
-    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
-    assert!(
-        r.headers()["content-type"]
-            .to_str()
-            .unwrap()
-            .starts_with("application/problem+json")
-    );
-    let body: Value = r.json().await.unwrap();
-    let e = &body["errors"][0];
-    assert_eq!(e["field"], "transform", "{body}");
-    let says = e["message"].as_str().unwrap();
+    let body = problem(r, StatusCode::BAD_REQUEST).await;
+    let (field, says) = first_error(&body);
+    assert_eq!(field, "transform", "{body}");
     assert!(
         says.contains("stft, morlet") && says.contains("\"wavelet\""),
         "{body}"

@@ -1,12 +1,10 @@
 //! Requests that need no simulation: configuration, validation, limits, errors, access.
 
-use crate::helpers::{INDEX_HTML, config, spawn_app, spawn_app_with};
+use crate::helpers::{
+    INDEX_HTML, config, first_error, is_problem, problem, spawn_app, spawn_app_with,
+};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
-
-fn is_problem(r: &reqwest::Response) -> bool {
-    r.headers()["content-type"] == "application/problem+json"
-}
 
 #[tokio::test]
 async fn reference_config_is_the_models() {
@@ -26,10 +24,7 @@ async fn validation_errors_list_every_field_path() {
     let mut c = config("invalid", 0.03);
     c["gear_pairs"]["3rd"]["backlash_um"] = json!(-5.0);
     c["simulation"]["duration_s"] = json!(-1.0);
-    let r = app.submit(&c).await;
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    assert!(is_problem(&r));
-    let body: Value = r.json().await.unwrap();
+    let body = problem(app.submit(&c).await, StatusCode::UNPROCESSABLE_ENTITY).await;
     assert_eq!(body["status"], 422);
     assert_eq!(body["type"], "urn:rattle:problem:validation");
     let fields: Vec<&str> = body["errors"]
@@ -52,16 +47,10 @@ async fn validation_errors_list_every_field_path() {
 async fn results_larger_than_the_service_allows_are_refused() {
     let app = spawn_app_with(|s| s.max_output_samples = 1000).await;
     let c = config("too long for this server", 0.2);
-    let r = app.submit(&c).await;
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    let body: Value = r.json().await.unwrap();
-    assert_eq!(body["errors"][0]["field"], "simulation.duration_s");
-    assert!(
-        body["errors"][0]["message"]
-            .as_str()
-            .unwrap()
-            .contains("1000")
-    );
+    let body = problem(app.submit(&c).await, StatusCode::UNPROCESSABLE_ENTITY).await;
+    let (field, message) = first_error(&body);
+    assert_eq!(field, "simulation.duration_s");
+    assert!(message.contains("1000"), "{message}");
 }
 
 #[tokio::test]
@@ -69,10 +58,8 @@ async fn wrong_type_is_422_with_the_path() {
     let app = spawn_app().await;
     let mut c = config("wrong type", 0.03);
     c["gear_pairs"]["2nd"]["pinion_teeth"] = json!("many");
-    let r = app.submit(&c).await;
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    let body: Value = r.json().await.unwrap();
-    assert_eq!(body["errors"][0]["field"], "gear_pairs.2nd.pinion_teeth");
+    let body = problem(app.submit(&c).await, StatusCode::UNPROCESSABLE_ENTITY).await;
+    assert_eq!(first_error(&body).0, "gear_pairs.2nd.pinion_teeth");
 }
 
 /// The viscosity-temperature line takes exactly two points; any other count is refused with
@@ -95,15 +82,9 @@ async fn a_viscosity_line_of_other_than_two_points_is_named_with_its_count() {
             "density_kg_m3": 870.0,
             "oil_temperature_c": 60.0,
         }});
-        let r = app.submit(&c).await;
-        assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-        assert!(is_problem(&r));
-        let body: Value = r.json().await.unwrap();
-        assert_eq!(
-            body["errors"][0]["field"], "lubricant.viscosity_temperature.points",
-            "{body}"
-        );
-        let message = body["errors"][0]["message"].as_str().unwrap();
+        let body = problem(app.submit(&c).await, StatusCode::UNPROCESSABLE_ENTITY).await;
+        let (field, message) = first_error(&body);
+        assert_eq!(field, "lubricant.viscosity_temperature.points", "{body}");
         assert!(
             message.contains(&format!(
                 "invalid length {count}, expected exactly 2 points"
@@ -132,15 +113,9 @@ async fn teeth_written_as_floats_without_a_fraction_are_accepted() {
     );
     app.submit_ok(&c).await;
     c["gear_pairs"]["3rd"]["wheel_teeth"] = json!(37.5);
-    let r = app.submit(&c).await;
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    assert!(is_problem(&r));
-    let body: Value = r.json().await.unwrap();
-    assert_eq!(
-        body["errors"][0]["field"], "gear_pairs.3rd.wheel_teeth",
-        "{body}"
-    );
-    let message = body["errors"][0]["message"].as_str().unwrap();
+    let body = problem(app.submit(&c).await, StatusCode::UNPROCESSABLE_ENTITY).await;
+    let (field, message) = first_error(&body);
+    assert_eq!(field, "gear_pairs.3rd.wheel_teeth", "{body}");
     assert!(
         message.contains("must be a whole number from 0 to 4294967295, got 37.5"),
         "{message}"
