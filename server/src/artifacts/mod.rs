@@ -11,10 +11,10 @@
 //!   next request ([`crate::maps`]); written when first asked for, not with the run.
 //!
 //! The tables and the log are written once, when the run finishes, into a temporary
-//! directory that is renamed into place, so a reader never sees half a run. The channel endpoint reads one column of
-//! the row groups a window touches; the Parquet downloads are the files themselves; CSV is
-//! made from them batch by batch. Everything here is blocking file I/O and CPU work: call
-//! it from `spawn_blocking`.
+//! directory that is renamed into place, so a reader never sees half a run. The channel
+//! endpoint reads one column of the row groups a window touches; the Parquet downloads are
+//! the files themselves; CSV is made from them batch by batch. Everything here is blocking
+//! file I/O and CPU work: call it from `spawn_blocking`.
 //!
 //! Results stored before this layout (one JSON document in the `results` table) are
 //! converted on first access by [`RunData::from_legacy_json`].

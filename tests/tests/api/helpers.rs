@@ -169,6 +169,16 @@ impl TestApp {
             .expect("request")
     }
 
+    /// GET a path accepting a gzip-encoded answer (the client does not decode it).
+    pub async fn get_gzip(&self, path: &str) -> Response {
+        self.client
+            .get(format!("{}{path}", self.url))
+            .header("accept-encoding", "gzip")
+            .send()
+            .await
+            .expect("request")
+    }
+
     /// GET a path and expect 200 with JSON.
     pub async fn get_json(&self, path: &str) -> Value {
         let r = self.get(path).await;

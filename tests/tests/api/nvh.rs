@@ -388,13 +388,7 @@ async fn a_time_frequency_map_is_computed_once_and_then_answered_from_its_file()
         .join("map-morlet-accel_x1.json.gz");
     assert!(file.is_file(), "{}", file.display());
     // With gzip accepted: the stored stream itself.
-    let r = app
-        .client
-        .get(format!("{}{path}", app.url))
-        .header("accept-encoding", "gzip")
-        .send()
-        .await
-        .unwrap();
+    let r = app.get_gzip(&path).await;
     assert_eq!(r.headers()["content-encoding"], "gzip");
     assert_eq!(r.headers()["x-rattle-map"], "stored");
     let packed = r.bytes().await.unwrap();

@@ -168,12 +168,8 @@ async fn the_reference_summary_is_small_and_the_parquet_file_is_served_as_stored
     assert!(summary["spectra"]["frequency_hz"].as_array().unwrap().len() <= 1024);
     // With gzip accepted, the stored gzip stream itself.
     let r = app
-        .client
-        .get(format!("{}/api/v1/simulations/{id}/result", app.url))
-        .header("accept-encoding", "gzip")
-        .send()
-        .await
-        .unwrap();
+        .get_gzip(&format!("/api/v1/simulations/{id}/result"))
+        .await;
     assert_eq!(r.headers()["content-encoding"], "gzip");
     let packed = r.bytes().await.unwrap();
     assert!(packed.len() < text.len() / 2);
