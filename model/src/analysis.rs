@@ -41,6 +41,30 @@ pub struct TimeHistories {
     pub units: BTreeMap<String, String>,
 }
 
+impl TimeHistories {
+    /// SHA-256 (hex) of the sampled data: sample rate, times and every channel's values
+    /// (little-endian bytes, channels in name order). Equal for two runs exactly when their
+    /// data are bit-identical; the service keeps it with every stored run (`data_sha256`)
+    /// and checks a recomputed run against it.
+    pub fn sha256(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        h.update(self.sample_rate_hz.to_le_bytes());
+        let mut column = |name: &str, values: &[f64]| {
+            h.update(name.as_bytes());
+            h.update([0u8]);
+            for v in values {
+                h.update(v.to_le_bytes());
+            }
+        };
+        column("time_s", &self.time_s);
+        for (name, values) in &self.channels {
+            column(name, values);
+        }
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+}
+
 /// Largest number of points per spectrum channel in the result.
 pub const MAX_SPECTRUM_POINTS: usize = 8192;
 /// Most time columns and frequency rows of a [`fine_map`].
@@ -260,6 +284,7 @@ pub fn about_mean_rotation(time_s: &[f64], angle: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::sin;
     use std::f64::consts::PI;
 
     #[test]
@@ -267,7 +292,7 @@ mod tests {
         // a wheel turning at 50 rad/s from 3 rad with a 1 mrad vibration at 100 Hz
         let fs = 12_000.0;
         let t: Vec<f64> = (0..9601).map(|i| i as f64 / fs).collect();
-        let vib = |t: f64| 1e-3 * (2.0 * PI * 100.0 * t).sin();
+        let vib = |t: f64| 1e-3 * sin(2.0 * PI * 100.0 * t);
         let phi: Vec<f64> = t.iter().map(|&t| 3.0 + 50.0 * t + vib(t)).collect();
         let v = about_mean_rotation(&t, &phi);
         let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -288,7 +313,7 @@ mod tests {
     fn the_fine_map_covers_the_spectra_on_a_finer_grid() {
         let fs = 12_000.0;
         let x: Vec<f64> = (0..9601)
-            .map(|i| (2.0 * PI * 4500.0 * i as f64 / fs).sin())
+            .map(|i| sin(2.0 * PI * 4500.0 * i as f64 / fs))
             .collect();
         let coarse = stft(&x, fs, &map_settings(x.len(), false)).unwrap();
         let fine = fine_map(&x, fs).unwrap();
@@ -309,7 +334,7 @@ mod tests {
         // the ridge within one row spacing in the interior (the ends see the zero padding).
         let fs = 12_000.0;
         let x: Vec<f64> = (0..9600)
-            .map(|i| 0.3 * (2.0 * PI * 437.0 * i as f64 / fs).sin())
+            .map(|i| 0.3 * sin(2.0 * PI * 437.0 * i as f64 / fs))
             .collect();
         let map = morlet_map(&x, fs).unwrap();
         let f = &map.frequency_hz;

@@ -1,5 +1,7 @@
 //! Rolling bearings of the output shafts (paper eq 18).
 
+use crate::math::powf;
+
 /// One bearing law along one axis, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BearingLaw {
@@ -22,7 +24,7 @@ impl BearingLaw {
         let (k, n, b) = (self.stiffness, self.exponent, self.clearance);
         let term = |d: f64| -> (f64, f64) {
             if d > 0.0 {
-                let p = d.powf(n - 1.0);
+                let p = powf(d, n - 1.0);
                 (k * p * d, k * n * p)
             } else {
                 (0.0, 0.0)

@@ -9,6 +9,7 @@
 //! Each field's doc comment gives its meaning and a typical range; the allowed ranges checked
 //! by the validation are wider than the typical ones and are listed in `docs/configuration.md`.
 
+use crate::math::{log10, powf};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -349,14 +350,14 @@ impl ViscosityTemperatureConfig {
     /// Dynamic viscosity (Pa s) at the oil temperature from the ASTM D341 (Walther) line
     /// log10(log10(nu + 0.7)) = A - B log10(T) through the two points (nu in cSt, T in K).
     pub fn dynamic_viscosity_pa_s(&self) -> f64 {
-        let ll = |nu: f64| (nu + 0.7).log10().log10();
-        let lt = |t_c: f64| (t_c + 273.15).log10();
+        let ll = |nu: f64| log10(log10(nu + 0.7));
+        let lt = |t_c: f64| log10(t_c + 273.15);
         let [p1, p2] = &self.points;
         let (x1, y1) = (lt(p1.temperature_c), ll(p1.kinematic_viscosity_cst));
         let (x2, y2) = (lt(p2.temperature_c), ll(p2.kinematic_viscosity_cst));
         let slope = (y2 - y1) / (x2 - x1);
         let y = y1 + slope * (lt(self.oil_temperature_c) - x1);
-        let nu_cst = 10f64.powf(10f64.powf(y)) - 0.7;
+        let nu_cst = powf(10.0, powf(10.0, y)) - 0.7;
         nu_cst * 1e-6 * self.density_kg_m3
     }
 }

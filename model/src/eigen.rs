@@ -261,6 +261,7 @@ pub fn natural_modes_with<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::powf;
     use nalgebra::{Matrix1, Matrix2, Matrix3, Vector2, Vector3};
     use proptest::prelude::*;
 
@@ -432,7 +433,7 @@ mod tests {
             // Tolerances: |phi_i^T M phi_j - delta_ij| < 1e-10, |phi_i^T K phi_j - w_i^2
             // delta_ij| < 1e-10 ||K||, residual ||K phi - w^2 M phi|| < 1e-10 (||K|| + w^2
             // ||M||) ||phi||, all scaled by the largest entries (round-off ~1e-14).
-            let (k, m) = random_system::<12>(&b, &masses, 10f64.powf(log_scale));
+            let (k, m) = random_system::<12>(&b, &masses, powf(10.0, log_scale));
             let modes = natural_modes(&k, &m).unwrap();
             prop_assert_eq!(modes.len(), 12);
             let k_norm = k.amax();

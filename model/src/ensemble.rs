@@ -19,6 +19,7 @@ use crate::config::Gearbox;
 use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::{Step, StepObserver};
+use crate::math::sin;
 use crate::metrics::MetricsAccumulator;
 use crate::simulate::gear_data;
 use crate::spectrum::{PeakOptions, spectra};
@@ -86,7 +87,7 @@ pub fn run_statistics(
     let scale = system.length_scale();
     if let Some(j) = member {
         for (i, q) in q0.iter_mut().take(LATERAL).enumerate() {
-            *q += PERTURBATION_M * (1.0 + 7.0 * j as f64 + 3.0 * i as f64).sin() / scale[i];
+            *q += PERTURBATION_M * sin(1.0 + 7.0 * j as f64 + 3.0 * i as f64) / scale[i];
         }
     }
     let config = gearbox.config();

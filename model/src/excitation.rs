@@ -12,6 +12,7 @@
 //! record's acceleration jump).
 
 use crate::config::ExcitationConfig;
+use crate::math::{sin, sin_cos};
 use std::f64::consts::PI;
 
 const RPM: f64 = 2.0 * PI / 60.0;
@@ -95,7 +96,7 @@ impl Excitation {
     pub fn fourier(mean_speed: f64, orders: Vec<Order>) -> Excitation {
         let angle_offset = orders
             .iter()
-            .map(|o| o.amplitude / o.omega * o.phase.sin())
+            .map(|o| o.amplitude / o.omega * sin(o.phase))
             .sum();
         Excitation::Fourier {
             mean_speed,
@@ -123,7 +124,7 @@ impl Excitation {
                     accel: 0.0,
                 };
                 for o in orders {
-                    let (sin, cos) = (o.omega * t + o.phase).sin_cos();
+                    let (sin, cos) = sin_cos(o.omega * t + o.phase);
                     s.angle += o.amplitude / o.omega * sin;
                     s.speed += o.amplitude * cos;
                     s.accel -= o.amplitude * o.omega * sin;

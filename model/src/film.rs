@@ -6,6 +6,7 @@
 //! `h_dot` its rate (m/s, negative while the film closes); loads are positive when they push
 //! the teeth apart.
 
+use crate::math::{cos, sin};
 use std::f64::consts::PI;
 
 /// The reciprocal powers of one film's gap that its laws share, computed once per film and
@@ -152,7 +153,7 @@ pub fn friction_reaction(
 
 /// The constant factor of eq 15: sin(alpha_n) sin(beta) cos(beta_b) / cos(beta).
 pub fn friction_torque_factor(alpha_n: f64, beta: f64, beta_b: f64) -> f64 {
-    alpha_n.sin() * beta.sin() * beta_b.cos() / beta.cos()
+    sin(alpha_n) * sin(beta) * cos(beta_b) / cos(beta)
 }
 
 /// Eqs 16-17: Petrov traction of an idle wheel on its stationary shaft, as a viscous torque

@@ -16,12 +16,13 @@
 //! flank and backwards on the coast flank.
 
 use crate::config::{ContactLength, FrictionArm, GearPairConfig, SqueezeLoad};
+use crate::math::{acos, asin, atan, cos, sin, tan};
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Involute function inv(alpha) = tan(alpha) - alpha.
 pub fn involute(alpha: f64) -> f64 {
-    alpha.tan() - alpha
+    tan(alpha) - alpha
 }
 
 /// The fixed geometry of one gear pair, SI, computed once per run.
@@ -70,15 +71,15 @@ impl MeshGeometry {
         let (zp, zw) = (f64::from(p.pinion_teeth), f64::from(p.wheel_teeth));
         let alpha_n = p.normal_pressure_angle_deg.to_radians();
         let beta = p.helix_angle_deg.to_radians();
-        let alpha_t = (alpha_n.tan() / beta.cos()).atan();
-        let beta_b = (beta.sin() * alpha_n.cos()).asin();
-        let rp = zp * mn / (2.0 * beta.cos());
-        let rw = zw * mn / (2.0 * beta.cos());
-        let (rbp, rbw) = (rp * alpha_t.cos(), rw * alpha_t.cos());
+        let alpha_t = atan(tan(alpha_n) / cos(beta));
+        let beta_b = asin(sin(beta) * cos(alpha_n));
+        let rp = zp * mn / (2.0 * cos(beta));
+        let rw = zw * mn / (2.0 * cos(beta));
+        let (rbp, rbw) = (rp * cos(alpha_t), rw * cos(alpha_t));
         let a = p.centre_distance_mm * 1e-3;
         let a0 = rp + rw;
-        let cos_wt = a0 * alpha_t.cos() / a;
-        if !(cos_wt > 35f64.to_radians().cos() && cos_wt < 8f64.to_radians().cos()) {
+        let cos_wt = a0 * cos(alpha_t) / a;
+        if !(cos_wt > cos(35f64.to_radians()) && cos_wt < cos(8f64.to_radians())) {
             return Err(format!(
                 "gives a working pressure angle outside 8-35 deg: the reference centre distance \
                  of this pair is {:.3} mm, got {} mm",
@@ -86,7 +87,7 @@ impl MeshGeometry {
                 p.centre_distance_mm
             ));
         }
-        let alpha_wt = cos_wt.acos();
+        let alpha_wt = acos(cos_wt);
         let ha = p.addendum_coefficient;
         let rap = rp + mn * (ha + p.pinion_profile_shift);
         let raw = rw + mn * (ha + p.wheel_profile_shift);
@@ -99,7 +100,7 @@ impl MeshGeometry {
                 (rap + rfw).max(raw + rfp) * 1e3
             ));
         }
-        let line = a * alpha_wt.sin();
+        let line = a * sin(alpha_wt);
         let rho_e = (rap * rap - rbp * rbp).sqrt();
         let rho_a = line - (raw * raw - rbw * rbw).sqrt();
         if rho_a <= 0.0 || rho_e >= line {
@@ -109,9 +110,9 @@ impl MeshGeometry {
                     .to_string(),
             );
         }
-        let base_pitch = PI * mn * alpha_t.cos() / beta.cos();
+        let base_pitch = PI * mn * cos(alpha_t) / cos(beta);
         let eps_alpha = (rho_e - rho_a) / base_pitch;
-        let eps_beta = p.face_width_mm * 1e-3 * beta_b.tan() / base_pitch;
+        let eps_beta = p.face_width_mm * 1e-3 * tan(beta_b) / base_pitch;
         if eps_alpha + eps_beta < 1.0 {
             return Err(format!(
                 "gives a total contact ratio of {:.3}; at least 1 is needed",
@@ -119,7 +120,7 @@ impl MeshGeometry {
             ));
         }
         let psi_b =
-            (PI / 2.0 + 2.0 * p.pinion_profile_shift * alpha_n.tan()) / zp + involute(alpha_t);
+            (PI / 2.0 + 2.0 * p.pinion_profile_shift * tan(alpha_n)) / zp + involute(alpha_t);
         Ok(MeshGeometry {
             normal_module: mn,
             teeth: (p.pinion_teeth, p.wheel_teeth),
@@ -148,7 +149,7 @@ impl MeshGeometry {
 
     /// Overlap ratio eps_beta = b tan(beta_b) / p_bt.
     pub fn overlap_ratio(&self) -> f64 {
-        self.face_width * self.beta_b.tan() / self.base_pitch
+        self.face_width * tan(self.beta_b) / self.base_pitch
     }
 
     /// Mesh frequency at pinion speed `omega_p` (rad/s): z_p times the rotational frequency.
@@ -160,7 +161,7 @@ impl MeshGeometry {
     /// r_eq = rho_p rho_w / (rho_p + rho_w) / cos(beta_b).
     pub fn equivalent_radius(&self, rho_p: f64) -> f64 {
         let rho_w = self.line_of_action - rho_p;
-        rho_p * rho_w / (self.line_of_action * self.beta_b.cos())
+        rho_p * rho_w / (self.line_of_action * cos(self.beta_b))
     }
 }
 
@@ -221,7 +222,7 @@ const GAUSS: f64 = 0.577_350_269_189_625_8;
 impl ContactModel {
     /// Prepares the contact model of a mesh.
     pub fn new(geometry: MeshGeometry, mode: ContactLength) -> ContactModel {
-        let spread = geometry.face_width * geometry.beta_b.tan();
+        let spread = geometry.face_width * tan(geometry.beta_b);
         // A spur pair (beta_b = 0) has straight contact lines across the face.
         let mode = if spread < 1e-9 {
             ContactLength::Constant
@@ -229,8 +230,8 @@ impl ContactModel {
             mode
         };
         ContactModel {
-            length_per_rho: 1.0 / geometry.beta_b.sin().max(1e-12),
-            pair_length: geometry.face_width / geometry.beta_b.cos(),
+            length_per_rho: 1.0 / sin(geometry.beta_b).max(1e-12),
+            pair_length: geometry.face_width / cos(geometry.beta_b),
             spread,
             mode,
             geometry,
@@ -277,7 +278,7 @@ impl ContactModel {
         let phase = (rho0 + band_offset - start).rem_euclid(pbt);
         let mut u = start + phase;
         let mut sums = FlankSums::default();
-        let cos_bb = g.beta_b.cos();
+        let cos_bb = cos(g.beta_b);
         let line = g.line_of_action;
         let arm = self.friction_arm;
         let squeeze_extent = self.squeeze_extent;
@@ -469,7 +470,7 @@ impl FlankTable {
         let target = pbt / cells.max(4) as f64;
         // Chebyshev points on [0, 1] and the inverse of their Vandermonde matrix.
         let nodes: [f64; 4] =
-            std::array::from_fn(|j| 0.5 * (1.0 - ((2 * j + 1) as f64 * PI / 8.0).cos()));
+            std::array::from_fn(|j| 0.5 * (1.0 - cos((2 * j + 1) as f64 * PI / 8.0)));
         let vandermonde = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32));
         let inverse = vandermonde
             .try_inverse()

@@ -43,6 +43,7 @@
 //! `sum(a_k^2 / 2) / 1.5` (Parseval). Bands narrower than a few bins are coarse (a sine
 //! near an edge leaks into the neighbour band); each band reports its bin count.
 
+use crate::math::{log10, powf};
 use crate::spectrum::SpectrumError;
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
@@ -164,12 +165,12 @@ pub fn level_db(a: f64, reference: f64, amplitude: Amplitude) -> f64 {
         Amplitude::Peak => a,
         Amplitude::Rms => a / std::f64::consts::SQRT_2,
     };
-    20.0 * (a / reference).log10()
+    20.0 * log10(a / reference)
 }
 
 /// The peak amplitude of level `db` re `reference` (the inverse of [`level_db`]).
 pub fn amplitude_of_level(db: f64, reference: f64, amplitude: Amplitude) -> f64 {
-    let a = reference * 10f64.powf(db / 20.0);
+    let a = reference * powf(10.0, db / 20.0);
     match amplitude {
         Amplitude::Peak => a,
         Amplitude::Rms => a * std::f64::consts::SQRT_2,
@@ -178,13 +179,13 @@ pub fn amplitude_of_level(db: f64, reference: f64, amplitude: Amplitude) -> f64 
 
 /// The level of a mean square `ms` re `reference`: `10 log10(ms / reference^2)`, dB.
 pub fn mean_square_level_db(ms: f64, reference: f64) -> f64 {
-    10.0 * (ms / (reference * reference)).log10()
+    10.0 * log10(ms / (reference * reference))
 }
 
 /// The pole frequencies f1, f2, f3, f4 of the A-weighting, Hz, from IEC 61672-1 eqs E.1-E.5:
 /// f_r = 1 kHz, f_L = 10^1.5 Hz, f_H = 10^3.9 Hz, D^2 = 1/2, f_A = 10^2.45 Hz.
 pub fn a_weighting_poles() -> [f64; 4] {
-    let (fr, fl, fh) = (1000.0f64, 10f64.powf(1.5), 10f64.powf(3.9));
+    let (fr, fl, fh) = (1000.0f64, powf(10.0, 1.5), powf(10.0, 3.9));
     // eq E.3: D^2 = 1/2, b = (1 / (1 - D)) [f_r^2 + f_L^2 f_H^2 / f_r^2 - D (f_L^2 + f_H^2)],
     // c = f_L^2 f_H^2.
     let d = 0.5f64.sqrt();
@@ -195,7 +196,7 @@ pub fn a_weighting_poles() -> [f64; 4] {
     let f1 = ((-b - root) / 2.0).sqrt();
     let f4 = ((-b + root) / 2.0).sqrt();
     // eqs E.4, E.5
-    let fa = 10f64.powf(2.45);
+    let fa = powf(10.0, 2.45);
     let f2 = (3.0 - 5f64.sqrt()) / 2.0 * fa;
     let f3 = (3.0 + 5f64.sqrt()) / 2.0 * fa;
     [f1, f2, f3, f4]
@@ -207,7 +208,7 @@ pub fn a_weighting_db(f: f64) -> f64 {
     let f2_ = f * f;
     let num = f4 * f4 * f2_ * f2_;
     let den = (f2_ + f1 * f1) * (f2_ + f2 * f2).sqrt() * (f2_ + f3 * f3).sqrt() * (f2_ + f4 * f4);
-    20.0 * (num / den).log10() - A1000_DB
+    20.0 * log10(num / den) - A1000_DB
 }
 
 /// The A-weighting at `f` as an amplitude gain, `10^(A(f) / 20)` (0 at 0 Hz).
@@ -215,7 +216,7 @@ pub fn a_weighting_gain(f: f64) -> f64 {
     if f <= 0.0 {
         0.0
     } else {
-        10f64.powf(a_weighting_db(f) / 20.0)
+        powf(10.0, a_weighting_db(f) / 20.0)
     }
 }
 
@@ -238,8 +239,8 @@ impl ThirdOctave {
     /// Band `x` (relative to 1 kHz), for x in -20 ..= 13 (10 Hz to 20 kHz).
     pub fn new(x: i32) -> Option<ThirdOctave> {
         let nominal = *NOMINAL_THIRD_OCTAVES_HZ.get(usize::try_from(x - FIRST_BAND).ok()?)?;
-        let centre = 1000.0 * 10f64.powf(f64::from(x) / 10.0);
-        let half = 10f64.powf(1.0 / 20.0);
+        let centre = 1000.0 * powf(10.0, f64::from(x) / 10.0);
+        let half = powf(10.0, 1.0 / 20.0);
         Some(ThirdOctave {
             index: x,
             nominal_hz: nominal,
@@ -350,6 +351,7 @@ pub fn a_weight_signal(signal: &[f64], sample_rate_hz: f64) -> Result<Vec<f64>, 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::cos;
     use crate::spectrum::spectra;
     use std::f64::consts::PI;
 
@@ -400,7 +402,7 @@ mod tests {
                 "{b:?} vs {label}"
             );
             // Edges a tenth of a decade apart (base-10 1/3 octave), touching the neighbours.
-            assert!((b.upper_hz / b.lower_hz - 10f64.powf(0.1)).abs() < 1e-12);
+            assert!((b.upper_hz / b.lower_hz - powf(10.0, 0.1)).abs() < 1e-12);
         }
         for w in bands.windows(2) {
             assert!((w[0].upper_hz - w[1].lower_hz).abs() < 1e-9 * w[1].lower_hz);
@@ -431,7 +433,7 @@ mod tests {
         // 1 m/s^2 peak = 120 dB re 1e-6 m/s^2; its RMS 3.01 dB lower.
         assert!((level_db(1.0, 1e-6, Amplitude::Peak) - 120.0).abs() < 1e-12);
         let rms = level_db(1.0, 1e-6, Amplitude::Rms);
-        assert!((rms - (120.0 - 20.0 * 2f64.sqrt().log10())).abs() < 1e-12);
+        assert!((rms - (120.0 - 20.0 * log10(2f64.sqrt()))).abs() < 1e-12);
         assert_eq!(Quantity::Displacement.reference(), 1e-12);
         assert_eq!(Quantity::Force.label(), "dB re 1e-6 N");
         assert_eq!(Quantity::from_unit("Pa"), None);
@@ -439,7 +441,7 @@ mod tests {
 
     fn tone(n: usize, fs: f64, f: f64, a: f64) -> Vec<f64> {
         (0..n)
-            .map(|i| a * (2.0 * PI * f * i as f64 / fs + 0.3).cos())
+            .map(|i| a * cos(2.0 * PI * f * i as f64 / fs + 0.3))
             .collect()
     }
 

@@ -28,8 +28,9 @@
 //! - The model adds no dependence on the processor to its results (a stored run is
 //!   recomputed and checked by its SHA-256): no fused multiply-add, and the AVX2 variant of
 //!   the force evaluation does the baseline's operations in the same order
-//!   (`system::System::use_wide_instructions`). Only the C library's `sin`, `cos` and `pow`
-//!   pick their own code per processor.
+//!   (`system::System::use_wide_instructions`), and the elementary functions come from
+//!   [`math`] (Rust's port of musl's libm), not from the C library, whose `sin`, `cos` and
+//!   `pow` pick their own code per processor.
 
 pub mod analysis;
 pub mod batch;
@@ -44,6 +45,7 @@ pub mod film;
 pub mod gear;
 pub mod integrate;
 pub mod levels;
+pub mod math;
 pub mod metrics;
 pub mod modal;
 pub mod orders;

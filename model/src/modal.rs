@@ -27,6 +27,7 @@
 use crate::config::{Gearbox, MeshId, ReferenceFilm};
 use crate::eigen::{self, EigenError};
 use crate::gear::Flank;
+use crate::math::cos;
 use crate::system::{GEARBOX_DOF, MeshModel, System};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -197,7 +198,7 @@ pub fn drag_balance_films(system: &System<GEARBOX_DOF>) -> Vec<f64> {
             let sums = cycle_mean_rolling_sums(m, *s);
             let j = 2.0 * m.half_backlash();
             let (a, b) = (2.0 * eta * sums[0], 2.0 * eta * sums[1]);
-            let t = (t / (g.beta_b.cos() * g.base_radius.1)).max(0.0);
+            let t = (t / (cos(g.beta_b) * g.base_radius.1)).max(0.0);
             let bb = t * j + a + b;
             2.0 * a * j / (bb + (bb * bb - 4.0 * t * a * j).max(0.0).sqrt())
         })

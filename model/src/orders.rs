@@ -32,6 +32,7 @@
 //!   which stand 10 dB above the comb further away: one resonance, about 1640-1900 Hz.)
 
 use crate::config::MeshId;
+use crate::math::{powf, sin_cos};
 use crate::spectrum::{PeakOptions, find_peaks_in_bins};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -121,7 +122,7 @@ pub fn firing_order(source: FiringSource<'_>, engine_frequency_hz: f64) -> (f64,
                 let w = 2.0 * std::f64::consts::PI * order * engine_frequency_hz / fs;
                 let (mut re, mut im) = (0.0, 0.0);
                 for (i, &x) in speed.iter().enumerate() {
-                    let (s, c) = (w * i as f64).sin_cos();
+                    let (s, c) = sin_cos(w * i as f64);
                     re += (x - mean) * c;
                     im += (x - mean) * s;
                 }
@@ -298,7 +299,7 @@ pub fn group_resonances(
             w[w.len() / 2]
         })
         .collect();
-    let above = 10f64.powf(RESONANCE_PROMINENCE_DB / 20.0);
+    let above = powf(10.0, RESONANCE_PROMINENCE_DB / 20.0);
     let prominent = |i: usize| lines[i].amplitude >= above * floor[i] && lines[i].amplitude > 0.0;
     let mut claimed = vec![false; m];
     let mut maxima: Vec<usize> = (0..m)
@@ -349,6 +350,7 @@ pub fn group_resonances(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::cos;
     use crate::spectrum::spectra;
     use std::f64::consts::PI;
 
@@ -388,7 +390,7 @@ mod tests {
         let speed: Vec<f64> = (0..2000)
             .map(|i| {
                 let t = i as f64 / fs;
-                80.0 + 3.0 * (2.0 * PI * 26.0 * t).cos() + 0.5 * (2.0 * PI * 52.0 * t).cos()
+                80.0 + 3.0 * cos(2.0 * PI * 26.0 * t) + 0.5 * cos(2.0 * PI * 52.0 * t)
             })
             .collect();
         assert_eq!(firing_order(FiringSource::Record(&speed, fs), 13.0).0, 2.0);
@@ -411,7 +413,7 @@ mod tests {
                     .map(|k| {
                         let f = k as f64 * ff;
                         let a = 1e-3 * (response(f, 1760.0, 40.0) + 0.3 * response(f, 600.0, 20.0));
-                        a * (2.0 * PI * f * t + 0.1 * k as f64).cos()
+                        a * cos(2.0 * PI * f * t + 0.1 * k as f64)
                     })
                     .sum()
             })

@@ -12,6 +12,7 @@
 //! Measured (tests): a 1 kHz sine from 12 to 48 kHz within 2e-4 of the exact sine, images of a
 //! 5 kHz sine below -70 dB.
 
+use crate::math::sin;
 use std::f64::consts::PI;
 
 /// Cut-off as a fraction of the lower Nyquist frequency.
@@ -56,7 +57,7 @@ pub fn resample(signal: &[f64], fs_in: f64, fs_out: f64) -> Vec<f64> {
                 return 0.0;
             }
             let x = PI * g * d;
-            let sinc = if x.abs() < 1e-12 { 1.0 } else { x.sin() / x };
+            let sinc = if x.abs() < 1e-12 { 1.0 } else { sin(x) / x };
             let r = d / w;
             g * sinc * bessel_i0(BETA * (1.0 - r * r).max(0.0).sqrt()) / i0_beta
         })
@@ -88,7 +89,7 @@ mod tests {
 
     fn sine(n: usize, fs: f64, f: f64) -> Vec<f64> {
         (0..n)
-            .map(|i| (2.0 * PI * f * i as f64 / fs + 0.4).sin())
+            .map(|i| sin(2.0 * PI * f * i as f64 / fs + 0.4))
             .collect()
     }
 
@@ -115,7 +116,7 @@ mod tests {
                 if (j as f64) < edge || (j as f64) > y.len() as f64 - edge {
                     continue;
                 }
-                let exact = (2.0 * PI * 1000.0 * t + 0.4).sin();
+                let exact = sin(2.0 * PI * 1000.0 * t + 0.4);
                 worst = worst.max((v - exact).abs());
             }
             assert!(worst < 2e-4, "{fs_out}: {worst}");

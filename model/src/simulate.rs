@@ -7,6 +7,7 @@ use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings, PairKind};
 use crate::integrate::newmark::{self, NewmarkSettings};
 use crate::integrate::{SolverStats, Step, StepObserver};
+use crate::math::cos;
 use crate::metrics::{GearData, Impact, Metrics, MetricsAccumulator};
 use crate::modal::{FilmSource, ModalResult, modal, modal_with};
 use crate::orders::{EngineOrders, FiringSource, Resonance, engine_orders, firing_order};
@@ -139,7 +140,7 @@ pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData
                 wheel: m.wheel(),
                 inertia,
                 base_radius_wheel: m.contact().geometry().base_radius.1,
-                cos_beta_b: m.contact().geometry().beta_b.cos(),
+                cos_beta_b: cos(m.contact().geometry().beta_b),
                 drag_torque: drag,
                 rattle_ratio: (drag > 0.0).then(|| inertia * wheel_per_input * alpha_in / drag),
             }

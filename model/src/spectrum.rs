@@ -22,6 +22,7 @@
 //! analysing a channel allocates nothing but the output (or nothing at all with the `_into`
 //! forms).
 
+use crate::math::{cos, sin};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use serde::{Deserialize, Serialize};
@@ -137,7 +138,7 @@ impl SpectrumAnalyser {
         let fft = FftPlanner::new().plan_fft_forward(len);
         // Periodic Hann: w[n] = 0.5 (1 - cos(2 pi n / L)); sum = L / 2 exactly.
         let window = (0..len)
-            .map(|n| 0.5 * (1.0 - (2.0 * PI * n as f64 / len as f64).cos()))
+            .map(|n| 0.5 * (1.0 - cos(2.0 * PI * n as f64 / len as f64)))
             .collect();
         let scratch = vec![Complex::default(); fft.get_inplace_scratch_len()];
         Ok(Self {
@@ -277,7 +278,7 @@ pub fn hann_kernel(d: f64) -> f64 {
         0.5
     } else {
         let x = PI * d;
-        (x.sin() / (x * (1.0 - d * d))).abs()
+        (sin(x) / (x * (1.0 - d * d))).abs()
     }
 }
 
@@ -491,7 +492,7 @@ mod tests {
 
     fn sine(n: usize, fs: f64, f: f64, amplitude: f64, phase: f64) -> Vec<f64> {
         (0..n)
-            .map(|i| amplitude * (2.0 * PI * f * i as f64 / fs + phase).cos())
+            .map(|i| amplitude * cos(2.0 * PI * f * i as f64 / fs + phase))
             .collect()
     }
 
@@ -603,9 +604,9 @@ mod tests {
         let x: Vec<f64> = (0..n)
             .map(|i| {
                 let t = i as f64 / fs;
-                0.5 * (2.0 * PI * 367.3 * t).sin()
-                    + 2.0 * (2.0 * PI * 1775.1 * t).sin()
-                    + 1.0 * (2.0 * PI * 1820.0 * t).sin()
+                0.5 * sin(2.0 * PI * 367.3 * t)
+                    + 2.0 * sin(2.0 * PI * 1775.1 * t)
+                    + 1.0 * sin(2.0 * PI * 1820.0 * t)
             })
             .collect();
         let s = spectra(fs, [("x1", x.as_slice())]).unwrap();

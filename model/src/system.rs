@@ -24,6 +24,7 @@ use crate::config::{GearPairConfig, Gearbox, MeshId, PhysicsOptions};
 use crate::excitation::{Excitation, InputState};
 use crate::film::{self, FilmReaction};
 use crate::gear::{ContactModel, DEFAULT_TABLE_CELLS, Flank, FlankTable, MeshGeometry};
+use crate::math::{acos, cos, powf, sin, sin_cos};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of degrees of freedom of the gearbox model.
@@ -216,9 +217,9 @@ impl PreloadTable {
             return None;
         }
         let (p, n) = (-law.clearance, law.exponent);
-        let g = |u: f64| (1.0 + u).powf(n) - (1.0 - u).powf(n);
+        let g = |u: f64| powf(1.0 + u, n) - powf(1.0 - u, n);
         let nodes: [f64; 4] = std::array::from_fn(|j| {
-            0.5 * (1.0 - ((2 * j + 1) as f64 * std::f64::consts::PI / 8.0).cos())
+            0.5 * (1.0 - cos((2 * j + 1) as f64 * std::f64::consts::PI / 8.0))
         });
         let inverse = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32))
             .try_inverse()
@@ -232,7 +233,7 @@ impl PreloadTable {
             })
             .collect();
         Some(PreloadTable {
-            k_pn: law.stiffness * p.powf(n),
+            k_pn: law.stiffness * powf(p, n),
             inv_p: 1.0 / p,
             cells,
             inv_width: 1.0 / width,
@@ -293,7 +294,7 @@ fn avx2_detected() -> bool {
 type Frame = (Vector2<f64>, Vector2<f64>);
 
 fn frame(angle: f64) -> Frame {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = sin_cos(angle);
     (Vector2::new(c, s), Vector2::new(-s, c))
 }
 
@@ -306,9 +307,7 @@ pub fn shaft_2_angle(gearbox: &Gearbox) -> f64 {
         p.fifth.centre_distance_mm,
         p.reverse.centre_distance_mm,
     );
-    ((a1 * a1 + a2 * a2 - ar * ar) / (2.0 * a1 * a2))
-        .clamp(-1.0, 1.0)
-        .acos()
+    acos(((a1 * a1 + a2 * a2 - ar * ar) / (2.0 * a1 * a2)).clamp(-1.0, 1.0))
 }
 
 /// Mesh phase of the pinion of pair `id`, rad (see [`MeshModel::pinion_phase`]), from the
@@ -372,9 +371,9 @@ impl<const N: usize> MeshModel<N> {
     /// Builds a mesh; the pair must have been validated.
     pub fn new(spec: MeshSpec<'_>, physics: &PhysicsOptions) -> MeshModel<N> {
         let geometry = MeshGeometry::new(spec.pair).expect("validated gear pair");
-        let cb = geometry.beta_b.cos();
+        let cb = cos(geometry.beta_b);
         let (rbp, rbw) = geometry.base_radius;
-        let (s, c) = geometry.alpha_wt.sin_cos();
+        let (s, c) = sin_cos(geometry.alpha_wt);
         let u = spec.centre_line;
         let v = Vector2::new(-u.y, u.x);
         let turn = if spec.pinion_ccw { 1.0 } else { -1.0 };
@@ -448,7 +447,7 @@ impl System<GEARBOX_DOF> {
             },
         ];
         let p1 = Vector2::new(cfg.gear_pairs.first.centre_distance_mm, 0.0);
-        let p2 = cfg.gear_pairs.fifth.centre_distance_mm * Vector2::new(gamma.cos(), gamma.sin());
+        let p2 = cfg.gear_pairs.fifth.centre_distance_mm * Vector2::new(cos(gamma), sin(gamma));
         let mut meshes = Vec::with_capacity(7);
         let mut mass = SVector::<f64, GEARBOX_DOF>::zeros();
         let mut scale = SVector::<f64, GEARBOX_DOF>::repeat(1.0);

@@ -34,6 +34,7 @@
 //! low rows cheap. Plans and buffers are held by the transform and reused for every scale and
 //! every channel of the same length.
 
+use crate::math::{exp, powf};
 use crate::spectrum::{
     Pooling, SpectrumAnalyser, SpectrumError, bin_count, check_sample_rate, first_non_finite,
     frequency_axis,
@@ -273,7 +274,7 @@ impl MorletSettings {
                 let s = j as f64 / (n - 1).max(1) as f64;
                 match self.spacing {
                     FrequencySpacing::Linear => lo + s * (hi - lo),
-                    FrequencySpacing::Logarithmic => lo * (hi / lo).powf(s),
+                    FrequencySpacing::Logarithmic => lo * powf(hi / lo, s),
                 }
             })
             .collect()
@@ -478,7 +479,7 @@ impl MorletTransform {
             for k in k_lo..=k_hi {
                 // G_j(f) = 2 exp(-(w0^2 / 2) (f / f_j - 1)^2), f > 0.
                 let u = k as f64 * df / fj - 1.0;
-                let g = 2.0 * (-0.5 * w0 * w0 * u * u).exp() * scale;
+                let g = 2.0 * exp(-0.5 * w0 * w0 * u * u) * scale;
                 work[k - k_lo] = self.spectrum[k] * g;
             }
             inverse.process_with_scratch(work, &mut self.scratch);
@@ -519,12 +520,13 @@ pub fn morlet_cwt(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::sin;
 
     const FS: f64 = 8192.0;
 
     fn sine(n: usize, f: f64, amplitude: f64) -> Vec<f64> {
         (0..n)
-            .map(|i| amplitude * (2.0 * PI * f * i as f64 / FS).sin())
+            .map(|i| amplitude * sin(2.0 * PI * f * i as f64 / FS))
             .collect()
     }
 
@@ -633,7 +635,7 @@ mod tests {
         (0..n)
             .map(|i| {
                 let t = i as f64 / FS;
-                (2.0 * PI * (f0 * t + 0.5 * rate * t * t)).sin()
+                sin(2.0 * PI * (f0 * t + 0.5 * rate * t * t))
             })
             .collect()
     }
@@ -690,7 +692,7 @@ mod tests {
             .map(|i| {
                 let t = i as f64 / FS;
                 if (from..to).contains(&t) {
-                    (2.0 * PI * f * t).sin()
+                    sin(2.0 * PI * f * t)
                 } else {
                     0.0
                 }

@@ -8,6 +8,7 @@ use model::batch::simulate_batch;
 use model::config::IntegratorKind;
 use model::integrate::adaptive::{self, AdaptiveSettings, PairKind};
 use model::integrate::{Step, StepObserver};
+use model::math::{cos, exp, powf, sin};
 use model::system::{Dynamics, Evaluation};
 use model::{Gearbox, SimulationResult, reference_config, simulate};
 use nalgebra::SVector;
@@ -44,7 +45,7 @@ impl Oscillator {
     fn exact(&self, x0: f64, t: f64) -> f64 {
         let zeta_w = self.c / (2.0 * self.m);
         let wd = (self.k / self.m - zeta_w * zeta_w).sqrt();
-        x0 * (-zeta_w * t).exp() * ((wd * t).cos() + zeta_w / wd * (wd * t).sin())
+        x0 * exp(-zeta_w * t) * (cos(wd * t) + zeta_w / wd * sin(wd * t))
     }
 }
 
@@ -91,7 +92,7 @@ fn follows_a_damped_oscillator(pair: PairKind, order: i32, hz: f64) {
         c: 2.0 * 0.02 * w,
     };
     let x0 = 1e-5;
-    let growth = 1.27 * 100f64.powf(1.0 / f64::from(order));
+    let growth = 1.27 * powf(100.0, 1.0 / f64::from(order));
     let mut previous = (f64::INFINITY, usize::MAX);
     for tol in [1e-5, 1e-7, 1e-9] {
         let mut check = Checker {

@@ -3,6 +3,7 @@
 
 use model::config::ContactLength;
 use model::gear::{ContactModel, DEFAULT_TABLE_CELLS, Flank, FlankSums, FlankTable, MeshGeometry};
+use model::math::{cos, sin};
 use model::system::{Dynamics, Evaluation, GEARBOX_DOF, System};
 use model::{MeshId, reference_config, reference_gearbox};
 use nalgebra::SVector;
@@ -103,7 +104,7 @@ fn inside_the_backlash(
     for m in system.meshes() {
         let (rbp, rbw) = m.contact().geometry().base_radius;
         if m.pinion() == model::system::Pinion::Input {
-            q[m.wheel()] = phi_in * rbp / rbw + 2e-4 * ((i * 7 + m.wheel()) as f64).sin() / rbw;
+            q[m.wheel()] = phi_in * rbp / rbw + 2e-4 * sin((i * 7 + m.wheel()) as f64) / rbw;
         }
     }
     let (rbp, rbw) = system.meshes()[6].contact().geometry().base_radius;
@@ -195,8 +196,8 @@ fn the_wide_instructions_give_bit_identical_forces() {
         for k in 0..GEARBOX_DOF {
             // Lateral offsets of a few um and speeds either way, so that films close (the
             // squeeze term) and open.
-            q[k] += 3e-6 * ((i * 3 + k) as f64).cos();
-            v[k] += 0.05 * ((i * 5 + 2 * k) as f64).sin();
+            q[k] += 3e-6 * cos((i * 3 + k) as f64);
+            v[k] += 0.05 * sin((i * 5 + 2 * k) as f64);
         }
         let (mut a, mut b) = (Evaluation::<GEARBOX_DOF>::default(), Evaluation::default());
         wide.evaluate(t, &q, &v, false, &mut a);

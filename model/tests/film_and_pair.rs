@@ -7,6 +7,7 @@ use model::film;
 use model::gear::{ContactModel, Flank, MeshGeometry};
 use model::integrate::newmark::{NewmarkSettings, integrate};
 use model::integrate::{Step, StepObserver};
+use model::math::{cos, powf};
 use model::reference_config;
 use model::system::{Dynamics, Evaluation, System};
 use nalgebra::SVector;
@@ -61,7 +62,7 @@ fn reynolds_squeeze_inlet_half(eta: f64, r: f64, h0: f64, v: f64) -> f64 {
 /// plane at gap `h` with speed `v` (> 0 closing), integrated over the inlet half: the closed
 /// form behind eq 12's squeeze term, (3 pi / sqrt 2) eta v (r / h)^1.5.
 fn squeeze_load_per_length(eta0: f64, r: f64, h: f64, v: f64) -> f64 {
-    3.0 * PI / 2f64.sqrt() * eta0 * v * (r / h).powf(1.5)
+    3.0 * PI / 2f64.sqrt() * eta0 * v * powf(r / h, 1.5)
 }
 
 #[test]
@@ -72,7 +73,7 @@ fn squeeze_term_of_eq12_matches_numerical_reynolds_integration() {
         let numerical = reynolds_squeeze_inlet_half(eta, r, h0, v);
         let closed = squeeze_load_per_length(eta, r, h0, v);
         // eq 12 as the model evaluates it, for one pair of unit length: s_sq = L r^1.5.
-        let eq12 = film::squeeze_reaction(eta, r.powf(1.5), h0, -v).load;
+        let eq12 = film::squeeze_reaction(eta, powf(r, 1.5), h0, -v).load;
         let rel = |x: f64| (x - numerical).abs() / numerical;
         assert!(
             rel(closed) < 5e-3,
@@ -183,7 +184,7 @@ fn drag_balance_film(p: &Pair) -> f64 {
         n.length_mm * 1e-3,
         n.radial_clearance_um * 1e-6,
     );
-    let torque = c * omega_w / (g.beta_b.cos() * rbw);
+    let torque = c * omega_w / (cos(g.beta_b) * rbw);
     let (a, b, j) = (
         2.0 * p.eta * s(0),
         2.0 * p.eta * s(1),
@@ -280,7 +281,7 @@ fn small_oscillations_about_the_drag_balance_film_have_the_film_stiffness_period
     let j = p.config.backlash_um * 1e-6;
     // K = |dW/dh| of both films (rolling term): 2 eta S / h^2.
     let k_film = 2.0 * p.eta * (s(0) / (h_star * h_star) + s(1) / ((j - h_star) * (j - h_star)));
-    let k_torsion = k_film * (g.beta_b.cos() * rbw).powi(2);
+    let k_torsion = k_film * (cos(g.beta_b) * rbw).powi(2);
     let period = 2.0 * PI * (p.config.wheel_inertia_kg_m2 / k_torsion).sqrt();
     let physics = PhysicsOptions {
         squeeze_film: false,

@@ -4,6 +4,7 @@ use model::bearing::BearingLaw;
 use model::config::{ContactLength, ExcitationConfig};
 use model::excitation::Excitation;
 use model::gear::{ContactModel, Flank, MeshGeometry};
+use model::math::{cos, powf, sin};
 use model::system::{Dynamics, Evaluation, GEARBOX_DOF, System};
 use model::{MeshId, reference_config, reference_gearbox, simulate};
 use nalgebra::SVector;
@@ -181,7 +182,7 @@ fn measured_excitation_reproduces_its_signal_and_repeats() {
     let speed_rpm: Vec<f64> = time
         .iter()
         .map(|t| {
-            (omega0 + 3.0 * (2.0 * std::f64::consts::PI * f * t).cos()) * 60.0
+            (omega0 + 3.0 * cos(2.0 * std::f64::consts::PI * f * t)) * 60.0
                 / (2.0 * std::f64::consts::PI)
         })
         .collect();
@@ -194,9 +195,9 @@ fn measured_excitation_reproduces_its_signal_and_repeats() {
     let w = 2.0 * std::f64::consts::PI * f;
     for t in [0.0011, 0.013, 0.5 * period, 3.3 * period] {
         let s = ex.eval(t);
-        let exact_speed = omega0 + 3.0 * (w * t).cos();
-        let exact_angle = omega0 * t + 3.0 / w * (w * t).sin();
-        let exact_accel = -3.0 * w * (w * t).sin();
+        let exact_speed = omega0 + 3.0 * cos(w * t);
+        let exact_angle = omega0 * t + 3.0 / w * sin(w * t);
+        let exact_accel = -3.0 * w * sin(w * t);
         assert!(
             (s.speed - exact_speed).abs() < 1e-5,
             "speed at {t}: {} vs {exact_speed}",
@@ -226,8 +227,8 @@ fn bearing_law_follows_eq18_with_clearance_and_preload() {
     };
     assert_eq!(clear.reaction(5e-6), (0.0, 0.0));
     let (a, da) = clear.reaction(-30e-6);
-    assert!((a + k * 20e-6f64.powf(n)).abs() < 1e-9 * a.abs());
-    assert!((da - k * n * 20e-6f64.powf(n - 1.0)).abs() < 1e-9 * da);
+    assert!((a + k * powf(20e-6, n)).abs() < 1e-9 * a.abs());
+    assert!((da - k * n * powf(20e-6, n - 1.0)).abs() < 1e-9 * da);
     let pre = BearingLaw {
         stiffness: k,
         exponent: n,
@@ -235,10 +236,10 @@ fn bearing_law_follows_eq18_with_clearance_and_preload() {
     };
     let (a0, k0) = pre.reaction(0.0);
     assert_eq!(a0, 0.0);
-    assert!((k0 - 2.0 * n * k * 10e-6f64.powf(n - 1.0)).abs() < 1e-9 * k0);
+    assert!((k0 - 2.0 * n * k * powf(10e-6, n - 1.0)).abs() < 1e-9 * k0);
     // Beyond the preload only one side carries.
     let (a, _) = pre.reaction(15e-6);
-    assert!((a - k * 25e-6f64.powf(n)).abs() < 1e-9 * a);
+    assert!((a - k * powf(25e-6, n)).abs() < 1e-9 * a);
     // n = 1, no clearance: a linear spring.
     let lin = BearingLaw {
         stiffness: k,
@@ -297,13 +298,13 @@ fn helical_contact_length_is_continuous_and_constant_length_jumps() {
     // Helical: the length changes by at most (b/sin beta_b) x (rho step) per sample.
     let rho_step = g.base_radius.0 * period / n as f64;
     assert!(
-        worst[0] <= 2.0 * rho_step / g.beta_b.sin(),
+        worst[0] <= 2.0 * rho_step / sin(g.beta_b),
         "helical jump {}",
         worst[0]
     );
     // Constant: a whole pair length b / cos(beta_b) appears and disappears.
     assert!(
-        worst[1] > 0.9 * g.face_width / g.beta_b.cos(),
+        worst[1] > 0.9 * g.face_width / cos(g.beta_b),
         "constant jump {}",
         worst[1]
     );
@@ -317,7 +318,7 @@ fn helical_contact_length_is_continuous_and_constant_length_jumps() {
             .sum::<f64>()
             / n as f64
     };
-    let expected = g.transverse_contact_ratio() * g.face_width / g.beta_b.cos();
+    let expected = g.transverse_contact_ratio() * g.face_width / cos(g.beta_b);
     assert!((mean(&helical) - expected).abs() < 0.01 * expected);
     assert!((mean(&constant) - expected).abs() < 0.01 * expected);
 }

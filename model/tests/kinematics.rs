@@ -3,6 +3,7 @@
 
 use model::excitation::Excitation;
 use model::gear::{ContactModel, Flank, MeshGeometry};
+use model::math::acos;
 use model::simulate::gear_data;
 use model::system::{Dynamics, Evaluation, GEARBOX_DOF, System};
 use model::{MeshId, reference_config, reference_gearbox};
@@ -63,7 +64,7 @@ fn shaft_angle(c: &model::GearboxConfig) -> f64 {
         c.gear_pairs.fifth.centre_distance_mm,
         c.gear_pairs.reverse.centre_distance_mm,
     );
-    ((a1 * a1 + a2 * a2 - ar * ar) / (2.0 * a1 * a2)).acos()
+    acos((a1 * a1 + a2 * a2 - ar * ar) / (2.0 * a1 * a2))
 }
 
 #[test]

@@ -3,6 +3,7 @@
 
 use model::MeshId;
 use model::config::PhysicsOptions;
+use model::math::cos;
 use model::modal::{FilmSource, MODAL_DOF, ModalResult, linear_matrices, modal, modal_with};
 use model::reference::PAPER_MODES;
 use model::system::{Dynamics, Evaluation, GEARBOX_DOF, Pinion, System};
@@ -171,7 +172,7 @@ fn linearisation_matches_a_finite_difference_jacobian_of_the_nonlinear_forces() 
         };
         // Place the wheel so that its drive film is the reference film.
         let h_ref = c.gear_pairs.get(m.id).reference_film_um.unwrap() * 1e-6;
-        let cb = m.contact().geometry().beta_b.cos();
+        let cb = cos(m.contact().geometry().beta_b);
         q[m.wheel()] = (h_ref - m.half_backlash()) / (cb * rbw) + theta_p * rbp / rbw;
         v[m.wheel()] = omega_p * rbp / rbw;
     }

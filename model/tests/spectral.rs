@@ -4,6 +4,7 @@
 //! model).
 
 use model::eigen::natural_modes;
+use model::math::cos;
 use model::spectrum::{PeakOptions, spectra};
 use model::timefreq::{MorletSettings, StftSettings, morlet_cwt, stft};
 use nalgebra::{Matrix3, Vector3};
@@ -24,7 +25,7 @@ fn chain_response(n: usize) -> (Vec<f64>, Vec<[f64; 3]>) {
             let t = i as f64 / FS;
             let mut v = [0.0; 3];
             for mode in &modes {
-                let c = (2.0 * PI * mode.frequency_hz * t).cos();
+                let c = cos(2.0 * PI * mode.frequency_hz * t);
                 for (d, vd) in v.iter_mut().enumerate() {
                     *vd += mode.shape[d] * c;
                 }

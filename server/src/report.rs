@@ -94,8 +94,11 @@ fn natural_frequencies(
         "Three choices of the reference film at which the film stiffness K0 is taken \
          (`docs/model.md`, MODEL.md 8): *shipped*, each pair's `reference_film_um` (drive) and \
          `reference_coast_film_um` (coast) as shipped, which the calibration \
-         (`docs/reference-gearbox.md`) took from this run's time-mean stiffness of each flank, \
-         so they are the run's linearisation with nothing fitted to the paper's frequencies; \
+         (`docs/reference-gearbox.md`) took from this run's time-mean stiffness of each flank \
+         as rattle-model 0.1.0 computed it (with the C library's elementary functions: the \
+         chaotic run has since moved by the scatter between runs, which the *run mean* column \
+         shows), so they are the run's linearisation with nothing fitted to the paper's \
+         frequencies; \
          *run mean*, each film's rolling stiffness averaged over the simulated run, computed \
          afresh; *drag balance*, the static film at which the rolling reaction balances the \
          drag the wheel carries.\n"

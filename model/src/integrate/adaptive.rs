@@ -35,6 +35,7 @@
 
 use super::{Dense, SolverStats, Step, StepObserver, StepState, accept_step};
 use crate::error::SimulationError;
+use crate::math::powf;
 use crate::system::{Dynamics, Evaluation};
 use nalgebra::SVector;
 
@@ -437,14 +438,14 @@ impl Controller {
     /// The divisor of the step after a rejection with error `err` > 1.
     fn rejected(&mut self, err: f64) -> f64 {
         self.last_rejected = true;
-        (err.powf(self.constants.expo) / Self::SAFETY).min(self.constants.largest_divisor)
+        (powf(err, self.constants.expo) / Self::SAFETY).min(self.constants.largest_divisor)
     }
 
     /// The divisor of the step after an accepted step with error `err` <= 1 (no growth right
     /// after a rejection).
     fn accepted(&mut self, err: f64) -> f64 {
         let c = &self.constants;
-        let fac = (err.powf(c.expo) / self.fac_old.powf(c.beta) / Self::SAFETY)
+        let fac = (powf(err, c.expo) / powf(self.fac_old, c.beta) / Self::SAFETY)
             .clamp(c.smallest_divisor, c.largest_divisor);
         self.fac_old = err.max(1e-4);
         let grow = if self.last_rejected {

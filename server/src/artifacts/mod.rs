@@ -78,26 +78,10 @@ pub struct RunData {
 }
 
 impl RunData {
-    /// SHA-256 (hex) of the sampled data: sample rate, times and every channel's values
-    /// (little-endian bytes, channels in name order). Equal for a recomputed run exactly
-    /// when its data are bit-identical.
+    /// SHA-256 (hex) of the sampled data ([`model::analysis::TimeHistories::sha256`]).
+    /// Equal for a recomputed run exactly when its data are bit-identical.
     pub fn data_sha256(&self) -> String {
-        use sha2::{Digest, Sha256};
-        let th = &self.time_histories;
-        let mut h = Sha256::new();
-        h.update(th.sample_rate_hz.to_le_bytes());
-        let mut column = |name: &str, values: &[f64]| {
-            h.update(name.as_bytes());
-            h.update([0u8]);
-            for v in values {
-                h.update(v.to_le_bytes());
-            }
-        };
-        column("time_s", &th.time_s);
-        for (name, values) in &th.channels {
-            column(name, values);
-        }
-        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+        self.time_histories.sha256()
     }
 
     /// Splits a fresh result.

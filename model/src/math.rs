@@ -1,0 +1,76 @@
+//! The elementary functions of the model, the same on every machine.
+//!
+//! `f64::sin`, `cos`, `powf`, `exp` and the like call the platform's C library, and that
+//! picks its code per processor: glibc on x86-64 has FMA variants of `sin`, `cos` and `pow`
+//! that its loader chooses where the processor has FMA, and another operating system or an
+//! aarch64 machine brings other code altogether. Those differ in the last bit for some
+//! arguments (glibc's and musl's `sincos` disagree on 6 % of the excitation's arguments),
+//! and one bit is enough for a different step sequence of the error-controlled integrator,
+//! so a run recomputed elsewhere would not reproduce its stored data (`data_sha256`).
+//!
+//! Every elementary function of the model therefore comes from the `libm` crate, Rust's
+//! port of musl's libm: plain IEEE arithmetic, which Rust never contracts or reorders, so
+//! its results are the same bits on every processor and every operating system. `sqrt` is
+//! IEEE's correctly rounded square root everywhere and stays `f64::sqrt`. Clippy refuses the
+//! `f64` methods in this crate (`model/clippy.toml`).
+//!
+//! Spectra are computed by `rustfft` and `num-complex`, whose twiddle factors and magnitudes
+//! still use the platform's functions: their last bits may depend on the machine, the time
+//! histories' do not.
+
+pub use libm::{acos, asin, atan, cos, exp, log10, sin, tan};
+
+/// sin x and cos x.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
+/// The natural logarithm.
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
+/// x^y for x > 0 (and x = 0 with y > 0), as exp(y ln x).
+///
+/// `libm::pow` is exact to within an ulp but takes three times as long as glibc's `pow`
+/// (56-70 ns against 19-24 ns on this project's machine), and the step controller calls a
+/// power twice per step. exp(y ln x) costs what glibc's `pow` does; its relative error, a few
+/// ulp times |y ln x|, is below 1e-14 for every use in the model (controller exponents,
+/// bearing exponents, decibels, the Walther line).
+#[inline]
+pub fn powf(x: f64, y: f64) -> f64 {
+    libm::exp(y * libm::log(x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_functions_agree_with_their_definitions() {
+        for &x in &[1e-9, 0.3, 1.0, 2.5, 17.0, 1234.5] {
+            let (s, c) = sin_cos(x);
+            assert_eq!((s, c), (sin(x), cos(x)), "sin_cos({x})");
+            assert!(
+                (s * s + c * c - 1.0).abs() < 4.0 * f64::EPSILON,
+                "sin^2 + cos^2 at {x}"
+            );
+            assert!(
+                (exp(ln(x)) / x - 1.0).abs() < 4.0 * f64::EPSILON,
+                "exp(ln {x})"
+            );
+            for &y in &[0.04, 0.17, 10.0 / 9.0, 1.5, 3.9] {
+                let expected = libm::pow(x, y);
+                assert!(
+                    (powf(x, y) / expected - 1.0).abs() < 1e-14,
+                    "{x}^{y}: {} against {expected}",
+                    powf(x, y)
+                );
+            }
+        }
+        assert_eq!(powf(0.0, 0.17), 0.0);
+        assert!((powf(10.0, 2.0) - 100.0).abs() < 1e-12);
+    }
+}
