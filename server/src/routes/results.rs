@@ -158,8 +158,11 @@ pub(crate) async fn recompute(
         .map_err(|e| gone(e.to_string()))?;
         let data = RunData::from_result(result).map_err(ApiError::internal)?;
         if data.data_sha256() != expected {
+            let stored_by = summary["model_version"]
+                .as_str()
+                .unwrap_or("an unknown model");
             return Err(gone(format!(
-                "this build's model ({}) gives other data",
+                "it was computed by {stored_by}, and this build's model ({}) gives other data",
                 model::MODEL_VERSION
             )));
         }

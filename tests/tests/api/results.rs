@@ -1,7 +1,7 @@
 //! Light results (issue 10): the summary, channels on demand with exact min/max envelopes,
 //! the Parquet files, eviction and recomputation, and results stored before all this.
 
-use crate::helpers::{JOB_WAIT, TestApp, config, spawn_app, spawn_app_with};
+use crate::helpers::{JOB_WAIT, TestApp, config, problem, spawn_app, spawn_app_with};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
@@ -206,6 +206,48 @@ async fn evicted_files_are_computed_again_bit_for_bit() {
     let after = app.get_json(&path).await;
     assert_eq!(before, after);
     assert!(dir.join("spectra.parquet").is_file());
+}
+
+#[tokio::test]
+async fn an_evicted_run_that_this_model_computes_otherwise_is_gone_and_says_why() {
+    use std::io::Write;
+    let app = spawn_app().await;
+    let id = finished(&app, "from another model", 0.03).await;
+    // The summary as another model would have stored it: its version, other data.
+    let mut summary = app
+        .get_json(&format!("/api/v1/simulations/{id}/result"))
+        .await;
+    summary["model_version"] = json!("rattle-model 0.1.0");
+    summary["data_sha256"] = json!("0".repeat(64));
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    gz.write_all(summary.to_string().as_bytes()).unwrap();
+    sqlx::any::install_default_drivers();
+    let pool = sqlx::AnyPool::connect(&app.settings.database_url())
+        .await
+        .unwrap();
+    sqlx::query("UPDATE summaries SET body = $1 WHERE simulation_id = $2")
+        .bind(gz.finish().unwrap())
+        .bind(&id)
+        .execute(&pool)
+        .await
+        .unwrap();
+    pool.close().await;
+    std::fs::remove_dir_all(app.settings.artifacts_dir().join(&id)).unwrap();
+
+    let r = app
+        .get(&format!("/api/v1/simulations/{id}/channels/x1"))
+        .await;
+    let body = problem(r, StatusCode::GONE).await;
+    let detail = body["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("computed by rattle-model 0.1.0")
+            && detail.contains(&format!("this build's model ({})", model::MODEL_VERSION)),
+        "{detail}"
+    );
+    // Nothing was written for it, and its summary stays.
+    assert!(!app.settings.artifacts_dir().join(&id).exists());
+    let r = app.get(&format!("/api/v1/simulations/{id}/result")).await;
+    assert_eq!(r.status(), StatusCode::OK);
 }
 
 #[tokio::test]
