@@ -34,6 +34,9 @@ test('a double click makes one job; a reload resumes it with the edits; the shar
   await page.waitForTimeout(400);
   assert.equal(posts.length, 1, 'a double click sends one submission');
   assert.equal(await jobCount(context, base), before + 1, 'and makes one job');
+  // the page shows the cancel button once it follows the job, a moment after the address
+  // changes (on a busy machine more than the 400 ms above); the run lasts far longer
+  await page.locator('#cancel-run').waitFor({ state: 'visible', timeout: 10_000 }).catch(() => {});
   assert.equal(await page.isVisible('#cancel-run'), true, 'the browser that submitted the run may cancel it');
   assert.equal(await page.locator('#downloads').count(), 0, 'no downloads while the run has no result');
 
