@@ -281,3 +281,44 @@ fn bench_ensemble_compares_every_statistic_and_refuses_a_one_member_ensemble() {
         "{table}"
     );
 }
+
+/// The same run with the C library told that the processor has neither FMA nor AVX2 (glibc's
+/// `glibc.cpu.hwcaps` tunable: its loader then picks the baseline variants of `sin`, `cos`,
+/// `pow` and the rest, as on such a processor) gives bit-identical time histories, because
+/// the model's elementary functions do not come from the C library (`model/src/math.rs`).
+/// With them (rattle-model 0.1.0) the first 20 ms of the reference gearbox hashed otherwise
+/// under this tunable (checked). Where the C library has no such tunable, the two runs are
+/// simply the same run.
+#[test]
+fn a_run_does_not_depend_on_the_code_the_c_library_picks_for_the_processor() {
+    let dir = temp_dir("hwcaps");
+    let mut c = model::reference_config();
+    c.simulation.duration_s = 0.02;
+    c.simulation.discard_s = 0.0;
+    let config = dir.join("first-20-ms.json");
+    std::fs::write(&config, serde_json::to_vec(&c).unwrap()).unwrap();
+    let run = |tunables: Option<&str>| -> serde_json::Value {
+        let mut cmd = rattle();
+        cmd.args(["simulate", "--config"])
+            .arg(&config)
+            .env_remove("GLIBC_TUNABLES");
+        if let Some(t) = tunables {
+            cmd.env("GLIBC_TUNABLES", t);
+        }
+        let out = cmd.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        r["time_histories"].take()
+    };
+    let native = run(None);
+    let baseline = run(Some("glibc.cpu.hwcaps=-AVX2,-FMA"));
+    assert!(native["time_s"].as_array().unwrap().len() > 100, "{native}");
+    assert!(
+        native == baseline,
+        "the time histories differ when glibc picks its baseline code"
+    );
+}
