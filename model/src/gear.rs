@@ -16,7 +16,7 @@
 //! flank and backwards on the coast flank.
 
 use crate::config::{ContactLength, FrictionArm, GearPairConfig, SqueezeLoad};
-use crate::math::{acos, asin, atan, cos, sin, tan};
+use crate::math::{acos, asin, atan, chebyshev_cubic, cos, sin, tan};
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -468,13 +468,7 @@ impl FlankTable {
         breaks.sort_by(f64::total_cmp);
         breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-12 * pbt);
         let target = pbt / cells.max(4) as f64;
-        // Chebyshev points on [0, 1] and the inverse of their Vandermonde matrix.
-        let nodes: [f64; 4] =
-            std::array::from_fn(|j| 0.5 * (1.0 - cos((2 * j + 1) as f64 * PI / 8.0)));
-        let vandermonde = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32));
-        let inverse = vandermonde
-            .try_inverse()
-            .expect("Chebyshev Vandermonde matrix is regular");
+        let (nodes, inverse) = chebyshev_cubic();
         let mut table_cells = Vec::new();
         let mut starts = Vec::new();
         for w in breaks.windows(2) {

@@ -44,6 +44,18 @@ pub fn powf(x: f64, y: f64) -> f64 {
     libm::exp(y * libm::log(x))
 }
 
+/// The four Chebyshev points on [0, 1] and the inverse of their Vandermonde matrix: the
+/// coefficients c0..c3 of the cubic through values y_j at the points are `inverse * y`. The
+/// flank tables (`gear::FlankTable`) and the bearings' preload table fit their cells with it.
+pub fn chebyshev_cubic() -> ([f64; 4], nalgebra::Matrix4<f64>) {
+    let nodes: [f64; 4] =
+        std::array::from_fn(|j| 0.5 * (1.0 - cos((2 * j + 1) as f64 * std::f64::consts::PI / 8.0)));
+    let inverse = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32))
+        .try_inverse()
+        .expect("Chebyshev Vandermonde matrix is regular");
+    (nodes, inverse)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

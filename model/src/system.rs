@@ -24,7 +24,7 @@ use crate::config::{GearPairConfig, Gearbox, MeshId, PhysicsOptions};
 use crate::excitation::{Excitation, InputState};
 use crate::film::{self, FilmReaction};
 use crate::gear::{ContactModel, DEFAULT_TABLE_CELLS, Flank, FlankTable, MeshGeometry};
-use crate::math::{acos, cos, powf, sin, sin_cos};
+use crate::math::{acos, chebyshev_cubic, cos, powf, sin, sin_cos};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of degrees of freedom of the gearbox model.
@@ -218,12 +218,7 @@ impl PreloadTable {
         }
         let (p, n) = (-law.clearance, law.exponent);
         let g = |u: f64| powf(1.0 + u, n) - powf(1.0 - u, n);
-        let nodes: [f64; 4] = std::array::from_fn(|j| {
-            0.5 * (1.0 - cos((2 * j + 1) as f64 * std::f64::consts::PI / 8.0))
-        });
-        let inverse = nalgebra::Matrix4::from_fn(|r, c| nodes[r].powi(c as i32))
-            .try_inverse()
-            .expect("Chebyshev Vandermonde matrix is regular");
+        let (nodes, inverse) = chebyshev_cubic();
         let width = 2.0 * PRELOAD_TABLE_U / PRELOAD_TABLE_CELLS as f64;
         let cells = (0..PRELOAD_TABLE_CELLS)
             .map(|i| {
