@@ -169,6 +169,15 @@ impl TestApp {
             .expect("request")
     }
 
+    /// A connection to the app's database (SQLite or PostgreSQL), for a test that writes
+    /// rows as another version of the service would have; close it when done.
+    pub async fn database(&self) -> sqlx::AnyPool {
+        sqlx::any::install_default_drivers();
+        sqlx::AnyPool::connect(&self.settings.database_url())
+            .await
+            .expect("the app's database answers")
+    }
+
     /// GET a path accepting a gzip-encoded answer (the client does not decode it).
     pub async fn get_gzip(&self, path: &str) -> Response {
         self.client

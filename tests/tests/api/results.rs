@@ -221,10 +221,7 @@ async fn an_evicted_run_that_this_model_computes_otherwise_is_gone_and_says_why(
     summary["data_sha256"] = json!("0".repeat(64));
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
     gz.write_all(summary.to_string().as_bytes()).unwrap();
-    sqlx::any::install_default_drivers();
-    let pool = sqlx::AnyPool::connect(&app.settings.database_url())
-        .await
-        .unwrap();
+    let pool = app.database().await;
     sqlx::query("UPDATE summaries SET body = $1 WHERE simulation_id = $2")
         .bind(gz.finish().unwrap())
         .bind(&id)
@@ -272,9 +269,7 @@ async fn a_result_stored_before_summaries_still_opens() {
     }
     old["model_version"] = json!("rattle-model 0.0.9");
     let id = "00112233445566778899aabbccddeeff";
-    let url = app.settings.database_url();
-    sqlx::any::install_default_drivers();
-    let pool = sqlx::AnyPool::connect(&url).await.unwrap();
+    let pool = app.database().await;
     sqlx::query(
         "INSERT INTO simulations (id, status, config, config_hash, model_version, progress, \
          attempts, created_at, started_at, finished_at) \
