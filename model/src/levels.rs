@@ -204,7 +204,9 @@ pub fn a_weighting_poles() -> [f64; 4] {
 
 /// The A-weighting at `f` (Hz), dB (IEC 61672-1 eq E.6); `-inf` at 0 Hz.
 pub fn a_weighting_db(f: f64) -> f64 {
-    let [f1, f2, f3, f4] = a_weighting_poles();
+    // The poles are constants: computed once (the same operations, so the same bits).
+    static POLES: std::sync::LazyLock<[f64; 4]> = std::sync::LazyLock::new(a_weighting_poles);
+    let [f1, f2, f3, f4] = *POLES;
     let f2_ = f * f;
     let num = f4 * f4 * f2_ * f2_;
     let den = (f2_ + f1 * f1) * (f2_ + f2 * f2).sqrt() * (f2_ + f3 * f3).sqrt() * (f2_ + f4 * f4);
@@ -290,33 +292,68 @@ impl BandLevel {
 /// The 1/3-octave band mean squares of a one-sided Hann peak-amplitude spectrum (see the
 /// module docs): per band `sum(g_k^2 a_k^2 / 2) / 1.5` over its bins, `g_k` the
 /// A-weighting gain with `a_weighted`, else 1. Only bands whose upper edge lies below the
-/// last bin's frequency. `frequency_hz` ascends, as a spectrum's axis does.
+/// last bin's frequency. `frequency_hz` ascends, as a spectrum's axis does. For several
+/// spectra on one axis, [`ThirdOctaveBins`] finds the bands' bins and the gains once.
 pub fn third_octave_levels(
     frequency_hz: &[f64],
     amplitude: &[f64],
     a_weighted: bool,
 ) -> Vec<BandLevel> {
-    let last = frequency_hz.last().copied().unwrap_or(0.0);
-    third_octaves_up_to(last)
-        .into_iter()
-        .map(|band| {
-            // The band's bins, found on the ascending axis (not by scanning it per band).
-            let n = frequency_hz.len().min(amplitude.len());
-            let lo = frequency_hz[..n].partition_point(|&f| f < band.lower_hz);
-            let hi = lo + frequency_hz[lo..n].partition_point(|&f| f < band.upper_hz);
-            let (mut bins, mut sum) = (0, 0.0);
-            for (&f, &a) in frequency_hz[lo..hi].iter().zip(&amplitude[lo..hi]) {
-                let g = if a_weighted { a_weighting_gain(f) } else { 1.0 };
-                bins += 1;
-                sum += 0.5 * (g * a).powi(2);
-            }
-            BandLevel {
-                band,
-                bins,
-                mean_square: sum / HANN_ENBW_BINS,
-            }
-        })
-        .collect()
+    ThirdOctaveBins::new(frequency_hz, a_weighted).levels(amplitude)
+}
+
+/// The 1/3-octave bands of one frequency axis: each band's bins, and the A-weighting gain
+/// of each bin where weighted, for the band levels of every spectrum on that axis
+/// ([`third_octave_levels`] for one).
+#[derive(Debug, Clone)]
+pub struct ThirdOctaveBins {
+    /// The bands whose upper edge lies below the last bin, with their bins.
+    bands: Vec<(ThirdOctave, std::ops::Range<usize>)>,
+    /// `g_k` of every bin: the A-weighting gain, or empty when unweighted (all 1).
+    gains: Vec<f64>,
+}
+
+impl ThirdOctaveBins {
+    /// The bands of the ascending axis `frequency_hz`, A-weighted or not.
+    pub fn new(frequency_hz: &[f64], a_weighted: bool) -> ThirdOctaveBins {
+        let last = frequency_hz.last().copied().unwrap_or(0.0);
+        let bands = third_octaves_up_to(last)
+            .into_iter()
+            .map(|band| {
+                // The band's bins, found on the ascending axis (not by scanning it per band).
+                let lo = frequency_hz.partition_point(|&f| f < band.lower_hz);
+                let hi = lo + frequency_hz[lo..].partition_point(|&f| f < band.upper_hz);
+                (band, lo..hi)
+            })
+            .collect();
+        let gains = if a_weighted {
+            frequency_hz.iter().map(|&f| a_weighting_gain(f)).collect()
+        } else {
+            Vec::new()
+        };
+        ThirdOctaveBins { bands, gains }
+    }
+
+    /// The band levels of the peak amplitudes `amplitude` on this axis (a shorter
+    /// `amplitude` ends the bands there).
+    pub fn levels(&self, amplitude: &[f64]) -> Vec<BandLevel> {
+        self.bands
+            .iter()
+            .map(|(band, bins)| {
+                let bins = bins.start.min(amplitude.len())..bins.end.min(amplitude.len());
+                let mut sum = 0.0;
+                for k in bins.clone() {
+                    let g = self.gains.get(k).copied().unwrap_or(1.0);
+                    sum += 0.5 * (g * amplitude[k]).powi(2);
+                }
+                BandLevel {
+                    band: *band,
+                    bins: bins.len(),
+                    mean_square: sum / HANN_ENBW_BINS,
+                }
+            })
+            .collect()
+    }
 }
 
 /// `signal` (sampled at `sample_rate_hz`) A-weighted: zero-phase, in the frequency domain

@@ -16,9 +16,9 @@
 //! Wall times are measured side by side in one process; on a shared machine compare the
 //! ratios, and the CPU time (of all the process's threads) printed beside them.
 
+use model::integrate::batch::simulate_batch;
 use model::config::IntegratorKind;
 use model::ensemble as stats;
-use model::integrate::batch::simulate_batch;
 use model::{Gearbox, SimulationResult, reference_config, simulate};
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -400,7 +400,7 @@ fn write_costs(
     duration: f64,
     run_wall: f64,
 ) -> Result<String, String> {
-    use rattle_server::artifacts::{RunData, csv, gzip, summary, write_tables};
+    use rattle_server::artifacts::{Artifacts, RunData, csv, gzip, summary, write_tables};
     let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
     let (th, sp) = (dir.path().join("t.parquet"), dir.path().join("s.parquet"));
     let json_path = dir.path().join("r.json");
@@ -426,10 +426,23 @@ fn write_costs(
     ));
     let data = RunData::from_result(result.clone()).map_err(|e| e.to_string())?;
     rows.push((
-        "Parquet, both files (`--format parquet`, the service's files)",
+        "Parquet, both files (`--format parquet`)",
         repeat(&mut || {
-            write_tables(&data, &th, &sp)
-                .map(|r| r.1)
+            write_tables(&data, &th, &sp, |_| Ok(()))
+                .map(|r| r.2)
+                .map_err(|e| e.to_string())
+        })?,
+    ));
+    // A new run each time, as in the service (no earlier files of the same run to remove).
+    let store = Artifacts::new(dir.path().join("artifacts"), u64::MAX);
+    let mut runs = 0;
+    rows.push((
+        "the service's output (both files, the impact log, the summary's gzip)",
+        repeat(&mut || {
+            runs += 1;
+            store
+                .write(&format!("run-{runs}"), &data)
+                .map(|w| w.artifact_bytes)
                 .map_err(|e| e.to_string())
         })?,
     ));

@@ -214,7 +214,7 @@ fn write_result(
         }
         (Format::Parquet, Some(path)) => {
             let data = RunData::from_result(result).map_err(|e| e.to_string())?;
-            write_tables(&data, path, &spectra_path(path))
+            write_tables(&data, path, &spectra_path(path), |_| Ok(()))
                 .map(|_| ())
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             let log = beside(path, "impacts.json");

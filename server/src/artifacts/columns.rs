@@ -5,9 +5,12 @@
 //! Layout of a file: the axis column first (`time_s` or `frequency_hz`), then one `DOUBLE`
 //! column per channel in name order, every column required (no nulls); each field carries
 //! its unit in the Arrow field metadata (`unit`), the file its `rattle.*` key-value metadata.
-//! Row groups of [`ROWS_PER_GROUP`] rows; zstd level 1 per column chunk (the doubles of a
-//! chaotic response hardly compress: level 1 gets what there is, fastest); plain encoding
-//! (readable by every Parquet reader, MATLAB's included).
+//! Row groups of [`ROWS_PER_GROUP`] rows; plain encoding (readable by every Parquet reader,
+//! MATLAB's included), **uncompressed**: the doubles of a chaotic response hardly compress
+//! (zstd level 1 made the reference run's time histories 6 % smaller and took about half
+//! of the writing, which is on the path from a finished run to its result;
+//! `docs/performance.md`, "Writing each format"). Files written by earlier versions, zstd
+//! level 1, are read as before (the reader keeps the codec).
 
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
@@ -17,7 +20,7 @@ use parquet::arrow::arrow_reader::{
     ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder, RowSelection,
     RowSelector,
 };
-use parquet::basic::{Compression, ZstdLevel};
+use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use std::collections::{BTreeMap, HashMap};
@@ -29,6 +32,9 @@ use std::sync::Arc;
 
 /// Rows per row group: the unit a window read decodes (4096 doubles = 32 kB per column).
 pub const ROWS_PER_GROUP: usize = 4096;
+
+/// The buffer between the Parquet writer and its file, bytes.
+const WRITE_BUFFER_BYTES: usize = 1 << 20;
 
 /// Errors reading or writing a table.
 #[derive(Debug, thiserror::Error)]
@@ -71,6 +77,18 @@ pub fn write<W: Write + Send>(
     late: impl FnOnce() -> Vec<(String, String)>,
     out: W,
 ) -> Result<W, ColumnsError> {
+    write_compressed(table, metadata, late, out, Compression::UNCOMPRESSED)
+}
+
+/// [`write`] with the column chunks compressed by `compression` (earlier versions' zstd, for
+/// the tests that read such files).
+fn write_compressed<W: Write + Send>(
+    table: Table<'_>,
+    metadata: Vec<(String, String)>,
+    late: impl FnOnce() -> Vec<(String, String)>,
+    out: W,
+    compression: Compression,
+) -> Result<W, ColumnsError> {
     let field = |name: &str, unit: &str| {
         Field::new(name, DataType::Float64, false)
             .with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
@@ -84,7 +102,7 @@ pub fn write<W: Write + Send>(
     );
     let schema = Arc::new(Schema::new(fields));
     let props = WriterProperties::builder()
-        .set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?))
+        .set_compression(compression)
         .set_dictionary_enabled(false)
         .set_max_row_group_row_count(Some(ROWS_PER_GROUP))
         .set_key_value_metadata(Some(
@@ -135,7 +153,8 @@ pub fn write_file_then(
     metadata: Vec<(String, String)>,
     late: impl FnOnce() -> Vec<(String, String)>,
 ) -> Result<u64, ColumnsError> {
-    let file = std::io::BufWriter::new(File::create(path)?);
+    // A large buffer: the writer's pieces reach the file in a few calls, not hundreds.
+    let file = std::io::BufWriter::with_capacity(WRITE_BUFFER_BYTES, File::create(path)?);
     let file = write(table, metadata, late, file)?
         .into_inner()
         .map_err(|e| e.into_error())?;
@@ -376,8 +395,13 @@ mod tests {
         (0..n).map(|i| i as f64 / 12_000.0).collect()
     }
 
-    #[test]
-    fn a_window_reads_back_exactly_across_row_groups() {
+    /// Writes a table of three columns across row groups with `write`, and checks what
+    /// reads it back: names, units, axis, windows across row groups and at the end, batches,
+    /// and that the column chunks are compressed by `compression`.
+    fn reads_back_exactly(
+        write: fn(&Path, Table<'_>, Vec<(String, String)>),
+        compression: Compression,
+    ) {
         let n = 3 * ROWS_PER_GROUP + 17;
         let axis = axis_values(n);
         let channels = BTreeMap::from([
@@ -397,8 +421,16 @@ mod tests {
             units: &units,
             axis_unit: "s",
         };
-        write_file(&path, table, vec![("k".into(), "v".into())]).unwrap();
+        write(&path, table, vec![("k".into(), "v".into())]);
         let file = TableFile::open(&path).unwrap();
+        let chunks = file
+            .meta
+            .metadata()
+            .row_groups()
+            .iter()
+            .flat_map(|g| g.columns());
+        assert!(chunks.into_iter().all(|c| c.compression() == compression));
+        assert_eq!(file.key_value("k").as_deref(), Some("v"));
         assert_eq!(file.rows(), n);
         assert_eq!(file.names(), ["time_s", "a", "b"]);
         assert_eq!(file.unit("a").as_deref(), Some("m"));
@@ -426,5 +458,25 @@ mod tests {
         })
         .unwrap();
         assert_eq!(rows, n);
+    }
+
+    #[test]
+    fn a_window_reads_back_exactly_across_row_groups() {
+        fn write(path: &Path, table: Table<'_>, metadata: Vec<(String, String)>) {
+            write_file(path, table, metadata).unwrap();
+        }
+        reads_back_exactly(write, Compression::UNCOMPRESSED);
+    }
+
+    #[test]
+    fn files_of_earlier_versions_with_zstd_columns_read_back_exactly() {
+        fn zstd() -> Compression {
+            Compression::ZSTD(parquet::basic::ZstdLevel::try_new(1).unwrap())
+        }
+        fn write(path: &Path, table: Table<'_>, metadata: Vec<(String, String)>) {
+            let file = File::create(path).unwrap();
+            write_compressed(table, metadata, Vec::new, file, zstd()).unwrap();
+        }
+        reads_back_exactly(write, zstd());
     }
 }

@@ -225,24 +225,27 @@ fn file_metadata(data: &RunData) -> Vec<(String, String)> {
     ]
 }
 
-/// Writes the two tables of `data` into `dir` (created); returns the summary JSON and the
-/// bytes written. Shared by the service and `rattle simulate --format parquet`.
+/// Writes the two tables of `data`; returns the summary JSON, what `with_summary` made of
+/// it, and the bytes written. Shared by the service (which gzips the summary for its
+/// database row) and `rattle simulate --format parquet` (which needs nothing more).
 ///
-/// The summary (with the SHA-256 of the data, about 40 % of the writing) is computed and the
+/// The summary (with the SHA-256 of the data) is computed, given to `with_summary` and the
 /// spectra written on a second thread while the time histories are written; the summary goes
 /// into the time histories' file metadata at its end.
-pub fn write_tables(
+pub fn write_tables<T: Send>(
     data: &RunData,
     time_histories: &Path,
     spectra: &Path,
-) -> Result<(String, u64), ArtifactError> {
+    with_summary: impl FnOnce(&str) -> Result<T, ArtifactError> + Send,
+) -> Result<(String, T, u64), ArtifactError> {
     let th = &data.time_histories;
     let (sender, receiver) = std::sync::mpsc::channel::<String>();
     std::thread::scope(|scope| {
-        let other = scope.spawn(move || -> Result<(String, u64), ArtifactError> {
+        let other = scope.spawn(move || -> Result<(String, T, u64), ArtifactError> {
             let summary_json = serde_json::to_string(&summary::summary(data))?;
             // Nobody waits any more only when the other thread failed: its error is reported.
             let _ = sender.send(summary_json.clone());
+            let made = with_summary(&summary_json)?;
             let bytes = columns::write_file(
                 spectra,
                 Table {
@@ -254,7 +257,7 @@ pub fn write_tables(
                 },
                 file_metadata(data),
             )?;
-            Ok((summary_json, bytes))
+            Ok((summary_json, made, bytes))
         });
         let histories = columns::write_file_then(
             time_histories,
@@ -274,10 +277,10 @@ pub fn write_tables(
                     .unwrap_or_default()
             },
         );
-        let (summary_json, spectra_bytes) = other
+        let (summary_json, made, spectra_bytes) = other
             .join()
             .unwrap_or_else(|p| std::panic::resume_unwind(p))?;
-        Ok((summary_json, histories? + spectra_bytes))
+        Ok((summary_json, made, histories? + spectra_bytes))
     })
 }
 
@@ -367,10 +370,12 @@ impl Artifacts {
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{id}-"))
             .tempdir_in(&self.dir)?;
-        let (summary_json, mut artifact_bytes) = write_tables(
+        // The gzip of the summary (the database row) is made beside the time histories.
+        let (summary_json, summary_gz, mut artifact_bytes) = write_tables(
             data,
             &tmp.path().join(TIME_HISTORIES),
             &tmp.path().join(SPECTRA),
+            |json| Ok(gzip(json.as_bytes())?),
         )?;
         if let Some(log) = &data.impacts {
             artifact_bytes += impacts::write_file(&tmp.path().join(IMPACTS), log)?;
@@ -385,7 +390,7 @@ impl Artifacts {
             tracing::info!(runs = evicted, "files of least recently used runs evicted");
         }
         Ok(Written {
-            summary_gz: gzip(summary_json.as_bytes())?,
+            summary_gz,
             summary_bytes: summary_json.len() as u64,
             artifact_bytes,
         })

@@ -193,6 +193,10 @@ pub fn levels(
 ) -> Value {
     let last = full.frequency_hz.last().copied().unwrap_or(0.0);
     let bands = levels::third_octaves_up_to(last);
+    // The bands' bins and the A-weighting gains of the axis, once for every channel.
+    let plain_bins = levels::ThirdOctaveBins::new(&full.frequency_hz, false);
+    let weighted_bins =
+        std::sync::LazyLock::new(|| levels::ThirdOctaveBins::new(&full.frequency_hz, true));
     let mut references = Map::new();
     let mut third = Map::new();
     let mut spectra_db = Map::new();
@@ -224,11 +228,11 @@ pub fn levels(
             });
             spectra_db.insert(name.clone(), Value::Array(peak.collect()));
         }
-        let plain = levels::third_octave_levels(&full.frequency_hz, a, false);
+        let plain = plain_bins.levels(a);
         let mut entry = Map::new();
         entry.insert("level_db".into(), json!(band_db(&plain)));
         if q.is_acceleration() {
-            let weighted = levels::third_octave_levels(&full.frequency_hz, a, true);
+            let weighted = weighted_bins.levels(a);
             entry.insert("a_weighted_level_db".into(), json!(band_db(&weighted)));
         }
         entry.insert(

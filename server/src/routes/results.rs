@@ -3,8 +3,8 @@
 //!
 //! The summary is stored gzip-compressed and sent as it is to clients that accept gzip, and
 //! so are the time-frequency maps, each compressed once when it is computed (`crate::maps`);
-//! Parquet files are sent from disk as they are (their columns are zstd-compressed
-//! inside); CSV is written and, when accepted, gzip-compressed on a blocking thread. So no
+//! Parquet files are sent from disk as they are (doubles that hardly compress, written
+//! uncompressed); CSV is written and, when accepted, gzip-compressed on a blocking thread. So no
 //! answer of this module is compressed on the async threads.
 
 use crate::app::AppState;
