@@ -16,7 +16,7 @@
 //! Wall times are measured side by side in one process; on a shared machine compare the
 //! ratios, and the CPU time (of all the process's threads) printed beside them.
 
-use model::integrate::batch::simulate_batch;
+use model::batch::simulate_batch;
 use model::config::IntegratorKind;
 use model::ensemble as stats;
 use model::{Gearbox, SimulationResult, reference_config, simulate};

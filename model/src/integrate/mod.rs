@@ -10,10 +10,6 @@ pub mod adaptive;
 pub mod dop853;
 pub mod newmark;
 
-/// The old path of [`crate::batch`] (batches run whole simulations, above the integrators),
-/// kept until its callers in `server/` import `model::batch`.
-pub use crate::batch;
-
 use crate::system::Evaluation;
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
