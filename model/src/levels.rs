@@ -483,6 +483,42 @@ mod tests {
     }
 
     #[test]
+    fn one_axis_serves_every_spectrum_on_it_as_a_band_by_band_sum_would() {
+        // Two spectra on one 0.5 Hz axis to 6 kHz, and a third one shorter than the axis:
+        // each band's mean square, summed here bin by bin over [lower, upper) with the
+        // A-weighting computed at each bin, equals what one `ThirdOctaveBins` gives for all
+        // three, to the bit (the same terms in the same order).
+        let axis: Vec<f64> = (0..12_001).map(|k| 0.5 * f64::from(k)).collect();
+        let a: Vec<f64> = axis.iter().map(|f| 1e-3 / (1.0 + f)).collect();
+        let b: Vec<f64> = axis.iter().map(|f| cos(0.01 * f).abs()).collect();
+        let short = &b[..3_000];
+        for a_weighted in [false, true] {
+            let bins = ThirdOctaveBins::new(&axis, a_weighted);
+            for amplitude in [&a[..], &b[..], short] {
+                let got = bins.levels(amplitude);
+                let bands = third_octaves_up_to(6000.0);
+                assert_eq!(got.len(), bands.len());
+                for (level, band) in got.iter().zip(&bands) {
+                    let (mut count, mut sum) = (0, 0.0);
+                    for (&f, &x) in axis.iter().zip(amplitude) {
+                        if f >= band.lower_hz && f < band.upper_hz {
+                            let g = if a_weighted { a_weighting_gain(f) } else { 1.0 };
+                            count += 1;
+                            sum += 0.5 * (g * x).powi(2);
+                        }
+                    }
+                    assert_eq!(level.band, *band);
+                    assert_eq!(level.bins, count, "{}", band.label());
+                    assert_eq!(
+                        level.mean_square.to_bits(),
+                        (sum / HANN_ENBW_BINS).to_bits()
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn band_levels_sum_a_sines_power_with_the_hann_factor() {
         // A sine of amplitude 2 m/s^2 at 1010.3 Hz (off-bin), 1 s at 12 kHz: its mean square
         // 2 is all in the 1 kHz band (891-1122 Hz); Hann leakage outside it is below 1e-6.
