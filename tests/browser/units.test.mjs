@@ -40,7 +40,7 @@ test('the run estimate: samples, time and size from the measured figures', () =>
   const e = estimateRun({ simulation: { duration_s: 1, discard_s: 0.2, sample_rate_hz: 12000 } });
   assert.equal(e.samples, 9601);
   assert.equal(e.seconds, MEASURED.wallPerSimSecond);
-  assert.ok(Math.abs(e.fileBytes - 5.4e6) < 1e3, `reference run files ${e.fileBytes}`);
+  assert.ok(Math.abs(e.fileBytes - 5.84e6) < 1e3, `reference run files ${e.fileBytes}`);
   assert.equal(estimateRun({ simulation: { duration_s: 1, discard_s: 1, sample_rate_hz: 12000 } }), null);
   assert.equal(estimateRun({ simulation: { duration_s: null, discard_s: 0, sample_rate_hz: 12000 } }), null);
 });

@@ -27,14 +27,15 @@ export function waltherViscosity(vt) {
 /**
  * Measured figures the estimate before a run is made of (docs/performance.md, release build,
  * reference gearbox at the default tolerance): 0.209 s of wall time per simulated second on
- * an idle core, about twice that on a busy 2-core machine; the run's Parquet files 4.6 + 0.8
- * MB for 9 601 samples per channel (26 + 4.4 MB for 57 601, 108 + 18 MB for 240 000: about
- * 0.53 kB per sample), its summary 0.2 MB in the database whatever the length.
+ * an idle core, about twice that on a busy 2-core machine; the run's Parquet files (written
+ * uncompressed since 2026-12-23) 5.06 + 0.78 MB for 9 601 samples per channel (28.3 + 4.6 MB
+ * for 57 601, 116 + 19 MB for 240 001: 0.57-0.61 kB per sample), its summary 0.2 MB in the
+ * database whatever the length.
  */
 export const MEASURED = {
   wallPerSimSecond: 0.209,
   busyFactor: 2,
-  bytesPerSample: (4.6e6 + 0.8e6) / 9601,
+  bytesPerSample: (5.06e6 + 0.78e6) / 9601,
   summaryBytes: 0.2e6,
 };
 
