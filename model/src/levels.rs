@@ -289,22 +289,11 @@ impl BandLevel {
     }
 }
 
-/// The 1/3-octave band mean squares of a one-sided Hann peak-amplitude spectrum (see the
-/// module docs): per band `sum(g_k^2 a_k^2 / 2) / 1.5` over its bins, `g_k` the
-/// A-weighting gain with `a_weighted`, else 1. Only bands whose upper edge lies below the
-/// last bin's frequency. `frequency_hz` ascends, as a spectrum's axis does. For several
-/// spectra on one axis, [`ThirdOctaveBins`] finds the bands' bins and the gains once.
-pub fn third_octave_levels(
-    frequency_hz: &[f64],
-    amplitude: &[f64],
-    a_weighted: bool,
-) -> Vec<BandLevel> {
-    ThirdOctaveBins::new(frequency_hz, a_weighted).levels(amplitude)
-}
-
-/// The 1/3-octave bands of one frequency axis: each band's bins, and the A-weighting gain
-/// of each bin where weighted, for the band levels of every spectrum on that axis
-/// ([`third_octave_levels`] for one).
+/// The 1/3-octave bands of one frequency axis, for the band mean squares of one-sided Hann
+/// peak-amplitude spectra on it (see the module docs): per band `sum(g_k^2 a_k^2 / 2) / 1.5`
+/// over its bins, `g_k` the A-weighting gain where weighted, else 1. Only bands whose upper
+/// edge lies below the last bin's frequency. Each band's bins and each bin's gain are found
+/// once, for every spectrum on the axis.
 #[derive(Debug, Clone)]
 pub struct ThirdOctaveBins {
     /// The bands whose upper edge lies below the last bin, with their bins.
@@ -314,7 +303,8 @@ pub struct ThirdOctaveBins {
 }
 
 impl ThirdOctaveBins {
-    /// The bands of the ascending axis `frequency_hz`, A-weighted or not.
+    /// The bands of the ascending axis `frequency_hz` (as a spectrum's axis is), A-weighted
+    /// or not.
     pub fn new(frequency_hz: &[f64], a_weighted: bool) -> ThirdOctaveBins {
         let last = frequency_hz.last().copied().unwrap_or(0.0);
         let bands = third_octaves_up_to(last)
@@ -526,7 +516,7 @@ mod tests {
         let x = tone(n, fs, 1010.3, 2.0);
         let s = spectra(fs, [("a", x.as_slice())]).unwrap();
         for a_weighted in [false, true] {
-            let bands = third_octave_levels(&s.frequency_hz, &s.channels["a"], a_weighted);
+            let bands = ThirdOctaveBins::new(&s.frequency_hz, a_weighted).levels(&s.channels["a"]);
             let k = bands
                 .iter()
                 .position(|b| b.band.nominal_hz == 1000.0)
@@ -557,7 +547,7 @@ mod tests {
             .map(|(a, b)| a + b)
             .collect();
         let s = spectra(fs, [("y", y.as_slice())]).unwrap();
-        let bands = third_octave_levels(&s.frequency_hz, &s.channels["y"], false);
+        let bands = ThirdOctaveBins::new(&s.frequency_hz, false).levels(&s.channels["y"]);
         let ms = |nominal: f64| {
             bands
                 .iter()

@@ -196,7 +196,7 @@ pub fn levels(
     // The bands' bins and the A-weighting gains of the axis, once for every channel.
     let plain_bins = levels::ThirdOctaveBins::new(&full.frequency_hz, false);
     let weighted_bins =
-        std::sync::LazyLock::new(|| levels::ThirdOctaveBins::new(&full.frequency_hz, true));
+        std::cell::LazyCell::new(|| levels::ThirdOctaveBins::new(&full.frequency_hz, true));
     let mut references = Map::new();
     let mut third = Map::new();
     let mut spectra_db = Map::new();
