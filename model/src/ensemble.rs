@@ -20,12 +20,10 @@ use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::{Step, StepObserver};
 use crate::math::sin;
-use crate::metrics::MetricsAccumulator;
-use crate::simulate::gear_data;
+use crate::simulate::RunRecord;
 use crate::spectrum::{PeakOptions, spectra};
 use crate::system::{Dynamics, Evaluation, GEARBOX_DOF, System};
 use rayon::prelude::*;
-use std::f64::consts::PI;
 use std::ops::ControlFlow;
 
 /// Size of the start perturbation of an ensemble member, m along each wheel's line of action.
@@ -38,15 +36,10 @@ const LATERAL: usize = 7;
 pub type RunStatistics = Vec<(String, f64)>;
 
 /// Samples x1..y2 with the step's interpolant and accumulates the metrics at every step, as
-/// `simulate` does.
+/// `simulate` does (the same [`RunRecord`]).
 struct Statistics<'a> {
-    system: &'a System<GEARBOX_DOF>,
-    discard: f64,
-    duration: f64,
-    sample_rate: f64,
-    next_sample: usize,
+    run: RunRecord<'a>,
     lateral: [Vec<f64>; 4],
-    metrics: MetricsAccumulator,
 }
 
 impl StepObserver<GEARBOX_DOF> for Statistics<'_> {
@@ -55,21 +48,13 @@ impl StepObserver<GEARBOX_DOF> for Statistics<'_> {
         step: &Step<'_, GEARBOX_DOF>,
         eval: &Evaluation<GEARBOX_DOF>,
     ) -> ControlFlow<()> {
-        let (prev, next) = (step.prev, step.next);
-        loop {
-            let t = self.discard + self.next_sample as f64 / self.sample_rate;
-            if t > next.t || t > self.duration {
-                break;
-            }
+        let lateral = &mut self.lateral;
+        self.run.accepted_step(step, eval, |t| {
             let (q, _, _) = step.interpolate(t);
-            for (k, x) in self.lateral.iter_mut().enumerate() {
+            for (k, x) in lateral.iter_mut().enumerate() {
                 x.push(q[LATERAL + k]);
             }
-            self.next_sample += 1;
-        }
-        let floor = self.system.film_floor();
-        self.metrics
-            .accepted_step(self.discard, prev, next, eval, floor);
+        });
         ControlFlow::Continue(())
     }
 }
@@ -91,21 +76,10 @@ pub fn run_statistics(
         }
     }
     let config = gearbox.config();
-    let (duration, discard) = (config.simulation.duration_s, config.simulation.discard_s);
-    let sample_rate = config.simulation.sample_rate_hz;
-    let physics = &config.physics;
+    let duration = config.simulation.duration_s;
     let mut stats = Statistics {
-        system: &system,
-        discard,
-        duration,
-        sample_rate,
-        next_sample: 0,
+        run: RunRecord::new(&system, gearbox),
         lateral: Default::default(),
-        metrics: MetricsAccumulator::new(
-            gear_data(&system, discard, duration),
-            physics.impact_level_um * 1e-6,
-            physics.rearm_level_um * 1e-6,
-        ),
     };
     adaptive::integrate(
         &system,
@@ -116,9 +90,7 @@ pub fn run_statistics(
         &AdaptiveSettings::new(tolerance),
         &mut stats,
     )?;
-    // An engine cycle is two crank revolutions.
-    let cycles = (duration - discard) * system.excitation().mean_speed() / (4.0 * PI);
-    let metrics = stats.metrics.finish(cycles);
+    let metrics = stats.run.metrics();
     let mut out = Vec::new();
     for (id, g) in &metrics.gears {
         out.push((
@@ -146,7 +118,7 @@ pub fn run_statistics(
     }
     let names = ["x1", "y1", "x2", "y2"];
     let s = spectra(
-        sample_rate,
+        config.simulation.sample_rate_hz,
         names
             .iter()
             .zip(&stats.lateral)

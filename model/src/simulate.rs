@@ -152,20 +152,101 @@ pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData
 /// the smallest steps).
 const PROGRESS_STEPS: u32 = 256;
 
-struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
+/// What every run of the gearbox keeps at its accepted steps: the output samples the step
+/// reaches (sample k at `discard_s + k / sample_rate_hz`, k below
+/// [`SimulationConfig::output_samples`](crate::config::SimulationConfig::output_samples)) and
+/// the rattle metrics. Shared by [`simulate_with`] and the ensemble's statistics
+/// (`crate::ensemble`), so that both sample and measure a run alike.
+pub(crate) struct RunRecord<'a> {
     system: &'a System<GEARBOX_DOF>,
     discard: f64,
     t_end: f64,
     sample_dt: f64,
     next_sample: usize,
     sample_count: usize,
+    metrics: MetricsAccumulator,
+}
+
+impl<'a> RunRecord<'a> {
+    /// The record of a run of `system` with the simulation and physics settings of `gearbox`.
+    pub(crate) fn new(system: &'a System<GEARBOX_DOF>, gearbox: &Gearbox) -> RunRecord<'a> {
+        let cfg = gearbox.config();
+        let sim = &cfg.simulation;
+        RunRecord {
+            system,
+            discard: sim.discard_s,
+            t_end: sim.duration_s,
+            sample_dt: 1.0 / sim.sample_rate_hz,
+            next_sample: 0,
+            sample_count: sim.output_samples() as usize,
+            metrics: MetricsAccumulator::new(
+                gear_data(system, sim.discard_s, sim.duration_s),
+                cfg.physics.impact_level_um * 1e-6,
+                cfg.physics.rearm_level_um * 1e-6,
+            ),
+        }
+    }
+
+    /// Output samples per channel.
+    pub(crate) fn sample_count(&self) -> usize {
+        self.sample_count
+    }
+
+    /// Time of output sample `k`, s from the start of the run.
+    pub(crate) fn sample_time(&self, k: usize) -> f64 {
+        self.discard + k as f64 * self.sample_dt
+    }
+
+    /// At an accepted step: `sample(t)` at each output sample time up to the step's end not
+    /// yet taken, in order; then the step's metrics.
+    pub(crate) fn accepted_step(
+        &mut self,
+        step: &Step<'_, GEARBOX_DOF>,
+        eval: &Evaluation<GEARBOX_DOF>,
+        mut sample: impl FnMut(f64),
+    ) {
+        while self.next_sample < self.sample_count {
+            let t = self.sample_time(self.next_sample);
+            if t > step.next.t {
+                break;
+            }
+            sample(t);
+            self.next_sample += 1;
+        }
+        let floor = self.system.film_floor();
+        self.metrics
+            .accepted_step(self.discard, step.prev, step.next, eval, floor);
+    }
+
+    /// The metrics over the kept time, per engine cycle (two crank revolutions).
+    pub(crate) fn metrics(&self) -> Metrics {
+        let engine_cycles =
+            (self.t_end - self.discard) * self.system.excitation().mean_speed() / (4.0 * PI);
+        self.metrics.finish(engine_cycles)
+    }
+
+    /// The impacts found, in time order.
+    pub(crate) fn impacts(&self) -> Vec<Impact> {
+        self.metrics.impacts()
+    }
+}
+
+/// The samples of the time histories, in the channel order of [`Recorder::channel_names`].
+struct Samples<'a> {
+    system: &'a System<GEARBOX_DOF>,
+    discard: f64,
     time: Vec<f64>,
     channels: Vec<Vec<f64>>,
-    metrics: MetricsAccumulator,
+    scratch: Evaluation<GEARBOX_DOF>,
+}
+
+struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
+    run: RunRecord<'a>,
+    samples: Samples<'a>,
+    t_end: f64,
     progress: F,
     next_progress: f64,
     steps_since_progress: u32,
-    scratch: Evaluation<GEARBOX_DOF>,
 }
 
 impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
@@ -205,8 +286,10 @@ impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
         names.push(("speed_in".to_string(), "rad/s"));
         names
     }
+}
 
-    fn record_sample(&mut self, step: &Step<'_, GEARBOX_DOF>, t: f64) {
+impl Samples<'_> {
+    fn record(&mut self, step: &Step<'_, GEARBOX_DOF>, t: f64) {
         let (q, v, a) = step.interpolate(t);
         self.system.evaluate(t, &q, &v, false, &mut self.scratch);
         let e = &self.scratch;
@@ -233,18 +316,10 @@ impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_
         step: &Step<'_, GEARBOX_DOF>,
         eval: &Evaluation<GEARBOX_DOF>,
     ) -> ControlFlow<()> {
-        let (prev, next) = (step.prev, step.next);
-        while self.next_sample < self.sample_count {
-            let t = self.discard + self.next_sample as f64 * self.sample_dt;
-            if t > next.t {
-                break;
-            }
-            self.record_sample(step, t);
-            self.next_sample += 1;
-        }
-        let floor = self.system.film_floor();
-        self.metrics
-            .accepted_step(self.discard, prev, next, eval, floor);
+        let samples = &mut self.samples;
+        self.run
+            .accepted_step(step, eval, |t| samples.record(step, t));
+        let next = step.next;
         // Every simulated millisecond, and every PROGRESS_STEPS accepted steps: with tiny
         // steps a millisecond can take seconds, and a caller's time limit or cancel is
         // checked here.
@@ -270,28 +345,22 @@ pub fn simulate_with(
     let system = System::gearbox(gearbox);
     let (q0, v0) = system.initial_state();
     let t_end = sim.duration_s;
-    let discard = sim.discard_s;
-    let sample_dt = 1.0 / sim.sample_rate_hz;
-    let sample_count = sim.output_samples() as usize;
+    let run = RunRecord::new(&system, gearbox);
+    let sample_count = run.sample_count();
     let names = Recorder::<fn(f64) -> ControlFlow<()>>::channel_names(&system);
     let mut recorder = Recorder {
-        system: &system,
-        discard,
+        run,
+        samples: Samples {
+            system: &system,
+            discard: sim.discard_s,
+            time: Vec::with_capacity(sample_count),
+            channels: vec![Vec::with_capacity(sample_count); names.len()],
+            scratch: Evaluation::default(),
+        },
         t_end,
-        sample_dt,
-        next_sample: 0,
-        sample_count,
-        time: Vec::with_capacity(sample_count),
-        channels: vec![Vec::with_capacity(sample_count); names.len()],
-        metrics: MetricsAccumulator::new(
-            gear_data(&system, discard, t_end),
-            cfg.physics.impact_level_um * 1e-6,
-            cfg.physics.rearm_level_um * 1e-6,
-        ),
         progress,
         next_progress: 0.0,
         steps_since_progress: 0,
-        scratch: Evaluation::default(),
     };
     let solver = match sim.integrator {
         IntegratorKind::Newmark => newmark::integrate(
@@ -316,15 +385,14 @@ pub fn simulate_with(
             &mut recorder,
         )?,
     };
-    let engine_cycles = (t_end - discard) * system.excitation().mean_speed() / (4.0 * PI);
-    let metrics = recorder.metrics.finish(engine_cycles);
-    let impacts = recorder.metrics.impacts();
+    let metrics = recorder.run.metrics();
+    let impacts = recorder.run.impacts();
     let mut channels = BTreeMap::new();
     let mut units = BTreeMap::new();
-    for ((name, unit), values) in names.into_iter().zip(recorder.channels) {
+    for ((name, unit), values) in names.into_iter().zip(recorder.samples.channels) {
         if let Some(i) = values.iter().position(|x| !x.is_finite()) {
             return Err(SimulationError::NonFinite {
-                time: discard + i as f64 * sample_dt,
+                time: recorder.run.sample_time(i),
                 what: format!("output channel {name}"),
             });
         }
@@ -334,7 +402,7 @@ pub fn simulate_with(
     let geometry = mesh_summaries(&system);
     let time_histories = TimeHistories {
         sample_rate_hz: sim.sample_rate_hz,
-        time_s: recorder.time,
+        time_s: recorder.samples.time,
         channels,
         units,
     };

@@ -143,19 +143,42 @@ impl<const N: usize, S: Dynamics<N>> Rhs<'_, N, S> {
     /// y' at (t, y), with the evaluation's films and forces left in `out`.
     #[inline]
     pub(super) fn at(&mut self, t: f64, y: &Pair<N>, out: &mut Evaluation<N>) -> Pair<N> {
-        self.system.evaluate(t, &y.0, &y.1, false, out);
-        self.evaluations += 1;
-        (y.1, out.force.component_mul(&self.inv_mass))
+        derivative(
+            self.system,
+            &self.inv_mass,
+            &mut self.evaluations,
+            (t, y),
+            out,
+        )
     }
 
     /// y' at (t, y) of an inner stage, whose films nobody reads.
     #[inline]
     pub(super) fn stage(&mut self, t: f64, y: &Pair<N>) -> Pair<N> {
-        self.system
-            .evaluate(t, &y.0, &y.1, false, &mut self.scratch);
-        self.evaluations += 1;
-        (y.1, self.scratch.force.component_mul(&self.inv_mass))
+        let scratch = &mut self.scratch;
+        derivative(
+            self.system,
+            &self.inv_mass,
+            &mut self.evaluations,
+            (t, y),
+            scratch,
+        )
     }
+}
+
+/// y' = (v, M^-1 F(t, q, v)) at (t, y), counted in `evaluations`, with the evaluation left
+/// in `out`: the one body of [`Rhs::at`] and [`Rhs::stage`].
+#[inline]
+fn derivative<const N: usize, S: Dynamics<N>>(
+    system: &S,
+    inv_mass: &SVector<f64, N>,
+    evaluations: &mut u64,
+    (t, y): (f64, &Pair<N>),
+    out: &mut Evaluation<N>,
+) -> Pair<N> {
+    system.evaluate(t, &y.0, &y.1, false, out);
+    *evaluations += 1;
+    (y.1, out.force.component_mul(inv_mass))
 }
 
 /// `y0 + dt sum_i a_i k_i`: a stage's state from the earlier stages' derivatives.
@@ -219,6 +242,27 @@ pub(super) struct Trial<const N: usize> {
     pub(super) error: f64,
     /// dt times the pair's estimate of the spectral radius.
     pub(super) stiffness: f64,
+}
+
+impl<const N: usize> Trial<N> {
+    /// The trial step of length `dt` that ends at `y1` with y' = `k_end` there and the error
+    /// norm `error`. Its stiffness is estimated ([`Norm::spectral_radius`]) from the end and
+    /// `last`, the pair's last inner stage (its state and y'), taken at the same time.
+    pub(super) fn new(
+        norm: &Norm<N>,
+        dt: f64,
+        (y1, k_end): (Pair<N>, Pair<N>),
+        error: f64,
+        last: (&Pair<N>, &Pair<N>),
+    ) -> Trial<N> {
+        let stiffness = dt * norm.spectral_radius((last.1, &k_end), (last.0, &y1));
+        Trial {
+            y1,
+            k_end,
+            error,
+            stiffness,
+        }
+    }
 }
 
 /// An embedded explicit Runge-Kutta pair, as [`drive`] runs it.
@@ -520,14 +564,8 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
         ];
         let zero = SVector::zeros();
         let error = norm.max(&combine(&(zero, zero), dt, &e));
-        let stiffness = dt * norm.spectral_radius((&k6, &k7), (&y6, &y1));
         self.0.k = [k1, k2, k3, k4, k5, k6];
-        Trial {
-            y1,
-            k_end: k7,
-            error,
-            stiffness,
-        }
+        Trial::new(norm, dt, (y1, k7), error, (&y6, &k6))
     }
 
     fn dense<S: Dynamics<N>>(

@@ -300,13 +300,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         let e3 = norm.max(&combine(&zero, dt, &[(1.0, &b), (-1.0, &bhh)]));
         let blend = (e5 * e5 + 0.01 * e3 * e3).sqrt();
         let error = if blend > 0.0 { e5 * e5 / blend } else { 0.0 };
-        let stiffness = dt * norm.spectral_radius((&self.0.k[11], &k13), (&y12, &y1));
-        Trial {
-            y1,
-            k_end: k13,
-            error,
-            stiffness,
-        }
+        Trial::new(norm, dt, (y1, k13), error, (&y12, &self.0.k[11]))
     }
 
     fn dense<S: Dynamics<N>>(
