@@ -1,47 +1,30 @@
 //! Issue 15: who may list, what a body must be, what the page sends and serves, the compute
 //! budget and the time limit, attempts against process deaths, identical submissions.
 
-use crate::helpers::{JOB_WAIT, config, is_problem, spawn_app, spawn_app_with};
-use reqwest::StatusCode;
+use crate::helpers::{JOB_WAIT, accepted_id, config, is_problem, spawn_app, spawn_app_with};
+use reqwest::{Method, StatusCode};
 use serde_json::{Value, json};
 use std::time::Duration;
 
 #[tokio::test]
 async fn the_list_needs_a_token_when_tokens_are_set_and_a_run_by_id_does_not() {
     let app = spawn_app_with(|s| s.api_tokens = vec!["s3cret".into()]).await;
-    let url = format!("{}/api/v1/simulations", app.url);
-    let r = app
-        .client
-        .post(&url)
-        .bearer_auth("s3cret")
-        .json(&config("listed", 0.03))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), StatusCode::ACCEPTED);
-    let id = r.json::<Value>().await.unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
-    let r = app.get("/api/v1/simulations").await;
+    let list = "/api/v1/simulations";
+    let body = config("listed", 0.03);
+    let id = accepted_id(
+        app.with_token(Method::POST, list, Some("s3cret"), Some(&body))
+            .await,
+    )
+    .await;
+    let r = app.get(list).await;
     assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
     assert!(is_problem(&r));
     assert!(!r.text().await.unwrap().contains(&id), "no id leaks");
-    let r = app
-        .client
-        .get(&url)
-        .bearer_auth("wrong")
-        .send()
-        .await
-        .unwrap();
+    let r = app.with_token(Method::GET, list, Some("wrong"), None).await;
     assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
     let r = app
-        .client
-        .get(&url)
-        .bearer_auth("s3cret")
-        .send()
-        .await
-        .unwrap();
+        .with_token(Method::GET, list, Some("s3cret"), None)
+        .await;
     assert_eq!(r.status(), StatusCode::OK);
     let listed: Value = r.json().await.unwrap();
     assert_eq!(listed["simulations"][0]["id"], id.as_str());
@@ -122,12 +105,8 @@ async fn bodies_must_be_json_objects_sent_as_application_json() {
     let r = send(Some("application/json; charset=utf-8"), None, body)
         .await
         .unwrap();
-    assert_eq!(r.status(), StatusCode::ACCEPTED);
+    let id = accepted_id(r).await;
     // A cancel has no body and needs no content type.
-    let id = r.json::<Value>().await.unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
     let r = app.cancel(&id).await;
     assert!(
         [StatusCode::OK, StatusCode::CONFLICT].contains(&r.status()),

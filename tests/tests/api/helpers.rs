@@ -147,17 +147,25 @@ impl TestApp {
 
     /// Submits and expects `202`; returns the id.
     pub async fn submit_ok(&self, config: &Value) -> String {
-        let r = self.submit(config).await;
-        assert_eq!(
-            r.status(),
-            StatusCode::ACCEPTED,
-            "{}",
-            r.text().await.unwrap()
-        );
-        r.json::<Value>().await.unwrap()["id"]
-            .as_str()
-            .unwrap()
-            .to_string()
+        accepted_id(self.submit(config).await).await
+    }
+
+    /// A request to a path of the app with the bearer token `token` (`None`: without one).
+    pub async fn with_token(
+        &self,
+        method: reqwest::Method,
+        path: &str,
+        token: Option<&str>,
+        body: Option<&Value>,
+    ) -> Response {
+        let mut request = self.client.request(method, format!("{}{path}", self.url));
+        if let Some(token) = token {
+            request = request.bearer_auth(token);
+        }
+        if let Some(body) = body {
+            request = request.json(body);
+        }
+        request.send().await.expect("request")
     }
 
     /// GET a path.
@@ -311,6 +319,32 @@ pub fn assert_series_finite(v: &Value, path: &str) -> usize {
     }
 }
 
+/// The id of an accepted job, after asserting the answer's `202`.
+pub async fn accepted_id(r: Response) -> String {
+    let status = r.status();
+    let body = r.text().await.unwrap();
+    assert_eq!(status, StatusCode::ACCEPTED, "{body}");
+    let body: Value = serde_json::from_str(&body).unwrap();
+    body["id"].as_str().expect("an id").to_string()
+}
+
+/// Whether an answer's media type is `prefix` or starts with it (`text/csv` matches
+/// `text/csv; charset=utf-8`).
+pub fn has_media_type(r: &Response, prefix: &str) -> bool {
+    r.headers()["content-type"]
+        .to_str()
+        .is_ok_and(|t| t.starts_with(prefix))
+}
+
+/// Whether a problem document has an error whose field `names` accepts.
+pub fn names_field(problem: &Value, names: impl Fn(&str) -> bool) -> bool {
+    problem["errors"].as_array().is_some_and(|errors| {
+        errors
+            .iter()
+            .any(|e| e["field"].as_str().is_some_and(&names))
+    })
+}
+
 /// Whether an answer is a problem document (`application/problem+json`, RFC 9457).
 pub fn is_problem(r: &Response) -> bool {
     r.headers()["content-type"] == "application/problem+json"
@@ -321,6 +355,26 @@ pub async fn problem(r: Response, status: StatusCode) -> Value {
     assert_eq!(r.status(), status, "{}", r.url());
     assert!(is_problem(&r), "{:?}", r.headers().get("content-type"));
     r.json().await.expect("a problem document")
+}
+
+/// Asserts that `r` is a problem document with `status` whose first error names `field`
+/// with a message that contains `says` (`context` goes into the failure messages).
+pub async fn assert_first_error(
+    r: Response,
+    status: StatusCode,
+    (field, says): (&str, &str),
+    context: &str,
+) {
+    assert_eq!(r.status(), status, "{context}");
+    assert!(
+        is_problem(&r),
+        "{context}: {:?}",
+        r.headers().get("content-type")
+    );
+    let body: Value = r.json().await.expect("a problem document");
+    let (got, message) = first_error(&body);
+    assert_eq!(got, field, "{context}: {body}");
+    assert!(message.contains(says), "{context}: {body}");
 }
 
 /// The first error of a problem document: its field and its message.

@@ -1,7 +1,9 @@
 //! Simulation jobs end to end: submit, poll, result, reuse, idempotency, cancel, queue
 //! limits, time limit, load.
 
-use crate::helpers::{JOB_WAIT, assert_series_finite, config, spawn_app, spawn_app_with};
+use crate::helpers::{
+    JOB_WAIT, assert_series_finite, config, has_media_type, spawn_app, spawn_app_with,
+};
 use reqwest::StatusCode;
 use serde_json::Value;
 use std::time::{Duration, Instant};
@@ -109,12 +111,7 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         ))
         .await;
     assert_eq!(r.status(), StatusCode::OK);
-    assert!(
-        r.headers()["content-type"]
-            .to_str()
-            .unwrap()
-            .starts_with("text/csv")
-    );
+    assert!(has_media_type(&r, "text/csv"));
     let csv = r.text().await.unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -195,12 +192,7 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     // The share page.
     let r = app.get(&format!("/r/{id}")).await;
     assert_eq!(r.status(), StatusCode::OK);
-    assert!(
-        r.headers()["content-type"]
-            .to_str()
-            .unwrap()
-            .starts_with("text/html")
-    );
+    assert!(has_media_type(&r, "text/html"));
 }
 
 #[tokio::test]

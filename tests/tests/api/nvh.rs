@@ -2,7 +2,9 @@
 //! WAV file, the levels, orders and resonances of the summary, the fine time-frequency map
 //! and the wheel angles about their mean rotation.
 
-use crate::helpers::{JOB_WAIT, TestApp, config, first_error, problem, spawn_app};
+use crate::helpers::{
+    JOB_WAIT, TestApp, assert_first_error, config, first_error, has_media_type, problem, spawn_app,
+};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -51,12 +53,7 @@ async fn the_impact_log_has_the_metrics_counts_as_json_and_as_csv() {
             .await
             .unwrap();
         assert_eq!(r.status(), StatusCode::OK);
-        assert!(
-            r.headers()["content-type"]
-                .to_str()
-                .unwrap()
-                .starts_with("text/csv")
-        );
+        assert!(has_media_type(&r, "text/csv"));
         let text = r.text().await.unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), impacts.len() + 1);
@@ -566,14 +563,7 @@ async fn a_channel_plays_as_a_wav_file_of_the_recorded_duration() {
         let r = app
             .get(&format!("/api/v1/simulations/{id}/audio.wav?{query}"))
             .await;
-        assert_eq!(r.status(), StatusCode::BAD_REQUEST, "{query}");
-        let body: Value = r.json().await.unwrap();
-        let e = &body["errors"][0];
-        assert_eq!(e["field"], field, "{query}: {body}");
-        assert!(
-            e["message"].as_str().unwrap().contains(says),
-            "{query}: {body}"
-        );
+        assert_first_error(r, StatusCode::BAD_REQUEST, (field, says), query).await;
     }
 }
 

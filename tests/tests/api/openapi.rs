@@ -1,6 +1,6 @@
 //! The OpenAPI document is valid OpenAPI 3.1 and lists every route.
 
-use crate::helpers::{config, spawn_app};
+use crate::helpers::{config, names_field, spawn_app};
 use crate::schema::violations;
 use serde_json::{Value, json};
 
@@ -216,14 +216,7 @@ async fn the_configuration_schema_has_every_field_and_the_servers_ranges() {
         let field = path.join(".");
         assert_eq!(r.status(), 422, "{field} above its maximum {max}");
         let p: serde_json::Value = r.json().await.unwrap();
-        assert!(
-            p["errors"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|e| e["field"] == field.as_str()),
-            "{field}: {p}"
-        );
+        assert!(names_field(&p, |f| f == field), "{field}: {p}");
     }
 }
 
@@ -281,14 +274,7 @@ async fn the_configuration_schema_has_the_servers_choices_and_lengths() {
         let r = app.post_raw("/api/v1/modal", c.to_string()).await;
         assert_eq!(r.status(), 422, "{field}");
         let p: serde_json::Value = r.json().await.unwrap();
-        assert!(
-            p["errors"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|e| e["field"].as_str().unwrap().starts_with(&field)),
-            "{field}: {p}"
-        );
+        assert!(names_field(&p, |f| f.starts_with(&field)), "{field}: {p}");
     }
     // Every choice the document offers is accepted.
     for choice in &choices {
@@ -427,14 +413,7 @@ async fn every_form_the_server_accepts_is_in_the_document() {
         let r = app.submit(body).await;
         assert_eq!(r.status(), 422, "{name}");
         let p: Value = r.json().await.unwrap();
-        assert!(
-            p["errors"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|e| e["field"].as_str().unwrap().starts_with(field)),
-            "{name}: {p}"
-        );
+        assert!(names_field(&p, |f| f.starts_with(field)), "{name}: {p}");
     }
 }
 

@@ -1,9 +1,9 @@
 //! Requests that need no simulation: configuration, validation, limits, errors, access.
 
 use crate::helpers::{
-    INDEX_HTML, config, first_error, is_problem, problem, spawn_app, spawn_app_with,
+    INDEX_HTML, accepted_id, config, first_error, is_problem, problem, spawn_app, spawn_app_with,
 };
-use reqwest::StatusCode;
+use reqwest::{Method, StatusCode};
 use serde_json::{Value, json};
 
 #[tokio::test]
@@ -235,8 +235,8 @@ async fn tokens_guard_submit_and_cancel_but_not_reads() {
     // Long enough to be still queued or running when it is cancelled below (a 0.03 s run
     // finishes in a few milliseconds, and cancelling a finished job is a 409).
     let c = config("guarded", 2.0);
-    let url = format!("{}/api/v1/simulations", app.url);
-    let r = app.client.post(&url).json(&c).send().await.unwrap();
+    let submit = "/api/v1/simulations";
+    let r = app.with_token(Method::POST, submit, None, Some(&c)).await;
     assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
     assert!(
         r.headers()["www-authenticate"]
@@ -246,38 +246,22 @@ async fn tokens_guard_submit_and_cancel_but_not_reads() {
     );
     assert!(is_problem(&r));
     let r = app
-        .client
-        .post(&url)
-        .bearer_auth("wrong")
-        .json(&c)
-        .send()
-        .await
-        .unwrap();
+        .with_token(Method::POST, submit, Some("wrong"), Some(&c))
+        .await;
     assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
-    let r = app
-        .client
-        .post(&url)
-        .bearer_auth("s3cret")
-        .json(&c)
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), StatusCode::ACCEPTED);
-    let id = r.json::<Value>().await.unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let id = accepted_id(
+        app.with_token(Method::POST, submit, Some("s3cret"), Some(&c))
+            .await,
+    )
+    .await;
     // Reading a run by its id is open; the list is not (hardening::the_list_needs_a_token_...).
     app.status(&id).await;
     // Cancel needs a token too.
     assert_eq!(app.cancel(&id).await.status(), StatusCode::UNAUTHORIZED);
+    let cancel = format!("{submit}/{id}/cancel");
     let r = app
-        .client
-        .post(format!("{url}/{id}/cancel"))
-        .bearer_auth("other")
-        .send()
-        .await
-        .unwrap();
+        .with_token(Method::POST, &cancel, Some("other"), None)
+        .await;
     assert_eq!(r.status(), StatusCode::OK);
 }
 

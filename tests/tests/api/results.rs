@@ -1,7 +1,9 @@
 //! Light results (issue 10): the summary, channels on demand with exact min/max envelopes,
 //! the Parquet files, eviction and recomputation, and results stored before all this.
 
-use crate::helpers::{JOB_WAIT, TestApp, config, problem, spawn_app, spawn_app_with};
+use crate::helpers::{
+    JOB_WAIT, TestApp, assert_first_error, config, problem, spawn_app, spawn_app_with,
+};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
@@ -138,15 +140,7 @@ async fn bad_channel_parameters_are_named_with_their_value_and_range() {
         ),
     ] {
         let r = app.get(&format!("{base}/{query}")).await;
-        assert_eq!(r.status(), StatusCode::BAD_REQUEST, "{query}");
-        assert_eq!(r.headers()["content-type"], "application/problem+json");
-        let body: Value = r.json().await.unwrap();
-        let e = &body["errors"][0];
-        assert_eq!(e["field"], field, "{query}: {body}");
-        assert!(
-            e["message"].as_str().unwrap().contains(says),
-            "{query}: {body}"
-        );
+        assert_first_error(r, StatusCode::BAD_REQUEST, (field, says), query).await;
     }
     let r = app.get(&format!("{base}/nope")).await;
     assert_eq!(r.status(), StatusCode::NOT_FOUND);
