@@ -12,29 +12,16 @@ with a release binary (`cargo build --release -p rattle-server`).
 """
 
 import argparse
-import json
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-import urllib.request
+
+from rattle_http import get_json, post_json, start
 
 BIN = os.environ.get("RATTLE_BIN", "target/release/rattle")
-
-
-def start(args):
-    p = subprocess.Popen([BIN, *args], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                         env={**os.environ, "RUST_LOG": "error"}, text=True)
-    return p, p.stdout.readline().strip()
-
-
-def request(url, body=None):
-    data = None if body is None else json.dumps(body).encode()
-    req = urllib.request.Request(url, data=data, headers={"content-type": "application/json"})
-    with urllib.request.urlopen(req) as r:
-        return json.load(r)
 
 
 TICK = os.sysconf("SC_CLK_TCK")
@@ -87,25 +74,24 @@ def fresh_database(admin, name):
 def run_study(admin, workers, members, duration_s, tag):
     db = fresh_database(admin, f"bench_{tag}")
     with tempfile.TemporaryDirectory() as tmp:
-        server, line = start(["serve", "--addr", "127.0.0.1:0", "--workers", "0",
-                              "--database", db, "--data-dir", tmp])
-        url = line.removeprefix("rattle listening on ")
-        procs = [start(["worker", "--database", db, "--threads", "1",
-                        "--artifacts-dir", f"{tmp}/artifacts"])[0] for _ in range(workers)]
+        server, url = start(BIN, ["serve", "--addr", "127.0.0.1:0", "--workers", "0",
+                                  "--database", db, "--data-dir", tmp])
+        procs = [start(BIN, ["worker", "--database", db, "--threads", "1",
+                             "--artifacts-dir", f"{tmp}/artifacts"])[0] for _ in range(workers)]
         try:
-            base = request(f"{url}/api/v1/reference-config")
+            base = get_json(f"{url}/api/v1/reference-config")
             base["simulation"]["duration_s"] = duration_s
             spec = {"name": f"bench {tag}", "kind": "grid", "base": base,
                     "parameters": [{"path": "excitation.mean_speed_rpm",
                                     "values": [650 + 5 * i for i in range(members)]}]}
             pg0 = postgres_cpu_s()
             own0 = time.process_time()
-            study = request(f"{url}/api/v1/studies", spec)
+            study = post_json(f"{url}/api/v1/studies", spec)
             # Poll seldom (each answer costs the server and this script CPU that the workers
             # would otherwise have); the time is the database's, from the first member's
             # submission to the last one's end (milliseconds, `now_ms`).
             while True:
-                s = request(f"{url}/api/v1/studies/{study['id']}")
+                s = get_json(f"{url}/api/v1/studies/{study['id']}")
                 if s["status"] not in ("queued", "running"):
                     break
                 time.sleep(0.5)

@@ -13,45 +13,26 @@ readers of the full CSV (64 kB every 100 ms). Samples the server's VmRSS every 5
 times GET /healthz every 100 ms. Prints the figures; asserts nothing.
 """
 
-import json
 import os
-import re
-import subprocess
 import sys
 import tempfile
 import threading
 import time
 import urllib.request
 
+from rattle_http import get_bytes, get_json, post_json, start
+
 BIN = sys.argv[1] if len(sys.argv) > 1 else "target/release/rattle"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def start_server(data):
-    proc = subprocess.Popen(
-        [BIN, "serve", "--addr", "127.0.0.1:0", "--data-dir", data, "--workers", "1",
-         "--web-dir", os.path.join(ROOT, "web")],
-        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
-        env={**os.environ, "RUST_LOG": "warn"})
-    line = proc.stdout.readline()
-    url = re.search(r"listening on (http://\S+)", line).group(1)
-    return proc, url
-
-
-def get(url, timeout=120):
-    with urllib.request.urlopen(url, timeout=timeout) as r:
-        return r.read()
-
-
-def post_json(url, body):
-    req = urllib.request.Request(url, data=json.dumps(body).encode(),
-                                 headers={"Content-Type": "application/json"}, method="POST")
-    with urllib.request.urlopen(req, timeout=60) as r:
-        return json.loads(r.read())
+    return start(BIN, ["serve", "--addr", "127.0.0.1:0", "--data-dir", data, "--workers", "1",
+                       "--web-dir", os.path.join(ROOT, "web")], log="warn")
 
 
 def largest(url, name):
-    c = json.loads(get(f"{url}/api/v1/reference-config"))
+    c = get_json(f"{url}/api/v1/reference-config")
     c["name"] = name
     c["simulation"]["duration_s"] = 20.199
     c["simulation"]["discard_s"] = 0.2
@@ -60,7 +41,7 @@ def largest(url, name):
 
 def wait(url, job_id):
     while True:
-        s = json.loads(get(f"{url}/api/v1/simulations/{job_id}"))
+        s = get_json(f"{url}/api/v1/simulations/{job_id}")
         if s["status"] not in ("queued", "running"):
             return s
         time.sleep(0.05)
@@ -97,7 +78,7 @@ def main():
         def probe():
             while not stop.is_set():
                 t0 = time.perf_counter()
-                get(f"{url}/healthz", timeout=30)
+                get_bytes(f"{url}/healthz", timeout=30)
                 health.append(time.perf_counter() - t0)
                 time.sleep(0.1)
 

@@ -9,17 +9,9 @@ Prints the wall time from submission to the last member done, the database growt
 SQLite file and its WAL) and the artifacts directory's growth, and checks that the Monte
 Carlo statistics of two submissions of the same seed are identical.
 """
-import json, os, subprocess, sys, tempfile, time, urllib.request
+import json, os, sys, tempfile, time
 
-def post(url, body):
-    req = urllib.request.Request(url, data=json.dumps(body).encode(), method="POST",
-                                 headers={"Content-Type": "application/json"})
-    with urllib.request.urlopen(req) as r:
-        return json.load(r)
-
-def get(url):
-    with urllib.request.urlopen(url) as r:
-        return json.load(r)
+from rattle_http import get_json, post_json, start
 
 def size(path):
     total = 0
@@ -29,12 +21,12 @@ def size(path):
 
 def run(base, spec, data):
     db0, art0 = size(os.path.join(data, "db")), size(os.path.join(data, "artifacts"))
-    start = time.time()
-    s = post(f"{base}/api/v1/studies", spec)
+    began = time.time()
+    s = post_json(f"{base}/api/v1/studies", spec)
     while s["status"] not in ("succeeded", "failed", "cancelled"):
         time.sleep(0.2)
-        s = get(f"{base}/api/v1/studies/{s['id']}")
-    wall = time.time() - start
+        s = get_json(f"{base}/api/v1/studies/{s['id']}")
+    wall = time.time() - began
     db, art = size(os.path.join(data, "db")) - db0, size(os.path.join(data, "artifacts")) - art0
     return s, wall, db, art
 
@@ -42,14 +34,11 @@ def main():
     binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/rattle"
     data = tempfile.mkdtemp(prefix="rattle-studies-")
     os.makedirs(os.path.join(data, "db"))
-    server = subprocess.Popen(
-        [binary, "serve", "--addr", "127.0.0.1:0", "--workers", "2",
-         "--database", f"sqlite://{data}/db/rattle.db", "--artifacts-dir", f"{data}/artifacts"],
-        stdout=subprocess.PIPE, text=True)
+    server, base = start(binary, [
+        "serve", "--addr", "127.0.0.1:0", "--workers", "2",
+        "--database", f"sqlite://{data}/db/rattle.db", "--artifacts-dir", f"{data}/artifacts"])
     try:
-        line = server.stdout.readline().strip()
-        base = line.rsplit(" ", 1)[-1]
-        presets = {p["name"]: p for p in get(f"{base}/api/v1/studies/presets")}
+        presets = {p["name"]: p for p in get_json(f"{base}/api/v1/studies/presets")}
         grid = presets["operating-envelope"]["spec"]
         grid["name"] = "5 x 5 envelope"
         grid["parameters"] = [
@@ -65,7 +54,7 @@ def main():
         s, wall, db, art = run(base, mc, data)
         print(f"200-member Monte Carlo: {s['status']}, {s['progress']['done']} members in "
               f"{wall:.1f} s wall; database +{db / 1e6:.1f} MB, artifacts +{art / 1e6:.1f} MB")
-        again = post(f"{base}/api/v1/studies", mc)
+        again = post_json(f"{base}/api/v1/studies", mc)
         print("same seed, same statistics:",
               json.dumps(again["summary"], sort_keys=True) == json.dumps(s["summary"], sort_keys=True))
         rho = s["summary"]["statistics"]["3rd.rattle_ratio"]["sensitivity"]

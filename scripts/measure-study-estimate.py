@@ -8,17 +8,9 @@ real `rattle serve` with 2 workers: a grid of N runs over the oil temperature (t
 Prints the wall time, the wall time per simulated second of each wave of `workers` members
 (the figure the page's estimate uses), and the page's estimate for the same study.
 """
-import json, re, subprocess, sys, tempfile, time, urllib.request
+import re, sys, tempfile, time
 
-def post(url, body):
-    req = urllib.request.Request(url, data=json.dumps(body).encode(), method="POST",
-                                 headers={"Content-Type": "application/json"})
-    with urllib.request.urlopen(req) as r:
-        return json.load(r)
-
-def get(url):
-    with urllib.request.urlopen(url) as r:
-        return json.load(r)
+from rattle_http import get_json, post_json, start
 
 def main():
     binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/rattle"
@@ -27,25 +19,23 @@ def main():
     with open("web/js/study.js") as f:
         per_s = float(re.search(r"WALL_S_PER_SIMULATED_S = ([0-9.]+)", f.read()).group(1))
     data = tempfile.mkdtemp(prefix="rattle-estimate-")
-    server = subprocess.Popen([binary, "serve", "--addr", "127.0.0.1:0", "--workers", "2",
-                               "--data-dir", data], stdout=subprocess.PIPE,
-                              stderr=subprocess.DEVNULL, text=True)
+    server, base = start(binary, ["serve", "--addr", "127.0.0.1:0", "--workers", "2",
+                                  "--data-dir", data])
     try:
-        base = server.stdout.readline().strip().rsplit(" ", 1)[-1]
-        workers = get(f"{base}/healthz")["workers"]
-        presets = {p["name"]: p for p in get(f"{base}/api/v1/studies/presets")}
+        workers = get_json(f"{base}/healthz")["workers"]
+        presets = {p["name"]: p for p in get_json(f"{base}/api/v1/studies/presets")}
         spec = presets["oil-temperature"]["spec"]
         spec["name"] = "estimate check"
         spec["base"]["simulation"]["duration_s"] = duration
         spec["base"]["simulation"]["discard_s"] = min(0.2, duration / 4)
         spec["parameters"] = [{"path": "lubricant.viscosity_temperature.oil_temperature_c",
                                "start": 10, "stop": 90, "count": members}]
-        start = time.time()
-        s = post(f"{base}/api/v1/studies", spec)
+        began = time.time()
+        s = post_json(f"{base}/api/v1/studies", spec)
         while s["status"] not in ("succeeded", "failed", "cancelled"):
             time.sleep(0.1)
-            s = get(f"{base}/api/v1/studies/{s['id']}")
-        wall = time.time() - start
+            s = get_json(f"{base}/api/v1/studies/{s['id']}")
+        wall = time.time() - began
         waves = -(-members // workers)
         print(f"{members} members of {duration} s on {workers} workers: {wall:.2f} s wall "
               f"({s['status']}); {wall / (waves * duration):.3f} s of wall time per simulated "
