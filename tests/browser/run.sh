@@ -35,4 +35,4 @@ if [ -z "${RATTLE_BIN:-}" ]; then
 fi
 
 cd tests/browser
-node --test --test-concurrency=1 units.test.mjs export-units.test.mjs page.test.mjs lifecycle.test.mjs input.test.mjs explain.test.mjs compare.test.mjs a11y.test.mjs study.test.mjs nvh.test.mjs limits.test.mjs
+node --test --test-concurrency=2 units.test.mjs export-units.test.mjs page.test.mjs lifecycle.test.mjs input.test.mjs explain.test.mjs compare.test.mjs a11y.test.mjs study.test.mjs nvh.test.mjs limits.test.mjs
