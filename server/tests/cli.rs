@@ -1,17 +1,10 @@
 //! The command line, run as a user would: the real `rattle` binary.
 
-use std::path::PathBuf;
+mod common;
+
+use common::{rattle, temp_dir};
+
 use std::process::Command;
-
-fn rattle() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rattle"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rattle-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 #[test]
 fn reference_config_prints_the_reference_gearbox() {
@@ -23,7 +16,7 @@ fn reference_config_prints_the_reference_gearbox() {
 
 #[test]
 fn simulate_one_second_of_the_reference_gearbox() {
-    let dir = temp_dir("simulate");
+    let dir = temp_dir("cli", "simulate");
     let config = dir.join("reference.json");
     let result = dir.join("result.json");
     let out = rattle().arg("reference-config").output().unwrap();
@@ -125,7 +118,7 @@ fn simulate_one_second_of_the_reference_gearbox() {
 
 #[test]
 fn parquet_needs_an_output_file() {
-    let dir = temp_dir("parquet-stdout");
+    let dir = temp_dir("cli", "parquet-stdout");
     let config = dir.join("reference.json");
     let out = rattle().arg("reference-config").output().unwrap();
     std::fs::write(&config, &out.stdout).unwrap();
@@ -141,7 +134,7 @@ fn parquet_needs_an_output_file() {
 
 #[test]
 fn invalid_configuration_exits_non_zero_with_field_paths() {
-    let dir = temp_dir("invalid");
+    let dir = temp_dir("cli", "invalid");
     let config = dir.join("bad.json");
     let mut c = serde_json::to_value(model::reference_config()).unwrap();
     c["gear_pairs"]["2nd"]["pinion_teeth"] = 3.into();
@@ -195,7 +188,7 @@ fn the_committed_validation_report_is_the_models_own_output() {
 
 #[test]
 fn modal_prints_modes_and_mesh_frequencies() {
-    let dir = temp_dir("modal");
+    let dir = temp_dir("cli", "modal");
     let config = dir.join("reference.json");
     std::fs::write(
         &config,
@@ -291,7 +284,7 @@ fn bench_ensemble_compares_every_statistic_and_refuses_a_one_member_ensemble() {
 /// simply the same run.
 #[test]
 fn a_run_does_not_depend_on_the_code_the_c_library_picks_for_the_processor() {
-    let dir = temp_dir("hwcaps");
+    let dir = temp_dir("cli", "hwcaps");
     let mut c = model::reference_config();
     c.simulation.duration_s = 0.02;
     c.simulation.discard_s = 0.0;

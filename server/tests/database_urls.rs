@@ -2,16 +2,16 @@
 //! start with a message that names it; a worker refuses SQLite; a server without workers
 //! answers the API and leaves jobs queued.
 
-use std::io::{BufRead, BufReader, Read, Write};
-use std::net::TcpStream;
-use std::process::{Command, Stdio};
+mod common;
+
+use common::{Rattle, http, rattle};
+use std::process::Stdio;
 
 /// Runs `rattle ARGS` to its end (they must fail at once, with exit code 2: the CLI's code
 /// for an error); its exit code and stderr.
 fn refused(args: &[&str]) -> (Option<i32>, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rattle"))
+    let out = rattle()
         .args(args)
-        .env_remove("RATTLE_DATABASE_URL")
         .env("RUST_LOG", "off")
         .stdin(Stdio::null())
         .output()
@@ -73,64 +73,21 @@ fn a_worker_needs_postgresql() {
     );
 }
 
-fn http(addr: &str, request: &str) -> String {
-    let mut stream = TcpStream::connect(addr).unwrap();
-    stream.write_all(request.as_bytes()).unwrap();
-    let mut response = String::new();
-    stream.read_to_string(&mut response).unwrap();
-    response
-}
-
 #[test]
 fn a_server_with_no_workers_answers_and_leaves_jobs_queued() {
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rattle"))
-        .args([
-            "serve",
-            "--addr",
-            "127.0.0.1:0",
-            "--workers",
-            "0",
-            "--data-dir",
-        ])
-        .arg(dir.path())
-        .env_remove("RATTLE_DATABASE_URL")
-        .env_remove("RATTLE_API_TOKENS")
-        .env("RUST_LOG", "off")
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let addr = line
-        .trim()
-        .strip_prefix("rattle listening on http://")
+    let data = dir.path().to_str().unwrap();
+    let (_server, addr) = Rattle::serve(&["--workers", "0", "--data-dir", data]);
+    let body = serde_json::to_string(&model::reference_config()).unwrap();
+    let (status, submitted) = http(&addr, "POST", "/api/v1/simulations", Some(&body));
+    assert_eq!(status, 202, "{submitted}");
+    let id = serde_json::from_str::<serde_json::Value>(&submitted).unwrap()["id"]
+        .as_str()
         .unwrap()
         .to_string();
-    let body = serde_json::to_string(&model::reference_config()).unwrap();
-    let submitted = http(
-        &addr,
-        &format!(
-            "POST /api/v1/simulations HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\
-             Content-Length: {}\r\nConnection: close\r\n\r\n{body}",
-            body.len()
-        ),
-    );
-    assert!(submitted.starts_with("HTTP/1.1 202"), "{submitted}");
-    let id = submitted.split("\"id\":\"").nth(1).unwrap()[..32].to_string();
     std::thread::sleep(std::time::Duration::from_secs(3));
-    let status = http(
-        &addr,
-        &format!("GET /api/v1/simulations/{id} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"),
-    );
+    let (_, status) = http(&addr, "GET", &format!("/api/v1/simulations/{id}"), None);
     assert!(status.contains("\"status\":\"queued\""), "{status}");
-    let health = http(
-        &addr,
-        "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
-    );
+    let (_, health) = http(&addr, "GET", "/healthz", None);
     assert!(health.contains("\"workers\":0"), "{health}");
-    let _ = child.kill();
-    let _ = child.wait();
 }

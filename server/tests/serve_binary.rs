@@ -5,84 +5,37 @@
 //! deaths"; the API tests' kill test crashes an in-process server, this one kills the
 //! binary).
 
-use std::io::{BufRead, BufReader, Read, Write};
-use std::net::TcpStream;
+mod common;
+
+use common::{Rattle, http};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn http_get(addr: &str, path: &str) -> String {
-    let mut stream = TcpStream::connect(addr).expect("connect");
-    stream
-        .set_read_timeout(Some(Duration::from_secs(10)))
-        .unwrap();
-    write!(
-        stream,
-        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut response = String::new();
-    stream.read_to_string(&mut response).unwrap();
-    response
-}
-
-/// The server, started on a free port over `data`.
+/// The server, started on a free port over `data` with one worker.
 struct Server {
-    child: Child,
+    process: Rattle,
     addr: String,
 }
 
 impl Server {
     fn start(data: &Path) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_rattle"))
-            .args(["serve", "--addr", "127.0.0.1:0", "--workers", "1"])
-            .arg("--data-dir")
-            .arg(data)
-            .arg("--web-dir")
-            .arg(data)
-            .env_remove("RATTLE_DATABASE_URL")
-            .env_remove("RATTLE_API_TOKENS")
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("rattle starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let addr = line
-            .trim_end()
-            .strip_prefix("rattle listening on http://")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .to_string();
-        Server { child, addr }
+        let data = data.to_str().unwrap();
+        let (process, addr) =
+            Rattle::serve(&["--workers", "1", "--data-dir", data, "--web-dir", data]);
+        Server { process, addr }
     }
 
     /// `SIGKILL` (what `Child::kill` sends on Unix), then reaped.
     fn kill(mut self) {
-        self.child.kill().unwrap();
-        self.child.wait().unwrap();
+        self.process.kill();
     }
 
     /// Status code and JSON body of a request.
     fn request(&self, method: &str, path: &str, body: &str) -> (u16, serde_json::Value) {
-        let mut stream = TcpStream::connect(&self.addr).expect("connect");
-        stream
-            .set_read_timeout(Some(Duration::from_secs(30)))
-            .unwrap();
-        write!(
-            stream,
-            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\n\
-             Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
-            self.addr,
-            body.len()
-        )
-        .unwrap();
-        let mut response = String::new();
-        stream.read_to_string(&mut response).unwrap();
-        let status = response[9..12].parse().unwrap();
-        let (_, json) = response.split_once("\r\n\r\n").unwrap();
-        (status, serde_json::from_str(json).unwrap_or_default())
+        let body = (!body.is_empty()).then_some(body);
+        let (status, json) = http(&self.addr, method, path, body);
+        (status, serde_json::from_str(&json).unwrap_or_default())
     }
 
     fn job(&self, id: &str) -> serde_json::Value {
@@ -104,13 +57,6 @@ impl Server {
     }
 }
 
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
 #[test]
 fn serve_prints_its_address_answers_and_stops_on_sigterm() {
     let dir = tempfile::tempdir().unwrap();
@@ -119,21 +65,21 @@ fn serve_prints_its_address_answers_and_stops_on_sigterm() {
     let port: u16 = addr.strip_prefix("127.0.0.1:").unwrap().parse().unwrap();
     assert_ne!(port, 0, "the real port is printed");
 
-    let health = http_get(&addr, "/healthz");
-    assert!(health.starts_with("HTTP/1.1 200"), "{health}");
+    let (status, health) = http(&addr, "GET", "/healthz", None);
+    assert_eq!(status, 200, "{health}");
     assert!(health.contains("\"status\":\"ok\""), "{health}");
     // The database was created in the (missing) data directory.
     assert!(dir.path().join("nested/data/rattle.db").exists());
 
     let killed = Command::new("kill")
-        .args(["-TERM", &server.child.id().to_string()])
+        .args(["-TERM", &server.process.child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
     let mut server = server;
     let start = Instant::now();
     let status = loop {
-        if let Some(status) = server.child.try_wait().unwrap() {
+        if let Some(status) = server.process.child.try_wait().unwrap() {
             break status;
         }
         assert!(

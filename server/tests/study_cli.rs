@@ -1,19 +1,11 @@
 //! `rattle study` as a CI pipeline runs it: exit status, `study.json` and the JUnit report.
 
+mod common;
+
+use common::{rattle, temp_dir};
+
 use serde_json::{Value, json};
 use std::path::PathBuf;
-use std::process::Command;
-
-fn rattle() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rattle"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rattle-study-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A 2 x 2 grid over the idle speed and the 3rd wheel's needle clearance, 0.1 s runs.
 fn write_spec(dir: &std::path::Path, backlash: f64) -> PathBuf {
@@ -35,7 +27,7 @@ fn write_spec(dir: &std::path::Path, backlash: f64) -> PathBuf {
 
 #[test]
 fn the_gate_passes_fails_and_reports_each_member_in_junit() {
-    let dir = temp_dir("gate");
+    let dir = temp_dir("study", "gate");
     let spec = write_spec(&dir, 110.0);
     // The rattle ratio grows with the clearance (less drag): 2.7 at 10 um, 8.2 at 30 um.
     let run = |criterion: &str, junit: &str| {
@@ -103,7 +95,7 @@ fn the_gate_passes_fails_and_reports_each_member_in_junit() {
 
 #[test]
 fn an_invalid_member_or_gate_is_refused_with_exit_2_naming_the_field() {
-    let dir = temp_dir("invalid");
+    let dir = temp_dir("study", "invalid");
     let spec = write_spec(&dir, -5.0);
     let out = rattle()
         .args(["study", "--spec"])

@@ -3,11 +3,13 @@
 //! plain `cargo test`; the README's test command runs them as
 //! `scripts/with-postgres.sh cargo test -p rattle-server --test workers -- --ignored`.
 
+mod common;
+
+use common::Rattle;
 use serde_json::{Value, json};
 use sqlx::AnyPool;
-use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
-use std::process::{Child, Command, Stdio};
+use std::process::Stdio;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -16,65 +18,32 @@ use tokio::net::{TcpListener, TcpStream};
 /// The page the servers serve at `/r/{id}`.
 const PAGE: &str = "<!doctype html><title>rattle test page</title>";
 
-/// A `rattle` process, killed (SIGKILL) when dropped.
-struct Rattle {
-    child: Child,
-    /// Its first line of standard output.
-    first_line: String,
+/// `rattle serve --workers N` on a free port, with a page of its own; its base URL.
+fn serve_on(database: &str, workers: usize, data: &std::path::Path) -> (Rattle, String) {
+    let web = data.join("web");
+    std::fs::create_dir_all(&web).unwrap();
+    std::fs::write(web.join("index.html"), PAGE).unwrap();
+    let workers = workers.to_string();
+    let (r, addr) = Rattle::serve(&[
+        "--database",
+        database,
+        "--workers",
+        &workers,
+        "--data-dir",
+        data.to_str().unwrap(),
+        "--web-dir",
+        web.to_str().unwrap(),
+        "--lease",
+        "2s",
+    ]);
+    let url = format!("http://{addr}");
+    (r, url)
 }
 
-impl Rattle {
-    fn start(args: &[&str]) -> Rattle {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_rattle"))
-            .args(args)
-            .env_remove("RATTLE_DATABASE_URL")
-            .env_remove("RATTLE_API_TOKENS")
-            .env("RUST_LOG", "error")
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("rattle starts");
-        let mut first_line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut first_line)
-            .unwrap();
-        assert!(!first_line.is_empty(), "rattle {args:?} printed nothing");
-        Rattle { child, first_line }
-    }
-
-    /// `rattle serve --workers N` on a free port, with a page of its own; its base URL.
-    fn serve(database: &str, workers: usize, data: &std::path::Path) -> (Rattle, String) {
-        let web = data.join("web");
-        std::fs::create_dir_all(&web).unwrap();
-        std::fs::write(web.join("index.html"), PAGE).unwrap();
-        let workers = workers.to_string();
-        let r = Rattle::start(&[
-            "serve",
-            "--addr",
-            "127.0.0.1:0",
-            "--database",
-            database,
-            "--workers",
-            &workers,
-            "--data-dir",
-            data.to_str().unwrap(),
-            "--web-dir",
-            web.to_str().unwrap(),
-            "--lease",
-            "2s",
-        ]);
-        let url = r
-            .first_line
-            .trim()
-            .strip_prefix("rattle listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {:?}", r.first_line))
-            .to_string();
-        (r, url)
-    }
-
-    /// `rattle worker --threads 1` on `database`; with the id its workers' ids start with.
-    fn worker(database: &str, artifacts: &std::path::Path) -> (Rattle, String) {
-        let r = Rattle::start(&[
+/// `rattle worker --threads 1` on `database`; with the id its workers' ids start with.
+fn worker_on(database: &str, artifacts: &std::path::Path) -> (Rattle, String) {
+    let r = Rattle::start(
+        &[
             "worker",
             "--database",
             database,
@@ -84,30 +53,17 @@ impl Rattle {
             "2s",
             "--artifacts-dir",
             artifacts.to_str().unwrap(),
-        ]);
-        let id = r
-            .first_line
-            .strip_prefix("rattle worker ")
-            .and_then(|rest| rest.split_whitespace().next())
-            .unwrap_or_else(|| panic!("unexpected first line {:?}", r.first_line))
-            .to_string();
-        (r, id)
-    }
-
-    fn kill(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-
-    fn is_running(&mut self) -> bool {
-        self.child.try_wait().unwrap().is_none()
-    }
-}
-
-impl Drop for Rattle {
-    fn drop(&mut self) {
-        self.kill();
-    }
+        ],
+        "error",
+        Stdio::inherit(),
+    );
+    let id = r
+        .first_line
+        .strip_prefix("rattle worker ")
+        .and_then(|rest| rest.split_whitespace().next())
+        .unwrap_or_else(|| panic!("unexpected first line {:?}", r.first_line))
+        .to_string();
+    (r, id)
 }
 
 /// A new empty database in the cluster of `RATTLE_TEST_POSTGRES`; its URL.
@@ -214,9 +170,9 @@ async fn a_study_runs_on_two_worker_processes_and_killing_one_loses_no_member() 
     let db = fresh_database().await;
     let dir = tempfile::tempdir().unwrap();
     let artifacts = dir.path().join("shared-artifacts");
-    let (_server, url) = Rattle::serve(&db, 0, &dir.path().join("server"));
-    let (mut first, first_id) = Rattle::worker(&db, &artifacts);
-    let (_second, second_id) = Rattle::worker(&db, &artifacts);
+    let (_server, url) = serve_on(&db, 0, &dir.path().join("server"));
+    let (mut first, first_id) = worker_on(&db, &artifacts);
+    let (_second, second_id) = worker_on(&db, &artifacts);
     assert_ne!(first_id, second_id);
     let pool = AnyPool::connect(&db).await.unwrap();
     // The server without workers counts the workers of the two processes.
@@ -364,8 +320,8 @@ async fn a_worker_cut_off_from_the_database_for_10_s_gives_its_job_up_and_carrie
     let via_proxy = db.replacen(&target.to_string(), &proxy.addr.to_string(), 1);
     let dir = tempfile::tempdir().unwrap();
     let artifacts = dir.path().join("artifacts");
-    let (_server, url) = Rattle::serve(&db, 0, &dir.path().join("server"));
-    let (mut cut_off, cut_id) = Rattle::worker(&via_proxy, &artifacts);
+    let (_server, url) = serve_on(&db, 0, &dir.path().join("server"));
+    let (mut cut_off, cut_id) = worker_on(&via_proxy, &artifacts);
     let pool = AnyPool::connect(&db).await.unwrap();
 
     // A job long enough to be running when the connection goes.
@@ -380,7 +336,7 @@ async fn a_worker_cut_off_from_the_database_for_10_s_gives_its_job_up_and_carrie
     .await;
     proxy.cut.store(true, Ordering::SeqCst);
     let cut_at = Instant::now();
-    let (mut other, other_id) = Rattle::worker(&db, &artifacts);
+    let (mut other, other_id) = worker_on(&db, &artifacts);
 
     // Within the 10 s: the lease (2 s) expires and the other worker takes the job over; no
     // job stays `running` under an expired lease for longer than a poll of the workers.
@@ -458,8 +414,8 @@ fn now_ms() -> i64 {
 async fn two_servers_on_one_database_answer_the_same_views_and_share_links() {
     let db = fresh_database().await;
     let dir = tempfile::tempdir().unwrap();
-    let (_a, a) = Rattle::serve(&db, 1, &dir.path().join("a"));
-    let (_b, b) = Rattle::serve(&db, 0, &dir.path().join("b"));
+    let (_a, a) = serve_on(&db, 1, &dir.path().join("a"));
+    let (_b, b) = serve_on(&db, 0, &dir.path().join("b"));
     // Submitted to the server without workers, run by the other one.
     let job = post(&format!("{b}/api/v1/simulations"), &config("shared", 0.05)).await;
     let id = job["id"].as_str().unwrap().to_string();
@@ -499,8 +455,8 @@ async fn two_servers_on_one_database_answer_the_same_views_and_share_links() {
 async fn progress_and_cancel_reach_across_processes() {
     let db = fresh_database().await;
     let dir = tempfile::tempdir().unwrap();
-    let (_server, url) = Rattle::serve(&db, 0, &dir.path().join("server"));
-    let (_worker, worker_id) = Rattle::worker(&db, &dir.path().join("artifacts"));
+    let (_server, url) = serve_on(&db, 0, &dir.path().join("server"));
+    let (_worker, worker_id) = worker_on(&db, &dir.path().join("artifacts"));
     let pool = AnyPool::connect(&db).await.unwrap();
     let long = post(&format!("{url}/api/v1/simulations"), &config("long", 20.0)).await;
     let id = long["id"].as_str().unwrap().to_string();
