@@ -2,7 +2,7 @@
 //! limits, time limit, load.
 
 use crate::helpers::{
-    JOB_WAIT, assert_series_finite, config, has_media_type, spawn_app, spawn_app_with,
+    JOB_WAIT, TestApp, assert_series_finite, config, has_media_type, spawn_app, spawn_app_with,
 };
 use reqwest::StatusCode;
 use serde_json::Value;
@@ -17,7 +17,35 @@ const LONG: f64 = 2.0;
 async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     let app = spawn_app().await;
     let c = config("reference, short", SHORT);
+    let id = accepted_as_a_new_job(&app, &c).await;
+    ran_the_configuration_as_submitted(&app, &id, &c).await;
+    let (summary, times, samples) = summary_without_sampled_data(&app, &id).await;
+    time_histories_csv(&app, &id, &times, samples).await;
+    spectra_and_modes(&app, &id, &summary).await;
+
+    // The same configuration again: the stored result, not a new run.
     let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::OK);
+    let again: Value = r.json().await.unwrap();
+    assert_eq!(again["id"], id.as_str());
+    assert_eq!(again["reused"], true);
+    assert_eq!(again["status"], "succeeded");
+
+    // It is listed.
+    let list = app.get_json("/api/v1/simulations?limit=5").await;
+    let listed = list["simulations"].as_array().unwrap();
+    assert_eq!(listed.len(), 1);
+    assert_eq!(listed[0]["id"], id.as_str());
+
+    // The share page.
+    let r = app.get(&format!("/r/{id}")).await;
+    assert_eq!(r.status(), StatusCode::OK);
+    assert!(has_media_type(&r, "text/html"));
+}
+
+/// Submits `c`, checks the 202 (id, links, no echo of the configuration); the job's id.
+async fn accepted_as_a_new_job(app: &TestApp, c: &Value) -> String {
+    let r = app.submit(c).await;
     assert_eq!(r.status(), StatusCode::ACCEPTED);
     let location = r.headers()["location"].to_str().unwrap().to_string();
     let body: Value = r.json().await.unwrap();
@@ -32,13 +60,17 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         body.get("config").is_none(),
         "the 202 does not echo the configuration"
     );
+    id
+}
 
-    let status = app.wait_final(&id, JOB_WAIT).await;
+/// Waits for the job; its view carries what it ran, the model's version and its times.
+async fn ran_the_configuration_as_submitted(app: &TestApp, id: &str, c: &Value) {
+    let status = app.wait_final(id, JOB_WAIT).await;
     assert_eq!(status["status"], "succeeded", "{status}");
     assert_eq!(status["progress"], 1.0);
     // The job view carries the configuration it ran, so that a shared link can be opened
     // for editing: exactly what was submitted (the reference leaves no field to a default).
-    assert_eq!(status["config"], c, "the job's configuration");
+    assert_eq!(&status["config"], c, "the job's configuration");
     let listed = app.get_json("/api/v1/simulations").await;
     assert!(
         listed["simulations"]
@@ -56,7 +88,10 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
             .unwrap_or_else(|| panic!("{t} in {status}"));
         assert!(stamp.ends_with('Z') && stamp.contains('T'), "{t} = {stamp}");
     }
+}
 
+/// The result is its summary; with the names of its time histories and their sample count.
+async fn summary_without_sampled_data(app: &TestApp, id: &str) -> (Value, Vec<String>, usize) {
     // The result is its summary: the small sections, the channel index, plot-resolution
     // spectra; no sampled data.
     let r = app.get(&format!("/api/v1/simulations/{id}/result")).await;
@@ -80,10 +115,10 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     let samples = ((SHORT - 0.01) * rate).round() as usize + 1;
     assert_eq!(summary["time_histories"]["sample_count"], samples);
     let index = summary["channels"].as_array().unwrap();
-    let times: Vec<&str> = index
+    let times: Vec<String> = index
         .iter()
         .filter(|c| c["kind"] == "time_history")
-        .map(|c| c["name"].as_str().unwrap())
+        .map(|c| c["name"].as_str().unwrap().to_string())
         .collect();
     assert!(times.len() > 10, "channels: {times:?}");
     assert!(
@@ -103,7 +138,11 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         assert!(summary.get(key).is_some(), "{key} in the summary");
     }
     assert!(summary.get("time_s").is_none() && summary["time_histories"].get("channels").is_none());
+    (summary, times, samples)
+}
 
+/// The CSV of the time histories agrees with the channel view; a selection; an unknown name.
+async fn time_histories_csv(app: &TestApp, id: &str, times: &[String], samples: usize) {
     // CSV of the time histories: a header and one row per sample, streamed from the files.
     let r = app
         .get(&format!(
@@ -160,7 +199,10 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
         !p["detail"].as_str().unwrap().contains("configuration"),
         "{p}"
     );
+}
 
+/// The spectra's CSV has the summary's bins; the summary has modes.
+async fn spectra_and_modes(app: &TestApp, id: &str, summary: &Value) {
     // Spectra (full resolution in the files, plot resolution in the summary) and modes.
     let spectra = &summary["spectra"];
     let bins = spectra["bins"].as_u64().unwrap() as usize;
@@ -174,25 +216,6 @@ async fn reference_gearbox_runs_to_succeeded_with_its_result() {
     assert!(csv.starts_with("frequency_hz,"));
     assert_eq!(csv.lines().count(), bins + 1);
     assert!(!summary["modal"]["modes"].as_array().unwrap().is_empty());
-
-    // The same configuration again: the stored result, not a new run.
-    let r = app.submit(&c).await;
-    assert_eq!(r.status(), StatusCode::OK);
-    let again: Value = r.json().await.unwrap();
-    assert_eq!(again["id"], id.as_str());
-    assert_eq!(again["reused"], true);
-    assert_eq!(again["status"], "succeeded");
-
-    // It is listed.
-    let list = app.get_json("/api/v1/simulations?limit=5").await;
-    let listed = list["simulations"].as_array().unwrap();
-    assert_eq!(listed.len(), 1);
-    assert_eq!(listed[0]["id"], id.as_str());
-
-    // The share page.
-    let r = app.get(&format!("/r/{id}")).await;
-    assert_eq!(r.status(), StatusCode::OK);
-    assert!(has_media_type(&r, "text/html"));
 }
 
 #[tokio::test]
