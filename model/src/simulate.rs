@@ -153,7 +153,7 @@ pub fn gear_data(system: &System<GEARBOX_DOF>, t0: f64, t1: f64) -> Vec<GearData
 const PROGRESS_STEPS: u32 = 256;
 
 /// What every run of the gearbox keeps at its accepted steps: the output samples the step
-/// reaches (sample k at `discard_s + k / sample_rate_hz`, k below
+/// reaches (sample k at `discard_s + k x (1 / sample_rate_hz)`, k below
 /// [`SimulationConfig::output_samples`](crate::config::SimulationConfig::output_samples)) and
 /// the rattle metrics. Shared by [`simulate_with`] and the ensemble's statistics
 /// (`crate::ensemble`), so that both sample and measure a run alike.
@@ -243,7 +243,6 @@ struct Samples<'a> {
 struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
     run: RunRecord<'a>,
     samples: Samples<'a>,
-    t_end: f64,
     progress: F,
     next_progress: f64,
     steps_since_progress: u32,
@@ -327,7 +326,7 @@ impl<F: FnMut(f64) -> ControlFlow<()>> StepObserver<GEARBOX_DOF> for Recorder<'_
         if next.t >= self.next_progress || self.steps_since_progress >= PROGRESS_STEPS {
             self.next_progress = self.next_progress.max(next.t + 1e-3);
             self.steps_since_progress = 0;
-            return (self.progress)(next.t / self.t_end);
+            return (self.progress)(next.t / self.run.t_end);
         }
         ControlFlow::Continue(())
     }
@@ -357,7 +356,6 @@ pub fn simulate_with(
             channels: vec![Vec::with_capacity(sample_count); names.len()],
             scratch: Evaluation::default(),
         },
-        t_end,
         progress,
         next_progress: 0.0,
         steps_since_progress: 0,
