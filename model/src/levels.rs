@@ -324,6 +324,11 @@ impl ThirdOctaveBins {
         ThirdOctaveBins { bands, gains }
     }
 
+    /// The bands, in ascending order: those of [`third_octaves_up_to`] the axis's last bin.
+    pub fn bands(&self) -> impl Iterator<Item = &ThirdOctave> {
+        self.bands.iter().map(|(band, _)| band)
+    }
+
     /// The band levels of the peak amplitudes `amplitude` on this axis (a shorter
     /// `amplitude` ends the bands there).
     pub fn levels(&self, amplitude: &[f64]) -> Vec<BandLevel> {

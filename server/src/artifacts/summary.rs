@@ -191,8 +191,6 @@ pub fn levels(
     pooled: &Spectra,
     pooled_hz: &[f64],
 ) -> Value {
-    let last = full.frequency_hz.last().copied().unwrap_or(0.0);
-    let bands = levels::third_octaves_up_to(last);
     // The bands' bins and the A-weighting gains of the axis, once for every channel.
     let plain_bins = levels::ThirdOctaveBins::new(&full.frequency_hz, false);
     let weighted_bins =
@@ -254,7 +252,7 @@ pub fn levels(
             .collect::<Vec<_>>(),
         "third_octave": {
             "amplitude": Amplitude::Rms,
-            "bands": bands.iter().map(|b| json!({
+            "bands": plain_bins.bands().map(|b| json!({
                 "nominal_hz": b.nominal_hz,
                 "label": b.label(),
                 "centre_hz": round_sig(b.centre_hz, SIGNIFICANT_DIGITS),
