@@ -1,6 +1,7 @@
 //! Simulation jobs: the durable [`store`], and the [`worker`]s that take jobs from it and
 //! run them on blocking threads.
 
+pub mod migrations;
 pub mod store;
 pub mod studies;
 pub mod worker;

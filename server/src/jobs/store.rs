@@ -13,9 +13,10 @@
 use crate::artifacts::Written;
 use serde::Serialize;
 use sqlx::any::AnyPoolOptions;
+use sqlx::any::AnyRow;
 use sqlx::postgres::PgConnectOptions;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode};
-use sqlx::{AnyPool, ConnectOptions, Connection, Executor, FromRow};
+use sqlx::{AnyPool, ConnectOptions, Connection, Executor, FromRow, Row};
 use std::str::FromStr;
 use std::sync::Arc;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
@@ -166,14 +167,22 @@ pub struct Job {
     pub finished_at: Option<i64>,
 }
 
-#[derive(FromRow)]
+/// A claimed job: its row and its configuration.
 struct ClaimRow {
-    #[sqlx(flatten)]
     job: JobRow,
     config: String,
 }
 
-#[derive(FromRow)]
+impl FromRow<'_, AnyRow> for ClaimRow {
+    fn from_row(row: &AnyRow) -> Result<Self, sqlx::Error> {
+        Ok(ClaimRow {
+            job: JobRow::from_row(row)?,
+            config: row.try_get("config")?,
+        })
+    }
+}
+
+/// The columns of a job ([`JOB_COLUMNS`]), decoded by name.
 struct JobRow {
     id: String,
     status: String,
@@ -187,6 +196,25 @@ struct JobRow {
     created_at: i64,
     started_at: Option<i64>,
     finished_at: Option<i64>,
+}
+
+impl FromRow<'_, AnyRow> for JobRow {
+    fn from_row(row: &AnyRow) -> Result<Self, sqlx::Error> {
+        Ok(JobRow {
+            id: row.try_get("id")?,
+            status: row.try_get("status")?,
+            config_hash: row.try_get("config_hash")?,
+            model_version: row.try_get("model_version")?,
+            idempotency_key: row.try_get("idempotency_key")?,
+            progress: row.try_get("progress")?,
+            error: row.try_get("error")?,
+            attempts: row.try_get("attempts")?,
+            interruptions: row.try_get("interruptions")?,
+            created_at: row.try_get("created_at")?,
+            started_at: row.try_get("started_at")?,
+            finished_at: row.try_get("finished_at")?,
+        })
+    }
 }
 
 impl TryFrom<JobRow> for Job {
@@ -338,7 +366,11 @@ impl Store {
                     .acquire_timeout(Duration::from_secs(5))
                     .connect(url)
                     .await?;
-                sqlx::migrate!("./migrations/postgres").run(&pool).await?;
+                super::migrations::POSTGRES
+                    .migrator()
+                    .await?
+                    .run(&pool)
+                    .await?;
                 Ok(Store {
                     pool,
                     backend,
@@ -381,7 +413,11 @@ impl Store {
             })
             .connect(url)
             .await?;
-        sqlx::migrate!("./migrations/sqlite").run(&pool).await?;
+        super::migrations::SQLITE
+            .migrator()
+            .await?
+            .run(&pool)
+            .await?;
         Ok(Store {
             pool,
             backend: Backend::Sqlite,
