@@ -27,6 +27,15 @@ if [ ! -x "$RUSTC_WORKSPACE_WRAPPER" ]; then
 fi
 export RUSTC_WORKSPACE_WRAPPER
 export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+# A clean clone gains nothing from incremental compilation, and its bookkeeping cost the
+# workspace's crates 10-15 % of their compile (2026-12-23: 108-118 s against 114-137 s of
+# wall time, two alternations; docs/performance.md, "Test time"). Plain `cargo test` in a
+# working tree keeps it (this script's clippy-driver builds are its own anyway).
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
+# Most of the end-to-end tests wait (for a run, a timeout, a process) rather than compute:
+# four at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on
+# PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
+export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 cargo test --workspace --all-targets --no-run
 cargo test --workspace
 # Every later stage reuses that build. Cargo unifies the features of the shared dependencies
