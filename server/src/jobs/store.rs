@@ -167,42 +167,18 @@ pub struct Job {
     pub finished_at: Option<i64>,
 }
 
-/// A claimed job: its row and its configuration.
-struct ClaimRow {
-    job: JobRow,
-    config: String,
-}
-
-impl FromRow<'_, AnyRow> for ClaimRow {
+/// A job from the columns of [`JOB_COLUMNS`], by name.
+impl FromRow<'_, AnyRow> for Job {
     fn from_row(row: &AnyRow) -> Result<Self, sqlx::Error> {
-        Ok(ClaimRow {
-            job: JobRow::from_row(row)?,
-            config: row.try_get("config")?,
-        })
-    }
-}
-
-/// The columns of a job ([`JOB_COLUMNS`]), decoded by name.
-struct JobRow {
-    id: String,
-    status: String,
-    config_hash: String,
-    model_version: String,
-    idempotency_key: Option<String>,
-    progress: f64,
-    error: Option<String>,
-    attempts: i64,
-    interruptions: i64,
-    created_at: i64,
-    started_at: Option<i64>,
-    finished_at: Option<i64>,
-}
-
-impl FromRow<'_, AnyRow> for JobRow {
-    fn from_row(row: &AnyRow) -> Result<Self, sqlx::Error> {
-        Ok(JobRow {
+        let status: String = row.try_get("status")?;
+        Ok(Job {
             id: row.try_get("id")?,
-            status: row.try_get("status")?,
+            status: status
+                .parse()
+                .map_err(|e: String| sqlx::Error::ColumnDecode {
+                    index: "status".to_string(),
+                    source: e.into(),
+                })?,
             config_hash: row.try_get("config_hash")?,
             model_version: row.try_get("model_version")?,
             idempotency_key: row.try_get("idempotency_key")?,
@@ -213,32 +189,6 @@ impl FromRow<'_, AnyRow> for JobRow {
             created_at: row.try_get("created_at")?,
             started_at: row.try_get("started_at")?,
             finished_at: row.try_get("finished_at")?,
-        })
-    }
-}
-
-impl TryFrom<JobRow> for Job {
-    type Error = sqlx::Error;
-    fn try_from(r: JobRow) -> Result<Self, Self::Error> {
-        Ok(Job {
-            status: r
-                .status
-                .parse()
-                .map_err(|e: String| sqlx::Error::ColumnDecode {
-                    index: "status".to_string(),
-                    source: e.into(),
-                })?,
-            id: r.id,
-            config_hash: r.config_hash,
-            model_version: r.model_version,
-            idempotency_key: r.idempotency_key,
-            progress: r.progress,
-            error: r.error,
-            attempts: r.attempts,
-            interruptions: r.interruptions,
-            created_at: r.created_at,
-            started_at: r.started_at,
-            finished_at: r.finished_at,
         })
     }
 }
@@ -277,6 +227,16 @@ pub struct Claimed {
     pub job: Job,
     /// Its configuration JSON.
     pub config: String,
+}
+
+/// A claimed job from the columns of [`JOB_COLUMNS`] and `config`.
+impl FromRow<'_, AnyRow> for Claimed {
+    fn from_row(row: &AnyRow) -> Result<Self, sqlx::Error> {
+        Ok(Claimed {
+            job: Job::from_row(row)?,
+            config: row.try_get("config")?,
+        })
+    }
 }
 
 /// Milliseconds since the Unix epoch, now.
@@ -509,11 +469,10 @@ impl Store {
     /// The job with this id.
     pub async fn get(&self, id: &str) -> Result<Option<Job>, sqlx::Error> {
         let sql = format!("SELECT {JOB_COLUMNS} FROM simulations WHERE id = $1");
-        let row: Option<JobRow> = sqlx::query_as(&sql)
+        sqlx::query_as(&sql)
             .bind(id)
             .fetch_optional(&self.pool)
-            .await?;
-        row.map(Job::try_from).transpose()
+            .await
     }
 
     /// The configuration JSON a job was submitted with.
@@ -528,11 +487,10 @@ impl Store {
     /// The job submitted with this idempotency key.
     pub async fn find_by_key(&self, key: &str) -> Result<Option<Job>, sqlx::Error> {
         let sql = format!("SELECT {JOB_COLUMNS} FROM simulations WHERE idempotency_key = $1");
-        let row: Option<JobRow> = sqlx::query_as(&sql)
+        sqlx::query_as(&sql)
             .bind(key)
             .fetch_optional(&self.pool)
-            .await?;
-        row.map(Job::try_from).transpose()
+            .await
     }
 
     /// The oldest succeeded job with this configuration hash (its result can be reused).
@@ -541,11 +499,10 @@ impl Store {
             "SELECT {JOB_COLUMNS} FROM simulations WHERE config_hash = $1 \
              AND status = 'succeeded' ORDER BY created_at LIMIT 1"
         );
-        let row: Option<JobRow> = sqlx::query_as(&sql)
+        sqlx::query_as(&sql)
             .bind(config_hash)
             .fetch_optional(&self.pool)
-            .await?;
-        row.map(Job::try_from).transpose()
+            .await
     }
 
     /// The oldest queued or running job with this configuration hash (an identical
@@ -555,22 +512,20 @@ impl Store {
             "SELECT {JOB_COLUMNS} FROM simulations WHERE config_hash = $1 \
              AND status IN ('queued', 'running') ORDER BY created_at LIMIT 1"
         );
-        let row: Option<JobRow> = sqlx::query_as(&sql)
+        sqlx::query_as(&sql)
             .bind(config_hash)
             .fetch_optional(&self.pool)
-            .await?;
-        row.map(Job::try_from).transpose()
+            .await
     }
 
     /// The most recent jobs, newest first.
     pub async fn list(&self, limit: u32) -> Result<Vec<Job>, sqlx::Error> {
         let sql =
             format!("SELECT {JOB_COLUMNS} FROM simulations ORDER BY created_at DESC, id LIMIT $1");
-        let rows: Vec<JobRow> = sqlx::query_as(&sql)
+        sqlx::query_as(&sql)
             .bind(i64::from(limit))
             .fetch_all(&self.pool)
-            .await?;
-        rows.into_iter().map(Job::try_from).collect()
+            .await
     }
 
     /// Number of jobs in `status`.
@@ -608,19 +563,12 @@ impl Store {
              RETURNING {JOB_COLUMNS}, config"
         );
         let now = now_ms();
-        let row: Option<ClaimRow> = sqlx::query_as(&sql)
+        sqlx::query_as(&sql)
             .bind(worker)
             .bind(now.saturating_add(lease.as_millis() as i64))
             .bind(now)
             .fetch_optional(&self.pool)
-            .await?;
-        row.map(|r| {
-            Ok(Claimed {
-                job: Job::try_from(r.job)?,
-                config: r.config,
-            })
-        })
-        .transpose()
+            .await
     }
 
     /// The worker's heartbeat for a job it runs: extends the lease to `lease` from now and
