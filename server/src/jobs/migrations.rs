@@ -10,7 +10,7 @@
 //! here fails it.
 
 use sqlx::error::BoxDynError;
-use sqlx::migrate::{Migration, MigrationSource, MigrationType, Migrator};
+use sqlx::migrate::{Migration, MigrationSource, MigrationType};
 use std::borrow::Cow;
 use std::future::Future;
 use std::pin::Pin;
@@ -43,23 +43,10 @@ pub const POSTGRES: Embedded = Embedded(&[
     migration!("postgres", "20261218100000_workers.sql"),
 ]);
 
-/// A list of migration files compiled into the binary.
+/// A list of migration files compiled into the binary: the source that
+/// [`Migrator::new`](sqlx::migrate::Migrator::new) takes.
 #[derive(Debug, Clone, Copy)]
 pub struct Embedded(&'static [File]);
-
-impl Embedded {
-    /// The migrations as sqlx's migrator runs them.
-    pub async fn migrator(self) -> Result<Migrator, sqlx::migrate::MigrateError> {
-        Migrator::new(self).await
-    }
-
-    fn migrations(self) -> Result<Vec<Migration>, BoxDynError> {
-        self.0
-            .iter()
-            .map(|&(name, sql)| migration(name, sql))
-            .collect()
-    }
-}
 
 /// The migration of file `name` with text `sql`, as sqlx's directory reader makes it.
 fn migration(name: &'static str, sql: &'static str) -> Result<Migration, BoxDynError> {
@@ -85,13 +72,15 @@ impl<'s> MigrationSource<'s> for Embedded {
     fn resolve(
         self,
     ) -> Pin<Box<dyn Future<Output = Result<Vec<Migration>, BoxDynError>> + Send + 's>> {
-        Box::pin(std::future::ready(self.migrations()))
+        let migrations = self.0.iter().map(|&(name, sql)| migration(name, sql));
+        Box::pin(std::future::ready(migrations.collect()))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sqlx::migrate::Migrator;
     use std::path::Path;
 
     /// What sqlx reads from a migrations directory, as comparable values.
@@ -117,7 +106,7 @@ mod tests {
                 .join("migrations")
                 .join(dir);
             let read = Migrator::new(path.as_path()).await.unwrap();
-            let ours = embedded.migrator().await.unwrap();
+            let ours = Migrator::new(embedded).await.unwrap();
             assert!(ours.iter().next().is_some(), "{dir}");
             assert_eq!(
                 summary(&ours),

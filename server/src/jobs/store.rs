@@ -14,6 +14,7 @@ use crate::artifacts::Written;
 use serde::Serialize;
 use sqlx::any::AnyPoolOptions;
 use sqlx::any::AnyRow;
+use sqlx::migrate::Migrator;
 use sqlx::postgres::PgConnectOptions;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode};
 use sqlx::{AnyPool, ConnectOptions, Connection, Executor, FromRow, Row};
@@ -326,8 +327,7 @@ impl Store {
                     .acquire_timeout(Duration::from_secs(5))
                     .connect(url)
                     .await?;
-                super::migrations::POSTGRES
-                    .migrator()
+                Migrator::new(super::migrations::POSTGRES)
                     .await?
                     .run(&pool)
                     .await?;
@@ -373,8 +373,7 @@ impl Store {
             })
             .connect(url)
             .await?;
-        super::migrations::SQLITE
-            .migrator()
+        Migrator::new(super::migrations::SQLITE)
             .await?
             .run(&pool)
             .await?;
