@@ -6,11 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ ! -f web/vendor/uPlot.esm.js ]; then
-  if ! command -v npm >/dev/null; then
-    echo "serve: installing nodejs and npm with apt-get"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq && apt-get install -y -qq nodejs npm >/dev/null
-  fi
+  scripts/ensure-packages.sh nodejs npm
   (cd web && npm ci --no-audit --no-fund --loglevel=error)
 fi
 exec cargo run --release -p rattle-server --bin rattle -- serve "$@"

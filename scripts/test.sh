@@ -4,16 +4,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The Parquet read-back test (server/tests/cli.rs) reads files with pyarrow.
+scripts/ensure-packages.sh python3 python3-pip
 if ! python3 -c 'import pyarrow' 2>/dev/null; then
   echo "tests: installing pyarrow with pip"
-  if ! command -v python3 >/dev/null; then
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq && apt-get install -y -qq python3 python3-pip >/dev/null
-  fi
   python3 -m pip install --quiet pyarrow 2>/dev/null \
     || python3 -m pip install --quiet --break-system-packages pyarrow
 fi
 cargo fmt --all -- --check
+logs="$(mktemp -d)"
+trap 'rm -rf "$logs"' EXIT
+# The system packages of the later stages install while the workspace compiles (on a fresh
+# machine apt-get takes a minute or more, mostly waiting on the network and the disk).
+scripts/ensure-packages.sh chromium postgresql nodejs npm > "$logs/packages" 2>&1 &
+packages=$!
 # Clippy lints the workspace's crates while the test build compiles them: clippy-driver (a
 # full rustc with the lints) is the workspace's compiler, and CLIPPY_ARGS is how `cargo
 # clippy -- -D warnings` passes its arguments to it. The same lints on the same targets as
@@ -37,19 +40,37 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 cargo test --workspace --all-targets --no-run
-cargo test --workspace
+wait "$packages" || { cat "$logs/packages"; echo "tests: installing the system packages failed"; exit 1; }
+cat "$logs/packages"
 # Every later stage reuses that build. Cargo unifies the features of the shared dependencies
 # over the packages it builds, so `-p` (one package) instead of `--workspace` selects other
 # features and compiles sqlx, the model and the server again (6-7 minutes on a clean clone);
-# the binary is the one `cargo test --workspace` left in target/debug.
+# the binary is the one the test build left in target/debug.
 export RATTLE_BIN="$PWD/target/debug/rattle"
-# The same API suite against PostgreSQL, and the servers-and-workers tests (issue 12), beside
-# a throwaway cluster (Debian's postgresql is installed when missing).
-scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
-  && cargo test --workspace --test workers -- --ignored'
-# The full-run statistics against the reference ensemble (71 full runs, ignored by default):
-# the test build's binary, no release build of its own.
-cargo test --workspace --test ensemble -- --ignored
-bash clients/python/check.sh   # the generated Python client is current and works
-bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
-bash tests/browser/run.sh
+# Two chains of stages run side by side: most of their time is spent waiting (for a run, a
+# browser, a timeout), and one after the other they took 4.5-5.5 minutes (docs/performance.md,
+# "Test time"). The service's chain talks to the binary only; its output is printed when it
+# ends, after the cargo chain's.
+(
+  set -e
+  bash clients/python/check.sh   # the generated Python client is current and works
+  bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
+  bash tests/browser/run.sh
+) > "$logs/service" 2>&1 &
+service=$!
+cargo_status=0
+# The tests; the same API suite against PostgreSQL and the servers-and-workers tests (issue
+# 12) beside a throwaway cluster; the full-run statistics against the reference ensemble (71
+# full runs, ignored by default).
+cargo test --workspace \
+  && scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
+    && cargo test --workspace --test workers -- --ignored' \
+  && cargo test --workspace --test ensemble -- --ignored \
+  || cargo_status=$?
+service_status=0
+wait "$service" || service_status=$?
+echo "== the Python client, the fuzzer and the browser tests"
+cat "$logs/service"
+[ "$cargo_status" -eq 0 ] || echo "tests: the cargo stages failed (exit $cargo_status, above)"
+[ "$service_status" -eq 0 ] || echo "tests: the service stages failed (exit $service_status, above)"
+[ "$cargo_status" -eq 0 ] && [ "$service_status" -eq 0 ]

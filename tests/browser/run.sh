@@ -11,19 +11,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 cd "$root"
 
-chromium="${CHROMIUM:-/usr/bin/chromium}"
-if [ ! -x "$chromium" ]; then
-  echo "browser test: installing chromium with apt-get"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq chromium >/dev/null
-fi
-if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
-  echo "browser test: installing nodejs and npm with apt-get"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq nodejs npm >/dev/null
-fi
+scripts/ensure-packages.sh chromium nodejs npm
 
 # page assets (uPlot into web/vendor/ by the postinstall script) and the test driver
 (cd web && npm ci --no-audit --no-fund --loglevel=error)
