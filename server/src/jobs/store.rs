@@ -139,6 +139,17 @@ impl FromStr for Status {
     }
 }
 
+impl Status {
+    /// The text of a `status` column as a status; a text no status has is sqlx's decode error
+    /// naming the column.
+    pub(super) fn from_column(text: &str) -> Result<Status, sqlx::Error> {
+        text.parse().map_err(|e: String| sqlx::Error::ColumnDecode {
+            index: "status".to_string(),
+            source: e.into(),
+        })
+    }
+}
+
 /// A job as stored (without its configuration and result).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job {
@@ -174,12 +185,7 @@ impl FromRow<'_, AnyRow> for Job {
         let status: String = row.try_get("status")?;
         Ok(Job {
             id: row.try_get("id")?,
-            status: status
-                .parse()
-                .map_err(|e: String| sqlx::Error::ColumnDecode {
-                    index: "status".to_string(),
-                    source: e.into(),
-                })?,
+            status: Status::from_column(&status)?,
             config_hash: row.try_get("config_hash")?,
             model_version: row.try_get("model_version")?,
             idempotency_key: row.try_get("idempotency_key")?,
@@ -944,5 +950,25 @@ mod tests {
             store.summary("j").await.unwrap().as_deref(),
             Some(&b"fresh"[..])
         );
+    }
+
+    #[tokio::test]
+    async fn a_status_no_job_has_is_a_decode_error_naming_the_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let url = format!("sqlite://{}", dir.path().join("test.db").display());
+        let store = Store::connect(&url).await.unwrap();
+        store.insert(new_job("j", None)).await.unwrap();
+        assert_eq!(Status::from_column("running").unwrap(), Status::Running);
+        sqlx::query("UPDATE simulations SET status = 'paused' WHERE id = 'j'")
+            .execute(store.pool())
+            .await
+            .unwrap();
+        match store.get("j").await {
+            Err(sqlx::Error::ColumnDecode { index, source }) => {
+                assert_eq!(index, "status");
+                assert!(source.to_string().contains("\"paused\""), "{source}");
+            }
+            other => panic!("expected a decode error, got {other:?}"),
+        }
     }
 }

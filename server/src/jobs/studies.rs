@@ -184,12 +184,7 @@ impl Store {
                     index,
                     parameters,
                     simulation_id,
-                    status: status
-                        .parse()
-                        .map_err(|e: String| sqlx::Error::ColumnDecode {
-                            index: "status".to_string(),
-                            source: e.into(),
-                        })?,
+                    status: Status::from_column(&status)?,
                     metrics,
                 })
             })
