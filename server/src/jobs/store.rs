@@ -927,12 +927,18 @@ mod tests {
         );
     }
 
+    /// A store in `dir` holding one queued job, `j`.
+    async fn store_with_one_job(dir: &tempfile::TempDir) -> Store {
+        let url = format!("sqlite://{}", dir.path().join("test.db").display());
+        let store = Store::connect(&url).await.unwrap();
+        store.insert(new_job("j", None)).await.unwrap();
+        store
+    }
+
     #[tokio::test]
     async fn an_expired_lease_lets_another_worker_take_the_job_over() {
         let dir = tempfile::tempdir().unwrap();
-        let url = format!("sqlite://{}", dir.path().join("lease.db").display());
-        let store = Store::connect(&url).await.unwrap();
-        store.insert(new_job("j", None)).await.unwrap();
+        let store = store_with_one_job(&dir).await;
         let short = Duration::from_millis(50);
         let first = store.claim_next("w1", short).await.unwrap().unwrap();
         assert_eq!((first.job.attempts, first.job.interruptions), (1, 0));
@@ -955,9 +961,7 @@ mod tests {
     #[tokio::test]
     async fn a_status_no_job_has_is_a_decode_error_naming_the_column() {
         let dir = tempfile::tempdir().unwrap();
-        let url = format!("sqlite://{}", dir.path().join("test.db").display());
-        let store = Store::connect(&url).await.unwrap();
-        store.insert(new_job("j", None)).await.unwrap();
+        let store = store_with_one_job(&dir).await;
         assert_eq!(Status::from_column("running").unwrap(), Status::Running);
         sqlx::query("UPDATE simulations SET status = 'paused' WHERE id = 'j'")
             .execute(store.pool())
