@@ -250,40 +250,53 @@ struct Recorder<'a, F: FnMut(f64) -> ControlFlow<()>> {
 
 impl<F: FnMut(f64) -> ControlFlow<()>> Recorder<'_, F> {
     fn channel_names(system: &System<GEARBOX_DOF>) -> Vec<(String, &'static str)> {
-        let mut names: Vec<(String, &'static str)> = DOF_NAMES
-            .iter()
-            .map(|n| {
-                (
-                    n.to_string(),
-                    if n.starts_with("phi") { "rad" } else { "m" },
-                )
-            })
-            .collect();
-        names.extend(DOF_NAMES.iter().map(|n| {
-            (
-                format!("accel_{n}"),
-                if n.starts_with("phi") {
-                    "rad/s^2"
-                } else {
-                    "m/s^2"
-                },
-            )
-        }));
+        let mut names: Vec<String> = DOF_NAMES.iter().map(|n| n.to_string()).collect();
+        names.extend(DOF_NAMES.iter().map(|n| format!("accel_{n}")));
         for id in MeshId::ALL {
             for flank in ["drive", "coast"] {
-                names.push((format!("film_{id}_{flank}"), "m"));
+                names.push(format!("film_{id}_{flank}"));
             }
         }
         for id in MeshId::ALL {
             for flank in ["drive", "coast"] {
-                names.push((format!("load_{id}_{flank}"), "N"));
+                names.push(format!("load_{id}_{flank}"));
             }
         }
         for b in system.bearing_names() {
-            names.push((format!("bearing_{b}"), "N"));
+            names.push(format!("bearing_{b}"));
         }
-        names.push(("speed_in".to_string(), "rad/s"));
+        names.push("speed_in".to_string());
         names
+            .into_iter()
+            .map(|name| {
+                let unit = channel_unit(&name).unwrap_or_default();
+                (name, unit)
+            })
+            .collect()
+    }
+}
+
+/// The SI unit of the time-history channel `name` (and of its spectrum): angles in rad, the
+/// shafts' lateral coordinates and the films in m, their second derivatives in rad/s^2 and
+/// m/s^2, film loads and bearing forces in N, the input speed in rad/s; `None` for a name
+/// that is not a channel's. The one rule by which a run's channels get their units (and the
+/// units of tables written before they carried them).
+pub fn channel_unit(name: &str) -> Option<&'static str> {
+    let angle_or_length = |dof: &str| DOF_NAMES.contains(&dof).then_some(dof.starts_with("phi"));
+    if let Some(dof) = name.strip_prefix("accel_") {
+        return angle_or_length(dof).map(|angle| if angle { "rad/s^2" } else { "m/s^2" });
+    }
+    if let Some(angle) = angle_or_length(name) {
+        return Some(if angle { "rad" } else { "m" });
+    }
+    if name.starts_with("film_") {
+        Some("m")
+    } else if name.starts_with("load_") || name.starts_with("bearing_") {
+        Some("N")
+    } else if name == "speed_in" {
+        Some("rad/s")
+    } else {
+        None
     }
 }
 

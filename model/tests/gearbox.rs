@@ -69,6 +69,14 @@ fn the_wheels_never_pass_through_the_oil_film() {
         );
     }
     assert_eq!(r.metrics.film_floor_steps, 0, "films reached the floor");
+    // Every channel has its unit, the one `channel_unit` gives its name.
+    let th = &r.time_histories;
+    assert_eq!(th.units.len(), th.channels.len());
+    for name in th.channels.keys() {
+        let unit = model::simulate::channel_unit(name);
+        assert!(unit.is_some_and(|u| !u.is_empty()), "{name}: no unit");
+        assert_eq!(th.units.get(name).map(String::as_str), unit, "{name}");
+    }
     for (name, x) in &r.time_histories.channels {
         if name.starts_with("film_") {
             assert!(x.iter().all(|h| *h > 0.0), "{name} not positive");
@@ -84,6 +92,28 @@ fn the_wheels_never_pass_through_the_oil_film() {
             g.rattles
         );
         assert!(g.impacts_drive + g.impacts_coast > 0, "{id}");
+    }
+}
+
+#[test]
+fn a_channel_unit_follows_from_its_name() {
+    use model::simulate::channel_unit;
+    let cases = [
+        ("phi_3", Some("rad")),
+        ("phi_rev", Some("rad")),
+        ("y2", Some("m")),
+        ("accel_phi_1", Some("rad/s^2")),
+        ("accel_x1", Some("m/s^2")),
+        ("film_5th_coast", Some("m")),
+        ("load_2nd_drive", Some("N")),
+        ("bearing_out1_a_x", Some("N")),
+        ("speed_in", Some("rad/s")),
+        ("accel_speed_in", None),
+        ("x3", None),
+        ("time_s", None),
+    ];
+    for (name, unit) in cases {
+        assert_eq!(channel_unit(name), unit, "{name}");
     }
 }
 

@@ -16,7 +16,8 @@ fn reference_config_prints_the_reference_gearbox() {
 
 #[test]
 fn simulate_one_second_of_the_reference_gearbox() {
-    let dir = temp_dir("cli", "simulate");
+    let tmp = temp_dir("cli", "simulate");
+    let dir = tmp.path();
     let config = dir.join("reference.json");
     let result = dir.join("result.json");
     let out = rattle().arg("reference-config").output().unwrap();
@@ -113,12 +114,12 @@ fn simulate_one_second_of_the_reference_gearbox() {
         );
         eprintln!("pyarrow missing: the Parquet file was not read back in Python");
     }
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn parquet_needs_an_output_file() {
-    let dir = temp_dir("cli", "parquet-stdout");
+    let tmp = temp_dir("cli", "parquet-stdout");
+    let dir = tmp.path();
     let config = dir.join("reference.json");
     let out = rattle().arg("reference-config").output().unwrap();
     std::fs::write(&config, &out.stdout).unwrap();
@@ -129,12 +130,12 @@ fn parquet_needs_an_output_file() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--out FILE.parquet"));
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn invalid_configuration_exits_non_zero_with_field_paths() {
-    let dir = temp_dir("cli", "invalid");
+    let tmp = temp_dir("cli", "invalid");
+    let dir = tmp.path();
     let config = dir.join("bad.json");
     let mut c = serde_json::to_value(model::reference_config()).unwrap();
     c["gear_pairs"]["2nd"]["pinion_teeth"] = 3.into();
@@ -160,7 +161,6 @@ fn invalid_configuration_exits_non_zero_with_field_paths() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read configuration"));
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
@@ -188,7 +188,8 @@ fn the_committed_validation_report_is_the_models_own_output() {
 
 #[test]
 fn modal_prints_modes_and_mesh_frequencies() {
-    let dir = temp_dir("cli", "modal");
+    let tmp = temp_dir("cli", "modal");
+    let dir = tmp.path();
     let config = dir.join("reference.json");
     std::fs::write(
         &config,
@@ -219,7 +220,6 @@ fn modal_prints_modes_and_mesh_frequencies() {
     for key in ["1st", "2nd", "3rd", "4th", "5th", "6th", "reverse"] {
         assert!(mesh[key].as_f64().unwrap() > 100.0, "{key}");
     }
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
@@ -284,7 +284,8 @@ fn bench_ensemble_compares_every_statistic_and_refuses_a_one_member_ensemble() {
 /// simply the same run.
 #[test]
 fn a_run_does_not_depend_on_the_code_the_c_library_picks_for_the_processor() {
-    let dir = temp_dir("cli", "hwcaps");
+    let tmp = temp_dir("cli", "hwcaps");
+    let dir = tmp.path();
     let mut c = model::reference_config();
     c.simulation.duration_s = 0.02;
     c.simulation.discard_s = 0.0;

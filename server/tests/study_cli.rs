@@ -27,8 +27,9 @@ fn write_spec(dir: &std::path::Path, backlash: f64) -> PathBuf {
 
 #[test]
 fn the_gate_passes_fails_and_reports_each_member_in_junit() {
-    let dir = temp_dir("study", "gate");
-    let spec = write_spec(&dir, 110.0);
+    let tmp = temp_dir("study", "gate");
+    let dir = tmp.path();
+    let spec = write_spec(dir, 110.0);
     // The rattle ratio grows with the clearance (less drag): 2.7 at 10 um, 8.2 at 30 um.
     let run = |criterion: &str, junit: &str| {
         rattle()
@@ -95,8 +96,9 @@ fn the_gate_passes_fails_and_reports_each_member_in_junit() {
 
 #[test]
 fn an_invalid_member_or_gate_is_refused_with_exit_2_naming_the_field() {
-    let dir = temp_dir("study", "invalid");
-    let spec = write_spec(&dir, -5.0);
+    let tmp = temp_dir("study", "invalid");
+    let dir = tmp.path();
+    let spec = write_spec(dir, -5.0);
     let out = rattle()
         .args(["study", "--spec"])
         .arg(&spec)

@@ -22,14 +22,15 @@ def main(histories_path, spectra_path, json_path):
     assert names[0] == "time_s", names
     assert sorted(names[1:]) == sorted(th["channels"]), (names, sorted(th["channels"]))
     assert table.column("time_s").to_pylist() == th["time_s"], "time_s differs"
+    meta = pq.read_metadata(histories_path).metadata
+    units = json.loads(meta[b"rattle.units"])
+    assert units["time_s"] == "s", units
     for name in names[1:]:
         column = table.column(name).to_pylist()
         if column != th["channels"][name]:
             i = next(i for i, (a, b) in enumerate(zip(column, th["channels"][name])) if a != b)
             sys.exit(f"{name}[{i}]: parquet {column[i]!r}, json {th['channels'][name][i]!r}")
-        unit = table.schema.field(name).metadata[b"unit"].decode()
-        assert unit == th["units"][name], (name, unit, th["units"][name])
-    meta = pq.read_metadata(histories_path).metadata
+        assert units[name] == th["units"][name], (name, units[name], th["units"][name])
     summary = json.loads(meta[b"rattle.summary"])
     assert summary["metrics"] == result["metrics"], "summary metrics differ"
     assert meta[b"rattle.model_version"].decode() == result["model_version"]
@@ -37,8 +38,11 @@ def main(histories_path, spectra_path, json_path):
     spectra = pq.read_table(spectra_path)
     sp = result["spectra"]
     assert spectra.column("frequency_hz").to_pylist() == sp["frequency_hz"], "frequencies differ"
+    spectra_units = json.loads(pq.read_metadata(spectra_path).metadata[b"rattle.units"])
+    assert spectra_units["frequency_hz"] == "Hz", spectra_units
     for name, values in sp["channels"].items():
         assert spectra.column(name).to_pylist() == values, f"spectrum {name} differs"
+        assert spectra_units[name] == th["units"][name], (name, spectra_units[name])
 
     df = table.to_pandas() if _has_pandas() else None
     rows = table.num_rows if df is None else len(df)

@@ -3,8 +3,12 @@
 //! streamed row group by row group (CSV export) in bounded memory.
 //!
 //! Layout of a file: the axis column first (`time_s` or `frequency_hz`), then one `DOUBLE`
-//! column per channel in name order, every column required (no nulls); each field carries
-//! its unit in the Arrow field metadata (`unit`), the file its `rattle.*` key-value metadata.
+//! column per channel in name order, every column required (no nulls); the file's key-value
+//! metadata holds the units (`rattle.units`, a JSON object from column name to unit) and the
+//! run's other `rattle.*` entries. Key-value metadata is what every Parquet reader shows
+//! (pyarrow's `metadata`, polars, DuckDB's `parquet_kv_metadata`); files written before
+//! 2026-12-24 carried the units in Arrow field metadata instead, and their units are read
+//! from the channel names (`model::simulate::channel_unit`).
 //! Row groups of [`ROWS_PER_GROUP`] rows; plain encoding (readable by every Parquet reader,
 //! MATLAB's included), **uncompressed**: the doubles of a chaotic response hardly compress
 //! (zstd level 1 made the reference run's time histories 6 % smaller and took about half
@@ -12,18 +16,17 @@
 //! `docs/performance.md`, "Writing each format"). Files written by earlier versions, zstd
 //! level 1, are read as before (the reader keeps the codec).
 
-use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::ArrowWriter;
-use parquet::arrow::ProjectionMask;
-use parquet::arrow::arrow_reader::{
-    ArrowReaderMetadata, ArrowReaderOptions, ParquetRecordBatchReaderBuilder, RowSelection,
-    RowSelector,
-};
-use parquet::basic::Compression;
-use parquet::file::metadata::KeyValue;
-use parquet::file::properties::WriterProperties;
-use std::collections::{BTreeMap, HashMap};
+use parquet::basic::{Compression, Repetition, Type as PhysicalType};
+use parquet::column::reader::ColumnReader;
+use parquet::data_type::DoubleType;
+use parquet::errors::ParquetError;
+use parquet::file::metadata::{KeyValue, ParquetMetaData, ParquetMetaDataReader};
+use parquet::file::properties::{ReaderProperties, ReaderPropertiesPtr, WriterProperties};
+use parquet::file::reader::RowGroupReader;
+use parquet::file::serialized_reader::SerializedRowGroupReader;
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::types::Type;
+use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::Write;
 use std::ops::Range;
@@ -32,6 +35,9 @@ use std::sync::Arc;
 
 /// Rows per row group: the unit a window read decodes (4096 doubles = 32 kB per column).
 pub const ROWS_PER_GROUP: usize = 4096;
+
+/// The file metadata key of the units: a JSON object from column name to unit.
+pub const UNITS_KEY: &str = "rattle.units";
 
 /// The buffer between the Parquet writer and its file, bytes.
 const WRITE_BUFFER_BYTES: usize = 1 << 20;
@@ -44,10 +50,10 @@ pub enum ColumnsError {
     Io(#[from] std::io::Error),
     /// The Parquet layer failed.
     #[error("{0}")]
-    Parquet(#[from] parquet::errors::ParquetError),
-    /// Arrow refused the columns.
-    #[error("{0}")]
-    Arrow(#[from] arrow_schema::ArrowError),
+    Parquet(#[from] ParquetError),
+    /// A column is not of `DOUBLE`s.
+    #[error("column {0:?} is not of DOUBLE values")]
+    NotDouble(String),
     /// The file does not hold the column asked for.
     #[error("no column {0:?} in the table")]
     NoColumn(String),
@@ -66,6 +72,35 @@ pub struct Table<'a> {
     pub units: &'a BTreeMap<String, String>,
     /// Unit of the axis.
     pub axis_unit: &'a str,
+}
+
+impl Table<'_> {
+    /// The columns in file order: the axis, then the channels by name.
+    fn columns(&self) -> impl Iterator<Item = (&str, &[f64])> {
+        std::iter::once((self.axis_name, self.axis)).chain(
+            self.channels
+                .iter()
+                .map(|(name, values)| (name.as_str(), values.as_slice())),
+        )
+    }
+
+    /// The `rattle.units` entry: every column's unit (an empty string for none).
+    fn units_entry(&self) -> Result<KeyValue, ColumnsError> {
+        let units: BTreeMap<&str, &str> = self
+            .columns()
+            .map(|(name, _)| {
+                let unit = if name == self.axis_name {
+                    self.axis_unit
+                } else {
+                    self.units.get(name).map_or("", String::as_str)
+                };
+                (name, unit)
+            })
+            .collect();
+        let json = serde_json::to_string(&units)
+            .map_err(|e| ParquetError::General(format!("units: {e}")))?;
+        Ok(KeyValue::new(UNITS_KEY.to_string(), json))
+    }
 }
 
 /// Writes `table` as Parquet to `out` with the file metadata `metadata`, followed by what
@@ -89,47 +124,44 @@ fn write_compressed<W: Write + Send>(
     out: W,
     compression: Compression,
 ) -> Result<W, ColumnsError> {
-    let field = |name: &str, unit: &str| {
-        Field::new(name, DataType::Float64, false)
-            .with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
-    };
-    let mut fields = vec![field(table.axis_name, table.axis_unit)];
-    fields.extend(
-        table
-            .channels
-            .keys()
-            .map(|name| field(name, table.units.get(name).map_or("", String::as_str))),
-    );
-    let schema = Arc::new(Schema::new(fields));
+    let fields = table
+        .columns()
+        .map(|(name, _)| {
+            Type::primitive_type_builder(name, PhysicalType::DOUBLE)
+                .with_repetition(Repetition::REQUIRED)
+                .build()
+                .map(Arc::new)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let schema = Type::group_type_builder("rattle")
+        .with_fields(fields)
+        .build()?;
+    let mut key_values: Vec<KeyValue> = metadata
+        .into_iter()
+        .map(|(k, v)| KeyValue::new(k, v))
+        .collect();
+    key_values.push(table.units_entry()?);
     let props = WriterProperties::builder()
         .set_compression(compression)
         .set_dictionary_enabled(false)
-        .set_max_row_group_row_count(Some(ROWS_PER_GROUP))
-        .set_key_value_metadata(Some(
-            metadata
-                .into_iter()
-                .map(|(k, v)| KeyValue::new(k, v))
-                .collect(),
-        ))
+        .set_key_value_metadata(Some(key_values))
         .build();
-    let mut writer = ArrowWriter::try_new(out, schema.clone(), Some(props))?;
+    let mut writer = SerializedFileWriter::new(out, Arc::new(schema), Arc::new(props))?;
     // One row group at a time: only its encoded pages are buffered.
     let rows = table.axis.len();
-    let mut start = 0;
-    while start < rows {
+    for start in (0..rows).step_by(ROWS_PER_GROUP) {
         let end = (start + ROWS_PER_GROUP).min(rows);
-        let mut columns: Vec<ArrayRef> = vec![Arc::new(Float64Array::from(
-            table.axis[start..end].to_vec(),
-        ))];
-        columns.extend(
-            table
-                .channels
-                .values()
-                .map(|v| Arc::new(Float64Array::from(v[start..end].to_vec())) as ArrayRef),
-        );
-        writer.write(&RecordBatch::try_new(schema.clone(), columns)?)?;
-        writer.flush()?;
-        start = end;
+        let mut group = writer.next_row_group()?;
+        for (name, values) in table.columns() {
+            let mut column = group
+                .next_column()?
+                .ok_or_else(|| ParquetError::General(format!("no column writer for {name:?}")))?;
+            column
+                .typed::<DoubleType>()
+                .write_batch(&values[start..end], None, None)?;
+            column.close()?;
+        }
+        group.close()?;
     }
     for (k, v) in late() {
         writer.append_key_value_metadata(KeyValue::new(k, v));
@@ -191,30 +223,40 @@ pub struct Axis {
 #[derive(Debug, Clone)]
 pub struct TableFile {
     path: std::path::PathBuf,
-    meta: ArrowReaderMetadata,
+    meta: Arc<ParquetMetaData>,
+    names: Vec<String>,
+    units: Option<BTreeMap<String, String>>,
 }
 
 impl TableFile {
     /// Opens the table at `path` and reads its footer.
     pub fn open(path: &Path) -> Result<TableFile, ColumnsError> {
-        let meta = ArrowReaderMetadata::load(&File::open(path)?, ArrowReaderOptions::default())?;
-        Ok(TableFile {
+        let meta = ParquetMetaDataReader::new().parse_and_finish(&File::open(path)?)?;
+        let names = meta
+            .file_metadata()
+            .schema_descr()
+            .columns()
+            .iter()
+            .map(|c| c.name().to_string())
+            .collect();
+        let mut table = TableFile {
             path: path.to_path_buf(),
-            meta,
-        })
-    }
-
-    fn builder(&self) -> Result<ParquetRecordBatchReaderBuilder<File>, ColumnsError> {
-        Ok(ParquetRecordBatchReaderBuilder::new_with_metadata(
-            File::open(&self.path)?,
-            self.meta.clone(),
-        ))
+            meta: Arc::new(meta),
+            names,
+            units: None,
+        };
+        table.units = match table.key_value(UNITS_KEY) {
+            Some(json) => Some(serde_json::from_str(&json).map_err(|e| {
+                ParquetError::General(format!("{UNITS_KEY} is not an object of units: {e}"))
+            })?),
+            None => None,
+        };
+        Ok(table)
     }
 
     /// A key-value entry of the file metadata (`rattle.sample_rate_hz`).
     pub fn key_value(&self, key: &str) -> Option<String> {
         self.meta
-            .metadata()
             .file_metadata()
             .key_value_metadata()?
             .iter()
@@ -224,31 +266,98 @@ impl TableFile {
 
     /// Number of rows.
     pub fn rows(&self) -> usize {
-        self.meta.metadata().file_metadata().num_rows().max(0) as usize
+        self.meta.file_metadata().num_rows().max(0) as usize
     }
 
     /// The column names, in file order (the axis first).
     pub fn names(&self) -> Vec<String> {
-        self.meta
-            .schema()
-            .fields()
-            .iter()
-            .map(|f| f.name().clone())
-            .collect()
+        self.names.clone()
     }
 
-    /// The unit of `column` (from its field metadata).
+    /// The unit of `column`: from the file's `rattle.units`, or for a file written before it
+    /// carried them, the unit of the channel of that name (`s` and `Hz` for the axes).
     pub fn unit(&self, column: &str) -> Option<String> {
-        let schema = self.meta.schema();
-        let field = schema.field_with_name(column).ok()?;
-        field.metadata().get("unit").cloned()
+        match &self.units {
+            Some(units) => units.get(column).cloned(),
+            None => match column {
+                "time_s" => Some("s"),
+                "frequency_hz" => Some("Hz"),
+                name => model::simulate::channel_unit(name),
+            }
+            .map(str::to_string),
+        }
     }
 
     fn index_of(&self, name: &str) -> Result<usize, ColumnsError> {
-        self.meta
-            .schema()
-            .index_of(name)
-            .map_err(|_| ColumnsError::NoColumn(name.to_string()))
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| ColumnsError::NoColumn(name.to_string()))
+    }
+
+    /// The rows `skip..skip + take` of column `index` in row group `group` of `file`.
+    fn read_chunk(
+        &self,
+        file: &Arc<File>,
+        props: &ReaderPropertiesPtr,
+        group: usize,
+        index: usize,
+        rows: Range<usize>,
+    ) -> Result<Vec<f64>, ColumnsError> {
+        let reader = SerializedRowGroupReader::new(
+            Arc::clone(file),
+            self.meta.row_group(group),
+            None,
+            Arc::clone(props),
+        )?;
+        let ColumnReader::DoubleColumnReader(mut column) = reader.get_column_reader(index)? else {
+            return Err(ColumnsError::NotDouble(self.names[index].clone()));
+        };
+        column.skip_records(rows.start)?;
+        let mut values = Vec::with_capacity(rows.len());
+        while values.len() < rows.len() {
+            let (records, _, _) =
+                column.read_records(rows.len() - values.len(), None, None, &mut values)?;
+            if records == 0 {
+                break;
+            }
+        }
+        Ok(values)
+    }
+
+    /// Calls `each` with the rows of the columns `indices` that lie in `rows` (clamped to the
+    /// table), one row group at a time, decoding only the row groups the rows touch; stops
+    /// early when `each` returns false.
+    fn for_each_group(
+        &self,
+        indices: &[usize],
+        rows: Range<usize>,
+        mut each: impl FnMut(&[Vec<f64>]) -> bool,
+    ) -> Result<(), ColumnsError> {
+        let total = self.rows();
+        let (lo, hi) = (rows.start.min(total), rows.end.min(total));
+        let file = Arc::new(File::open(&self.path)?);
+        let props: ReaderPropertiesPtr = Arc::new(ReaderProperties::builder().build());
+        let mut group_start = 0;
+        for (g, rg) in self.meta.row_groups().iter().enumerate() {
+            let n = rg.num_rows().max(0) as usize;
+            let (from, to) = (lo.max(group_start), hi.min(group_start + n));
+            if from < to {
+                let local = from - group_start..to - group_start;
+                let columns = indices
+                    .iter()
+                    .map(|&i| self.read_chunk(&file, &props, g, i, local.clone()))
+                    .collect::<Result<Vec<_>, _>>()?;
+                if !each(&columns) {
+                    break;
+                }
+            }
+            group_start += n;
+            if group_start >= hi {
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// The axis column `axis` (reads three values).
@@ -294,53 +403,16 @@ impl TableFile {
         rows: Range<usize>,
         mut each: impl FnMut(&[f64], &[f64]),
     ) -> Result<(), ColumnsError> {
-        let total = self.rows();
-        let (lo, hi) = (rows.start.min(total), rows.end.min(total));
         let (ia, ic) = (self.index_of(axis)?, self.index_of(column)?);
-        if lo >= hi {
-            return Ok(());
-        }
-        // The row groups holding [lo, hi), and the rows wanted inside them.
-        let mut groups = Vec::new();
-        let mut group_start = 0;
-        let mut first_start = None;
-        for (g, rg) in self.meta.metadata().row_groups().iter().enumerate() {
-            let n = rg.num_rows().max(0) as usize;
-            if group_start < hi && group_start + n > lo {
-                groups.push(g);
-                first_start.get_or_insert(group_start);
-            }
-            group_start += n;
-        }
-        let skip = lo - first_start.unwrap_or(lo);
-        let selection =
-            RowSelection::from(vec![RowSelector::skip(skip), RowSelector::select(hi - lo)]);
-        let builder = self.builder()?;
-        let mask = ProjectionMask::roots(builder.parquet_schema(), [ia, ic]);
-        let reader = builder
-            .with_projection(mask)
-            .with_row_groups(groups)
-            .with_row_selection(selection)
-            .with_batch_size(ROWS_PER_GROUP)
-            .build()?;
-        // Projected columns come in file order.
-        let (pa, pc) = match ia.cmp(&ic) {
-            std::cmp::Ordering::Equal => (0, 0),
-            std::cmp::Ordering::Less => (0, 1),
-            std::cmp::Ordering::Greater => (1, 0),
-        };
-        for batch in reader {
-            let batch = batch?;
-            each(
-                floats(batch.column(pa))?.values(),
-                floats(batch.column(pc))?.values(),
-            );
-        }
-        Ok(())
+        self.for_each_group(&[ia, ic], rows, |columns| {
+            each(&columns[0], &columns[1]);
+            true
+        })
     }
 
-    /// Calls `each` with consecutive batches (about [`ROWS_PER_GROUP`] rows) of the columns
-    /// `names` (in that order); stops early when `each` returns false.
+    /// Calls `each` with consecutive batches (a row group, [`ROWS_PER_GROUP`] rows in the
+    /// files written here) of the columns `names` (in that order); stops early when `each`
+    /// returns false.
     pub fn for_each_batch(
         &self,
         names: &[String],
@@ -350,41 +422,11 @@ impl TableFile {
             .iter()
             .map(|n| self.index_of(n))
             .collect::<Result<Vec<_>, _>>()?;
-        let builder = self.builder()?;
-        let mask = ProjectionMask::roots(builder.parquet_schema(), indices.iter().copied());
-        let reader = builder
-            .with_projection(mask)
-            .with_batch_size(ROWS_PER_GROUP)
-            .build()?;
-        for batch in reader {
-            let batch = batch?;
-            let columns = names
-                .iter()
-                .map(|n| {
-                    let array = batch
-                        .column_by_name(n)
-                        .ok_or_else(|| ColumnsError::NoColumn(n.clone()))?;
-                    Ok(floats(array)?.values().as_ref())
-                })
-                .collect::<Result<Vec<&[f64]>, ColumnsError>>()?;
-            if !each(&columns) {
-                break;
-            }
-        }
-        Ok(())
-    }
-}
-
-fn floats(array: &ArrayRef) -> Result<&Float64Array, ColumnsError> {
-    array
-        .as_any()
-        .downcast_ref::<Float64Array>()
-        .ok_or_else(|| {
-            ColumnsError::Arrow(arrow_schema::ArrowError::CastError(format!(
-                "expected DOUBLE, found {}",
-                array.data_type()
-            )))
+        self.for_each_group(&indices, 0..self.rows(), |columns| {
+            let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+            each(&slices)
         })
+    }
 }
 
 #[cfg(test)]
@@ -423,12 +465,7 @@ mod tests {
         };
         write(&path, table, vec![("k".into(), "v".into())]);
         let file = TableFile::open(&path).unwrap();
-        let chunks = file
-            .meta
-            .metadata()
-            .row_groups()
-            .iter()
-            .flat_map(|g| g.columns());
+        let chunks = file.meta.row_groups().iter().flat_map(|g| g.columns());
         assert!(chunks.into_iter().all(|c| c.compression() == compression));
         assert_eq!(file.key_value("k").as_deref(), Some("v"));
         assert_eq!(file.rows(), n);
@@ -478,5 +515,54 @@ mod tests {
             write_compressed(table, metadata, Vec::new, file, zstd()).unwrap();
         }
         reads_back_exactly(write, zstd());
+    }
+
+    /// Files that the earlier writer (parquet's `ArrowWriter`, until 2026-12-24) left in the
+    /// artifact directories: zstd level 1 across three row groups, and uncompressed. Made by
+    /// that writer (`server/tests/fixtures/`): 8 202 and 100 rows of `time_s` = i / 8, `x1` =
+    /// -i and `accel_phi_3` = i mod 7, the units in Arrow field metadata only.
+    #[test]
+    fn files_of_the_arrow_writer_read_back_exactly_with_their_units() {
+        let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+        for (name, n) in [
+            ("arrow-zstd.parquet", 2 * ROWS_PER_GROUP + 10),
+            ("arrow-plain.parquet", 100),
+        ] {
+            let file = TableFile::open(&fixtures.join(name)).unwrap();
+            assert_eq!(file.rows(), n, "{name}");
+            assert_eq!(file.names(), ["time_s", "accel_phi_3", "x1"], "{name}");
+            assert_eq!(file.key_value(UNITS_KEY), None, "{name}");
+            assert_eq!(
+                file.key_value("rattle.sample_rate_hz").as_deref(),
+                Some("8")
+            );
+            let units = ["time_s", "x1", "accel_phi_3"].map(|c| file.unit(c));
+            assert_eq!(
+                units,
+                [Some("s"), Some("m"), Some("rad/s^2")].map(|u| u.map(String::from))
+            );
+            let a = file.axis("time_s").unwrap();
+            assert_eq!(
+                (a.count, a.first, a.last, a.step),
+                (n, 0.0, (n - 1) as f64 / 8.0, 0.125)
+            );
+            let lo = n / 2 - 3;
+            let w = file.read_window("time_s", "x1", lo..n).unwrap();
+            let expected: Vec<f64> = (lo..n).map(|i| -(i as f64)).collect();
+            assert_eq!((w.first, &w.values), (lo, &expected), "{name}");
+            let mut rows = 0;
+            file.for_each_batch(&["accel_phi_3".to_string()], |cols| {
+                assert!(
+                    cols[0]
+                        .iter()
+                        .enumerate()
+                        .all(|(k, v)| *v == ((rows + k) % 7) as f64)
+                );
+                rows += cols[0].len();
+                true
+            })
+            .unwrap();
+            assert_eq!(rows, n, "{name}");
+        }
     }
 }

@@ -5,7 +5,6 @@
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
-use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
@@ -19,12 +18,13 @@ pub fn rattle() -> Command {
     command
 }
 
-/// A new empty directory for one test (`tag` and `name` in its name, with this process's id).
-pub fn temp_dir(tag: &str, name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rattle-{tag}-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A new empty directory for one test (`tag` and `name` in its name), removed with what it
+/// holds when dropped, whether the test passed or not.
+pub fn temp_dir(tag: &str, name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("rattle-{tag}-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 /// A `rattle` process, killed (SIGKILL) and reaped when dropped.

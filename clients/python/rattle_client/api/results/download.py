@@ -88,8 +88,9 @@ def sync_detailed(
 ) -> Response[Problem | str]:
     """The bulk data of the result, as the files themselves or as CSV.
 
-     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the unit in each
-      field's metadata, the summary JSON in the file metadata `rattle.summary`;
+     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the units in the
+      file metadata `rattle.units` (a JSON object from column to unit), the summary JSON in
+      the file metadata `rattle.summary`;
     - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
     - `time-histories.csv`, `spectra.csv`: the same tables as CSV (header line, one row per
       sample or bin), streamed; `?channels=a,b` selects channels in that order.
@@ -129,8 +130,9 @@ def sync(
 ) -> Problem | str | None:
     """The bulk data of the result, as the files themselves or as CSV.
 
-     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the unit in each
-      field's metadata, the summary JSON in the file metadata `rattle.summary`;
+     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the units in the
+      file metadata `rattle.units` (a JSON object from column to unit), the summary JSON in
+      the file metadata `rattle.summary`;
     - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
     - `time-histories.csv`, `spectra.csv`: the same tables as CSV (header line, one row per
       sample or bin), streamed; `?channels=a,b` selects channels in that order.
@@ -165,8 +167,9 @@ async def asyncio_detailed(
 ) -> Response[Problem | str]:
     """The bulk data of the result, as the files themselves or as CSV.
 
-     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the unit in each
-      field's metadata, the summary JSON in the file metadata `rattle.summary`;
+     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the units in the
+      file metadata `rattle.units` (a JSON object from column to unit), the summary JSON in
+      the file metadata `rattle.summary`;
     - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
     - `time-histories.csv`, `spectra.csv`: the same tables as CSV (header line, one row per
       sample or bin), streamed; `?channels=a,b` selects channels in that order.
@@ -204,8 +207,9 @@ async def asyncio(
 ) -> Problem | str | None:
     """The bulk data of the result, as the files themselves or as CSV.
 
-     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the unit in each
-      field's metadata, the summary JSON in the file metadata `rattle.summary`;
+     - `time-histories.parquet`: `time_s` and a `DOUBLE` column per channel, the units in the
+      file metadata `rattle.units` (a JSON object from column to unit), the summary JSON in
+      the file metadata `rattle.summary`;
     - `spectra.parquet`: `frequency_hz` and every spectrum at full resolution;
     - `time-histories.csv`, `spectra.csv`: the same tables as CSV (header line, one row per
       sample or bin), streamed; `?channels=a,b` selects channels in that order.
