@@ -70,8 +70,15 @@ pub struct Table<'a> {
     pub channels: &'a BTreeMap<String, Vec<f64>>,
     /// Unit per channel (missing: none).
     pub units: &'a BTreeMap<String, String>,
-    /// Unit of the axis.
-    pub axis_unit: &'a str,
+}
+
+/// The unit of an axis column: `time_s` in s, `frequency_hz` in Hz.
+fn axis_unit(name: &str) -> Option<&'static str> {
+    match name {
+        "time_s" => Some("s"),
+        "frequency_hz" => Some("Hz"),
+        _ => None,
+    }
 }
 
 impl Table<'_> {
@@ -85,21 +92,22 @@ impl Table<'_> {
     }
 
     /// The `rattle.units` entry: every column's unit (an empty string for none).
-    fn units_entry(&self) -> Result<KeyValue, ColumnsError> {
-        let units: BTreeMap<&str, &str> = self
+    fn units_entry(&self) -> KeyValue {
+        let units: serde_json::Map<String, serde_json::Value> = self
             .columns()
             .map(|(name, _)| {
                 let unit = if name == self.axis_name {
-                    self.axis_unit
+                    axis_unit(name).unwrap_or_default()
                 } else {
                     self.units.get(name).map_or("", String::as_str)
                 };
-                (name, unit)
+                (name.to_string(), unit.into())
             })
             .collect();
-        let json = serde_json::to_string(&units)
-            .map_err(|e| ParquetError::General(format!("units: {e}")))?;
-        Ok(KeyValue::new(UNITS_KEY.to_string(), json))
+        KeyValue::new(
+            UNITS_KEY.to_string(),
+            serde_json::Value::from(units).to_string(),
+        )
     }
 }
 
@@ -140,7 +148,7 @@ fn write_compressed<W: Write + Send>(
         .into_iter()
         .map(|(k, v)| KeyValue::new(k, v))
         .collect();
-    key_values.push(table.units_entry()?);
+    key_values.push(table.units_entry());
     let props = WriterProperties::builder()
         .set_compression(compression)
         .set_dictionary_enabled(false)
@@ -279,12 +287,9 @@ impl TableFile {
     pub fn unit(&self, column: &str) -> Option<String> {
         match &self.units {
             Some(units) => units.get(column).cloned(),
-            None => match column {
-                "time_s" => Some("s"),
-                "frequency_hz" => Some("Hz"),
-                name => model::simulate::channel_unit(name),
-            }
-            .map(str::to_string),
+            None => axis_unit(column)
+                .or_else(|| model::simulate::channel_unit(column))
+                .map(str::to_string),
         }
     }
 
@@ -295,7 +300,8 @@ impl TableFile {
             .ok_or_else(|| ColumnsError::NoColumn(name.to_string()))
     }
 
-    /// The rows `skip..skip + take` of column `index` in row group `group` of `file`.
+    /// The rows `rows` (counted from the group's first) of column `index` in row group
+    /// `group` of `file`.
     fn read_chunk(
         &self,
         file: &Arc<File>,
@@ -461,7 +467,6 @@ mod tests {
             axis: &axis,
             channels: &channels,
             units: &units,
-            axis_unit: "s",
         };
         write(&path, table, vec![("k".into(), "v".into())]);
         let file = TableFile::open(&path).unwrap();

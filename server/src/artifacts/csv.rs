@@ -119,7 +119,6 @@ mod tests {
             axis: &axis,
             channels: &channels,
             units: &BTreeMap::new(),
-            axis_unit: "s",
         };
         columns::write_file(&path, table, vec![]).unwrap();
         let cols = vec!["time_s".to_string(), "a,b".to_string()];

@@ -253,7 +253,6 @@ pub fn write_tables<T: Send>(
                     axis: &data.spectra.frequency_hz,
                     channels: &data.spectra.channels,
                     units: &th.units,
-                    axis_unit: "Hz",
                 },
                 file_metadata(data),
             )?;
@@ -266,7 +265,6 @@ pub fn write_tables<T: Send>(
                 axis: &th.time_s,
                 channels: &th.channels,
                 units: &th.units,
-                axis_unit: "s",
             },
             file_metadata(data),
             // Without a summary (its thread failed) the file is not used: that error wins.
