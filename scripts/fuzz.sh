@@ -12,6 +12,7 @@
 # names the rule of validation it stands for.
 #
 #   bash scripts/fuzz.sh [SECONDS]     # default 60; builds target/debug/rattle (or RATTLE_BIN)
+#   bash scripts/fuzz.sh --install     # only installs schemathesis (scripts/test.sh, early)
 #
 # The default binary is the test build (the dev profile, optimised, with debug assertions and
 # overflow checks: a panic they raise is a 5xx the fuzzer reports), so that the test command
@@ -30,6 +31,7 @@ if ! schemathesis --version 2>/dev/null | grep -q "$version"; then
   python3 -m pip install --quiet "schemathesis==$version" 2>/dev/null \
     || python3 -m pip install --quiet --break-system-packages "schemathesis==$version"
 fi
+[ "$seconds" = --install ] && exit 0
 if [ -z "${RATTLE_BIN:-}" ]; then  # the current code, not a stale binary
   (cd "$root" && cargo build --quiet -p rattle-server --bin rattle)
 fi

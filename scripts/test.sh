@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
 # All checks and tests of the project, as CI runs them. Installs what a fresh machine lacks
-# (Debian's chromium and postgresql, the npm packages from their lockfiles, pyarrow from PyPI).
+# (Debian's chromium and postgresql, the npm packages from their lockfiles, pyarrow and
+# schemathesis from PyPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The Parquet read-back test (server/tests/cli.rs) reads files with pyarrow.
-scripts/ensure-packages.sh python3 python3-pip
-if ! python3 -c 'import pyarrow' 2>/dev/null; then
-  echo "tests: installing pyarrow with pip"
-  python3 -m pip install --quiet pyarrow 2>/dev/null \
-    || python3 -m pip install --quiet --break-system-packages pyarrow
-fi
 cargo fmt --all -- --check
 logs="$(mktemp -d)"
 trap 'rm -rf "$logs"' EXIT
-# The system packages of the later stages install while the workspace compiles (on a fresh
-# machine apt-get takes a minute or more, mostly waiting on the network and the disk).
-scripts/ensure-packages.sh chromium postgresql nodejs npm > "$logs/packages" 2>&1 &
+# What the later stages need installs while the workspace compiles (on a fresh machine
+# apt-get takes a minute or more, and pip tens of seconds, mostly waiting on the network and
+# the disk): the system packages, pyarrow (the Parquet read-back test, server/tests/cli.rs,
+# reads files with it) and schemathesis (the fuzzer).
+(
+  set -e
+  scripts/ensure-packages.sh python3 python3-pip chromium postgresql nodejs npm
+  if ! python3 -c 'import pyarrow' 2>/dev/null; then
+    echo "tests: installing pyarrow with pip"
+    python3 -m pip install --quiet pyarrow 2>/dev/null \
+      || python3 -m pip install --quiet --break-system-packages pyarrow
+  fi
+  bash scripts/fuzz.sh --install
+) > "$logs/packages" 2>&1 &
 packages=$!
 # Clippy lints the workspace's crates while the test build compiles them: clippy-driver (a
 # full rustc with the lints) is the workspace's compiler, and CLIPPY_ARGS is how `cargo
@@ -40,7 +45,7 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 cargo test --workspace --all-targets --no-run
-wait "$packages" || { cat "$logs/packages"; echo "tests: installing the system packages failed"; exit 1; }
+wait "$packages" || { cat "$logs/packages"; echo "tests: installing the packages failed"; exit 1; }
 cat "$logs/packages"
 # Every later stage reuses that build. Cargo unifies the features of the shared dependencies
 # over the packages it builds, so `-p` (one package) instead of `--workspace` selects other

@@ -55,8 +55,8 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
     variant(reference, 'tight backlash', (c) => { for (const p of Object.values(c.gear_pairs)) p.backlash_um *= 0.5; }),
     variant(reference, 'faster idle', (c) => { c.excitation.mean_speed_rpm += 100; }),
   ];
-  const runs = [];
-  for (const c of configs) runs.push(await runToEnd(context.request, base, c));
+  // submitted together: the server runs them side by side
+  const runs = await Promise.all(configs.map((c) => runToEnd(context.request, base, c)));
   const names = configs.map((c) => c.name);
 
   const asked = [];
@@ -235,8 +235,10 @@ test('compare three runs by name, difference table, PNG and SVG export, printabl
   await page.click('#compare-add');
   await page.waitForFunction(() => /already/.test(document.getElementById('compare-status').textContent));
   // a duplicated name and an empty one are told apart by the short id, and the page says so
-  const twin = await runToEnd(context.request, base, variant(reference, 'baseline', (c) => { c.excitation.mean_speed_rpm += 50; }));
-  const nameless = await runToEnd(context.request, base, variant(reference, '', (c) => { c.excitation.mean_speed_rpm -= 50; }));
+  const [twin, nameless] = await Promise.all([
+    runToEnd(context.request, base, variant(reference, 'baseline', (c) => { c.excitation.mean_speed_rpm += 50; })),
+    runToEnd(context.request, base, variant(reference, '', (c) => { c.excitation.mean_speed_rpm -= 50; })),
+  ]);
   for (const r of [twin, nameless]) {
     const before = await page.locator('#compare-list li').count();
     await page.fill('#compare-link', r.id);

@@ -37,7 +37,12 @@ export function startServer(args = []) {
     if (server.exitCode === null) {
       server.removeAllListeners('exit');
       server.kill('SIGTERM');
-      await new Promise((r) => { server.on('exit', r); setTimeout(r, 5000); });
+      // (the timer is cleared on exit: a pending timer would keep the test file's process
+      // alive for its whole 5 s after the last test)
+      await new Promise((r) => {
+        const timer = setTimeout(r, 5000);
+        server.on('exit', () => { clearTimeout(timer); r(); });
+      });
     }
     rmSync(tmp, { recursive: true, force: true });
   };
