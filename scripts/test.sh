@@ -44,7 +44,11 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # four at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
-cargo test --workspace --all-targets --no-run
+# The targets of `--all-targets` in two selections: `cargo test --workspace` below builds the
+# examples as programs, and `--all-targets` would build them as tests first and then again
+# (3-4 s); the benchmark is built as a test (it is linted, and not run).
+cargo test --workspace --no-run
+cargo test --workspace --benches --no-run
 wait "$packages" || { cat "$logs/packages"; echo "tests: installing the packages failed"; exit 1; }
 cat "$logs/packages"
 # Every later stage reuses that build. Cargo unifies the features of the shared dependencies
