@@ -300,23 +300,14 @@ impl TableFile {
             .ok_or_else(|| ColumnsError::NoColumn(name.to_string()))
     }
 
-    /// The rows `rows` (counted from the group's first) of column `index` in row group
-    /// `group` of `file`.
+    /// The rows `rows` (counted from the group's first) of column `index` of a row group.
     fn read_chunk(
         &self,
-        file: &Arc<File>,
-        props: &ReaderPropertiesPtr,
-        group: usize,
+        group: &SerializedRowGroupReader<'_, File>,
         index: usize,
         rows: Range<usize>,
     ) -> Result<Vec<f64>, ColumnsError> {
-        let reader = SerializedRowGroupReader::new(
-            Arc::clone(file),
-            self.meta.row_group(group),
-            None,
-            Arc::clone(props),
-        )?;
-        let ColumnReader::DoubleColumnReader(mut column) = reader.get_column_reader(index)? else {
+        let ColumnReader::DoubleColumnReader(mut column) = group.get_column_reader(index)? else {
             return Err(ColumnsError::NotDouble(self.names[index].clone()));
         };
         column.skip_records(rows.start)?;
@@ -345,14 +336,16 @@ impl TableFile {
         let file = Arc::new(File::open(&self.path)?);
         let props: ReaderPropertiesPtr = Arc::new(ReaderProperties::builder().build());
         let mut group_start = 0;
-        for (g, rg) in self.meta.row_groups().iter().enumerate() {
+        for rg in self.meta.row_groups() {
             let n = rg.num_rows().max(0) as usize;
             let (from, to) = (lo.max(group_start), hi.min(group_start + n));
             if from < to {
                 let local = from - group_start..to - group_start;
+                let group =
+                    SerializedRowGroupReader::new(Arc::clone(&file), rg, None, Arc::clone(&props))?;
                 let columns = indices
                     .iter()
-                    .map(|&i| self.read_chunk(&file, &props, g, i, local.clone()))
+                    .map(|&i| self.read_chunk(&group, i, local.clone()))
                     .collect::<Result<Vec<_>, _>>()?;
                 if !each(&columns) {
                     break;
