@@ -68,13 +68,12 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
 ) > "$logs/service" 2>&1 &
 service=$!
 cargo_status=0
-# The tests; the same API suite against PostgreSQL and the servers-and-workers tests (issue
-# 12) beside a throwaway cluster; the full-run statistics against the reference ensemble (71
-# full runs, ignored by default).
+# The tests (the full-run statistics against the stored reference ensemble among them); the
+# same API suite against PostgreSQL and the servers-and-workers tests (issue 12) beside a
+# throwaway cluster.
 cargo test --workspace \
   && scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
     && cargo test --workspace --test workers -- --ignored' \
-  && cargo test --workspace --test ensemble -- --ignored \
   || cargo_status=$?
 service_status=0
 wait "$service" || service_status=$?

@@ -6,10 +6,16 @@
 //! ensemble: 64 members of Dormand-Prince at tol 1e-8 (100 x tighter than the default, 30 x
 //! more accurate over the first 20 ms: `docs/performance.md`), each from its own start.
 //!
-//! **Ignored by default** (71 full runs: about 45 s on two cores in the test build, whose
-//! workspace and dependencies are optimised at level 1); `scripts/test.sh` runs it
-//! with `cargo test --workspace --test ensemble -- --ignored`, the binary the workspace's test
-//! build has compiled (a release build of its own cost about 1 m 45 s on a clean clone).
+//! **The reference members are stored** (`tests/fixtures/reference_ensemble.json`, their 61
+//! statistics each), and two of them are run again on every test: the run is bit-for-bit
+//! reproducible (`tests/reproducible.rs`) and chaotic, so any change to the physics, the
+//! integrator or the statistics moves the two members' statistics by far more than the 1e-12
+//! allowed here, and the test then fails and says how to store the ensemble again:
+//! `RATTLE_UPDATE_ENSEMBLE=1 cargo test --workspace --test ensemble` (the 64 members, about
+//! 40 s on two cores in the test build). So the check still rests on the current model
+//! alone, for 2 reference runs instead of 64 (decision in `docs/performance.md`, "Test time").
+//! The allowance of 1e-12 is for the spectral peaks' last bits, which depend on the
+//! processor's FFT kernels (`model/src/math.rs`); the time histories do not.
 //!
 //! What is asserted, and why it is not the issue's bar word for word. Issue 4 asks for every
 //! statistic of a default run inside the range of the reference ensemble. A run that is
@@ -34,6 +40,7 @@
 
 use model::ensemble::{self, RunStatistics};
 use model::reference_gearbox;
+use serde::{Deserialize, Serialize};
 
 const REFERENCE_MEMBERS: usize = 64;
 const DEFAULT_MEMBERS: usize = 6;
@@ -42,20 +49,112 @@ const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// Largest number of (run, statistic) pairs outside the reference range, as a multiple of an
 /// exact integrator's average 2 / (n + 1) of the pairs (module docs).
 const MAX_OUTSIDE_RATIO: f64 = 2.5;
+/// The stored reference ensemble, and the environment variable that stores it again.
+const STORED: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/fixtures/reference_ensemble.json"
+);
+const UPDATE: &str = "RATTLE_UPDATE_ENSEMBLE";
+/// The reference members run again on every test, to show the stored ones are current.
+const RERUN_MEMBERS: [usize; 2] = [0, REFERENCE_MEMBERS - 1];
+/// Largest relative difference between a rerun member's statistic and the stored one.
+const RERUN_TOLERANCE: f64 = 1e-12;
+
+/// The reference ensemble as stored: the statistics' names once, then each member's values
+/// in that order (`null` for a statistic a run does not have, such as a peak that is absent).
+#[derive(Serialize, Deserialize)]
+struct StoredEnsemble {
+    tolerance: f64,
+    statistics: Vec<String>,
+    members: Vec<Vec<Option<f64>>>,
+}
+
+impl StoredEnsemble {
+    fn from_runs(runs: &[RunStatistics]) -> Self {
+        StoredEnsemble {
+            tolerance: REFERENCE_TOLERANCE,
+            statistics: runs[0].iter().map(|(name, _)| name.clone()).collect(),
+            members: runs
+                .iter()
+                .map(|r| r.iter().map(|&(_, v)| v.is_finite().then_some(v)).collect())
+                .collect(),
+        }
+    }
+
+    fn runs(&self) -> Vec<RunStatistics> {
+        self.members
+            .iter()
+            .map(|values| {
+                self.statistics
+                    .iter()
+                    .cloned()
+                    .zip(values.iter().map(|v| v.unwrap_or(f64::NAN)))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// The stored reference ensemble; with `RATTLE_UPDATE_ENSEMBLE=1`, its members are run and
+/// stored first.
+fn reference_ensemble(gearbox: &model::Gearbox) -> Vec<RunStatistics> {
+    if std::env::var_os(UPDATE).is_some_and(|v| v == "1") {
+        let cases: Vec<(f64, Option<usize>)> = (0..REFERENCE_MEMBERS)
+            .map(|j| (REFERENCE_TOLERANCE, Some(j)))
+            .collect();
+        let runs = ensemble::run_many(gearbox, &cases).expect("every reference run completes");
+        let json = serde_json::to_string_pretty(&StoredEnsemble::from_runs(&runs)).unwrap();
+        std::fs::write(STORED, json + "\n").expect("the fixture is writable");
+        println!("stored {REFERENCE_MEMBERS} reference members in {STORED}");
+    }
+    let text = std::fs::read_to_string(STORED).unwrap_or_else(|e| {
+        panic!("{STORED}: {e}; store the reference ensemble with {UPDATE}=1 (module docs)")
+    });
+    let stored: StoredEnsemble = serde_json::from_str(&text).expect("the fixture parses");
+    assert_eq!(stored.tolerance, REFERENCE_TOLERANCE, "{STORED}: tolerance");
+    assert_eq!(stored.members.len(), REFERENCE_MEMBERS, "{STORED}: members");
+    stored.runs()
+}
+
+/// Fails, naming the first statistic that moved, unless `rerun` (member `j` run now) has the
+/// stored member's statistics.
+fn assert_current(j: usize, rerun: &RunStatistics, stored: &RunStatistics) {
+    assert_eq!(
+        rerun.len(),
+        stored.len(),
+        "member {j}: number of statistics"
+    );
+    for ((name, now), (stored_name, then)) in rerun.iter().zip(stored) {
+        assert_eq!(name, stored_name, "member {j}: statistic names");
+        let same = (now.is_nan() && then.is_nan())
+            || (now - then).abs() <= RERUN_TOLERANCE * now.abs().max(then.abs());
+        assert!(
+            same,
+            "the stored reference ensemble is not the current model's: member {j}'s {name} is \
+             {now:e} now, {then:e} stored. If the change to the model is meant, store the \
+             ensemble again: {UPDATE}=1 cargo test --workspace --test ensemble"
+        );
+    }
+}
 
 #[test]
-#[ignore = "71 full runs, about 45 s: scripts/test.sh runs it with --ignored"]
 fn full_run_statistics_of_the_default_integrator_match_the_reference_ensemble() {
     let gearbox = reference_gearbox();
     assert_eq!(gearbox.config().simulation.tolerance, DEFAULT_TOLERANCE);
+    let reference = reference_ensemble(&gearbox);
     // Default members are numbered apart from the reference members: their own starts.
-    let cases: Vec<(f64, Option<usize>)> = (0..REFERENCE_MEMBERS)
-        .map(|j| (REFERENCE_TOLERANCE, Some(j)))
+    let cases: Vec<(f64, Option<usize>)> = RERUN_MEMBERS
+        .iter()
+        .map(|&j| (REFERENCE_TOLERANCE, Some(j)))
         .chain([(DEFAULT_TOLERANCE, None)])
         .chain((0..DEFAULT_MEMBERS).map(|j| (DEFAULT_TOLERANCE, Some(100_000 + j))))
         .collect();
     let runs = ensemble::run_many(&gearbox, &cases).expect("every run completes");
-    let (reference, defaults) = runs.split_at(REFERENCE_MEMBERS);
+    let (reruns, defaults) = runs.split_at(RERUN_MEMBERS.len());
+    for (&j, rerun) in RERUN_MEMBERS.iter().zip(reruns) {
+        assert_current(j, rerun, &reference[j]);
+    }
+    let reference = &reference[..];
     let statistics = defaults[0].len();
     assert_eq!(statistics, 61, "7 gears x 7 + 4 coordinates x 3");
 
@@ -143,7 +242,7 @@ fn full_run_statistics_of_the_default_integrator_match_the_reference_ensemble() 
         "ensemble means disagree: {failures:#?}"
     );
     // Every gear rattles in every run (the reference gearbox's design point).
-    for r in &runs {
+    for r in reference.iter().chain(defaults) {
         for (name, v) in r {
             if name.contains("impacts/cycle") {
                 assert!(*v > 0.0, "{name}");
