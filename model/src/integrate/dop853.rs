@@ -181,6 +181,45 @@ const A16: [(usize, f64); 8] = [
     (14, 2.9475147891527723389556272149e0),
     (15, -9.15095847217987001081870187138e0),
 ];
+/// The coefficients of the pair as its order conditions read them (`model/tests/modules`).
+pub struct Tableau {
+    /// The nodes c_1 .. c_16.
+    pub nodes: &'static [f64; 16],
+    /// The stages' rows, 1-based: (i, the non-zero (j, a_ij)) for stages 2-12 and 14-16
+    /// (stage 13 is the new state, whose row is `b`).
+    pub rows: [(usize, &'static [(usize, f64)]); 14],
+    /// The weights of the 8th-order solution.
+    pub b: &'static [(usize, f64)],
+    /// The weights of the 3rd-order solution of the first error estimate.
+    pub bhh: &'static [(usize, f64)],
+    /// The weights of the 5th-order error estimate.
+    pub er: &'static [(usize, f64)],
+}
+
+/// The pair's coefficients (above).
+pub const TABLEAU: Tableau = Tableau {
+    nodes: &C,
+    rows: [
+        (2, &A2),
+        (3, &A3),
+        (4, &A4),
+        (5, &A5),
+        (6, &A6),
+        (7, &A7),
+        (8, &A8),
+        (9, &A9),
+        (10, &A10),
+        (11, &A11),
+        (12, &A12),
+        (14, &A14),
+        (15, &A15),
+        (16, &A16),
+    ],
+    b: &B,
+    bhh: &BHH,
+    er: &ER,
+};
+
 /// The weights d of the coefficients r4..r7 of the continuous extension, over the stages
 /// 1, 6..16 (the stages 2..5 do not enter).
 const D_STAGES: [usize; 12] = [1, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16];
@@ -333,70 +372,6 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         Dense::Septic {
             q: &self.0.r.0,
             v: &self.0.r.1,
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The stages' rows, 1-based: stage i has the coefficients A[i].
-    fn rows() -> Vec<(usize, &'static [(usize, f64)])> {
-        vec![
-            (2, &A2[..]),
-            (3, &A3),
-            (4, &A4),
-            (5, &A5),
-            (6, &A6),
-            (7, &A7),
-            (8, &A8),
-            (9, &A9),
-            (10, &A10),
-            (11, &A11),
-            (12, &A12),
-            (14, &A14),
-            (15, &A15),
-            (16, &A16),
-        ]
-    }
-
-    #[test]
-    fn each_stage_sits_at_its_node() {
-        // sum_j a_ij = c_i (stage 13 is the new state: its row is b, its node 1).
-        for (i, row) in rows() {
-            let sum: f64 = row.iter().map(|&(_, a)| a).sum();
-            assert!(
-                (sum - C[i - 1]).abs() < 1e-13,
-                "stage {i}: {sum} vs {}",
-                C[i - 1]
-            );
-        }
-    }
-
-    #[test]
-    fn the_weights_integrate_polynomials_to_the_methods_orders() {
-        // Quadrature conditions sum_i w_i c_i^k = 1 / (k + 1): b for k <= 7 (8th order),
-        // the 3rd-order weights BHH for k <= 2, and the 5th-order error weights ER (b minus
-        // the 5th-order weights) give 0 for k <= 4.
-        let node = |j: usize| if j == 13 { 1.0 } else { C[j - 1] };
-        let moment = |w: &[(usize, f64)], k: i32| -> f64 {
-            w.iter().map(|&(j, x)| x * node(j).powi(k)).sum()
-        };
-        for k in 0..=7 {
-            let m = moment(&B, k);
-            assert!((m - 1.0 / f64::from(k + 1)).abs() < 1e-13, "b, c^{k}: {m}");
-        }
-        for k in 0..=2 {
-            let m = moment(&BHH, k);
-            assert!(
-                (m - 1.0 / f64::from(k + 1)).abs() < 1e-13,
-                "bhh, c^{k}: {m}"
-            );
-        }
-        for k in 0..=4 {
-            let m = moment(&ER, k);
-            assert!(m.abs() < 1e-12, "er, c^{k}: {m}");
         }
     }
 }
