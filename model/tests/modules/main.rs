@@ -17,3 +17,36 @@ mod resample;
 mod spectrum;
 mod timefreq;
 mod whole;
+
+/// The library is not compiled for its own tests (`[lib] test = false`), so a unit test
+/// written inside `model/src` would never run: each belongs in a file here.
+#[test]
+fn no_test_is_written_inside_the_library() {
+    fn rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).expect("model/src is readable") {
+            let path = entry.expect("a directory entry").path();
+            if path.is_dir() {
+                rust_files(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+    let mut files = Vec::new();
+    rust_files(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
+        &mut files,
+    );
+    assert!(files.len() > 20, "found {} files", files.len());
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        for marker in ["#[cfg(test)]", "#[test]"] {
+            assert!(
+                !text.contains(marker),
+                "{} has {marker}: the library's tests never run (model/Cargo.toml); put the \
+                 test in model/tests/modules",
+                file.display()
+            );
+        }
+    }
+}
