@@ -27,10 +27,7 @@ set -euo pipefail
 seconds="${1:-60}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 version=4.32.5
-if ! schemathesis --version 2>/dev/null | grep -q "$version"; then
-  python3 -m pip install --quiet "schemathesis==$version" 2>/dev/null \
-    || python3 -m pip install --quiet --break-system-packages "schemathesis==$version"
-fi
+"$root/scripts/ensure-python.sh" "schemathesis==$version"
 [ "$seconds" = --install ] && exit 0
 if [ -z "${RATTLE_BIN:-}" ]; then  # the current code, not a stale binary
   (cd "$root" && cargo build --quiet -p rattle-server --bin rattle)

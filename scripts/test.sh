@@ -10,16 +10,14 @@ trap 'rm -rf "$logs"' EXIT
 # What the later stages need installs while the workspace compiles (on a fresh machine
 # apt-get takes a minute or more, and pip tens of seconds, mostly waiting on the network and
 # the disk): the system packages, pyarrow (the Parquet read-back test, server/tests/cli.rs,
-# reads files with it) and schemathesis (the fuzzer).
+# reads files with it), schemathesis (the fuzzer), and openapi-python-client and pandas (the
+# Python client's check).
 (
   set -e
   scripts/ensure-packages.sh python3 python3-pip chromium postgresql nodejs npm
-  if ! python3 -c 'import pyarrow' 2>/dev/null; then
-    echo "tests: installing pyarrow with pip"
-    python3 -m pip install --quiet pyarrow 2>/dev/null \
-      || python3 -m pip install --quiet --break-system-packages pyarrow
-  fi
+  scripts/ensure-python.sh pyarrow
   bash scripts/fuzz.sh --install
+  bash clients/python/check.sh --install
 ) > "$logs/packages" 2>&1 &
 packages=$!
 # Clippy lints the workspace's crates while the test build compiles them: clippy-driver (a

@@ -5,16 +5,12 @@
 #
 #   bash clients/python/check.sh            # uses target/debug/rattle (RATTLE_BIN overrides)
 #   bash clients/python/check.sh --update   # regenerates the committed client
+#   bash clients/python/check.sh --install  # only installs the generator and pandas
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-generator=openapi-python-client==0.29.1
-pip_install() {
-  python3 -m pip install --quiet "$@" 2>/dev/null || python3 -m pip install --quiet --break-system-packages "$@"
-}
-command -v openapi-python-client >/dev/null && openapi-python-client --version | grep -q 0.29.1 \
-  || pip_install "$generator"
-python3 -c 'import pandas' 2>/dev/null || pip_install pandas
+"$root/scripts/ensure-python.sh" openapi-python-client==0.29.1 pandas
+[ "${1:-}" = --install ] && exit 0
 
 bin="${RATTLE_BIN:-$root/target/debug/rattle}"
 [ -x "$bin" ] || (cd "$root" && cargo build -p rattle-server --bin rattle)
