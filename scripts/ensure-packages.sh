@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
-# Installs those of the named Debian packages that the machine lacks, in one apt-get call.
-# A lock keeps the test command's stages, which run side by side, from calling apt-get at
+# Installs those of the named packages that the machine lacks, in one call: Debian's with
+# apt-get, or with --pip the PyPI packages (`name` or `name==version`) python3 lacks. A lock
+# keeps the test command's stages, which run side by side, from calling apt-get or pip at
 # the same time (dpkg refuses a second one).
 #
 #   scripts/ensure-packages.sh chromium postgresql nodejs npm
+#   scripts/ensure-packages.sh --pip pyarrow schemathesis==4.32.5
 #
 # What counts as present is what the scripts use: the chromium binary (CHROMIUM, default
 # /usr/bin/chromium), PostgreSQL's initdb, node, npm and python3 on the PATH, python3's pip
-# (Node.js or Python from elsewhere, NodeSource's or pyenv's say, is kept).
+# (Node.js or Python from elsewhere, NodeSource's or pyenv's say, is kept); a PyPI package
+# when its distribution is installed (importlib.metadata) at the version named, if one is.
+# pip installs into the user's or the system's environment, and where Debian marks the
+# system's Python as externally managed (PEP 668), with --break-system-packages (the
+# machines the tests run on are throwaway ones).
 set -euo pipefail
 present() {
   case "$1" in
@@ -20,13 +26,32 @@ present() {
     *) dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'ok installed' ;;
   esac
 }
-exec 9> "${TMPDIR:-/tmp}/rattle-apt.lock"
+present_pip() {
+  local name="${1%%==*}" version="" installed
+  [ "$name" = "$1" ] || version="${1#*==}"
+  installed="$(python3 -c 'import importlib.metadata as m, sys; print(m.version(sys.argv[1]))' \
+    "$name" 2>/dev/null)" || return 1
+  [ -z "$version" ] || [ "$installed" = "$version" ]
+}
+tool=apt
+if [ "${1:-}" = --pip ]; then
+  tool=pip
+  shift
+fi
+exec 9> "${TMPDIR:-/tmp}/rattle-$tool.lock"
 flock 9
 missing=()
 for package in "$@"; do
-  present "$package" || missing+=("$package")
+  if [ "$tool" = pip ]; then present_pip "$package"; else present "$package"; fi \
+    || missing+=("$package")
 done
 [ "${#missing[@]}" -eq 0 ] && exit 0
+if [ "$tool" = pip ]; then
+  echo "installing ${missing[*]} with pip"
+  python3 -m pip install --quiet "${missing[@]}" 2>/dev/null \
+    || python3 -m pip install --quiet --break-system-packages "${missing[@]}"
+  exit 0
+fi
 echo "installing Debian's ${missing[*]} with apt-get"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq

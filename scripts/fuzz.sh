@@ -27,7 +27,7 @@ set -euo pipefail
 seconds="${1:-60}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 version=4.32.5
-"$root/scripts/ensure-python.sh" "schemathesis==$version"
+"$root/scripts/ensure-packages.sh" --pip "schemathesis==$version"
 [ "$seconds" = --install ] && exit 0
 if [ -z "${RATTLE_BIN:-}" ]; then  # the current code, not a stale binary
   (cd "$root" && cargo build --quiet -p rattle-server --bin rattle)

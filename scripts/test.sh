@@ -15,7 +15,7 @@ trap 'rm -rf "$logs"' EXIT
 (
   set -e
   scripts/ensure-packages.sh python3 python3-pip chromium postgresql nodejs npm
-  scripts/ensure-python.sh pyarrow
+  scripts/ensure-packages.sh --pip pyarrow
   bash scripts/fuzz.sh --install
   bash clients/python/check.sh --install
 ) > "$logs/packages" 2>&1 &

@@ -9,7 +9,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-"$root/scripts/ensure-python.sh" openapi-python-client==0.29.1 pandas
+"$root/scripts/ensure-packages.sh" --pip openapi-python-client==0.29.1 pandas
 [ "${1:-}" = --install ] && exit 0
 
 bin="${RATTLE_BIN:-$root/target/debug/rattle}"
