@@ -49,11 +49,12 @@ const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// Largest number of (run, statistic) pairs outside the reference range, as a multiple of an
 /// exact integrator's average 2 / (n + 1) of the pairs (module docs).
 const MAX_OUTSIDE_RATIO: f64 = 2.5;
-/// The stored reference ensemble, and the environment variable that stores it again.
+/// The stored reference ensemble.
 const STORED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/fixtures/reference_ensemble.json"
 );
+/// The environment variable that, set to 1, runs the reference members and stores them.
 const UPDATE: &str = "RATTLE_UPDATE_ENSEMBLE";
 /// The reference members run again on every test, to show the stored ones are current.
 const RERUN_MEMBERS: [usize; 2] = [0, REFERENCE_MEMBERS - 1];

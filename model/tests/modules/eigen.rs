@@ -2,8 +2,7 @@
 
 use model::eigen::*;
 use model::math::powf;
-use nalgebra::{Matrix1, Matrix2, Matrix3, Vector2, Vector3};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix1, Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 

@@ -1,8 +1,7 @@
 //! The tests of `model::levels`.
 
 use model::levels::*;
-use model::math::cos;
-use model::math::{log10, powf};
+use model::math::{cos, log10, powf};
 use model::spectrum::spectra;
 use std::f64::consts::PI;
 
