@@ -319,10 +319,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         end: &mut Evaluation<N>,
     ) -> Trial<N> {
         self.0.k[0] = *k1;
-        let stages: [&[(usize, f64)]; 10] = [&A2, &A3, &A4, &A5, &A6, &A7, &A8, &A9, &A10, &A11];
-        for (i, a) in stages.into_iter().enumerate() {
+        // Stages 2..11 (1-based) from the tableau's rows; stage 12 is at the step's end.
+        for &(i, a) in &TABLEAU.rows[..10] {
             let y = self.combined(y0, dt, a);
-            self.0.k[i + 1] = rhs.stage(t + C[i + 1] * dt, &y);
+            self.0.k[i - 1] = rhs.stage(t + C[i - 1] * dt, &y);
         }
         let y12 = self.combined(y0, dt, &A12);
         self.0.k[11] = rhs.stage(t1, &y12);
@@ -349,9 +349,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         y0: &Pair<N>,
         trial: &Trial<N>,
     ) -> Dense<'_, N> {
-        for (i, a) in [(13, &A14[..]), (14, &A15[..]), (15, &A16[..])] {
+        // Stages 14..16 (1-based), the tableau's last three rows.
+        for &(i, a) in &TABLEAU.rows[11..] {
             let y = self.combined(y0, dt, a);
-            self.0.k[i] = rhs.stage(t + C[i] * dt, &y);
+            self.0.k[i - 1] = rhs.stage(t + C[i - 1] * dt, &y);
         }
         let (y1, k1, k13) = (&trial.y1, &self.0.k[0], &trial.k_end);
         let ydiff = (y1.0 - y0.0, y1.1 - y0.1);
