@@ -6,19 +6,29 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 logs="$(mktemp -d)"
-trap 'rm -rf "$logs"' EXIT
+# A stage's processes end with the script, also when it stops early (a failed compile).
+stop_tree() {
+  local child
+  for child in $(pgrep -P "$1" 2>/dev/null); do stop_tree "$child"; done
+  kill "$1" 2>/dev/null || true
+}
+trap 'for job in $(jobs -p); do stop_tree "$job"; done; rm -rf "$logs"' EXIT
 # What the later stages need installs while the workspace compiles (on a fresh machine
 # apt-get takes a minute or more, and pip tens of seconds, mostly waiting on the network and
 # the disk): the system packages, pyarrow (the Parquet read-back test, server/tests/cli.rs,
 # reads files with it), schemathesis (the fuzzer), and openapi-python-client and pandas (the
 # Python client's check).
-(
-  set -e
-  scripts/ensure-packages.sh python3 python3-pip chromium postgresql nodejs npm
-  scripts/ensure-packages.sh --pip pyarrow
-  bash scripts/fuzz.sh --install
-  bash clients/python/check.sh --install
-) > "$logs/packages" 2>&1 &
+# Its exit status goes to a file: the service's chain (below) waits for it there.
+{
+  (
+    set -e
+    scripts/ensure-packages.sh python3 python3-pip chromium postgresql nodejs npm
+    scripts/ensure-packages.sh --pip pyarrow
+    bash scripts/fuzz.sh --install
+    bash clients/python/check.sh --install
+  ) > "$logs/packages" 2>&1
+  echo $? > "$logs/packages.status"
+} &
 packages=$!
 # Clippy lints the workspace's crates while the test build compiles them: clippy-driver (a
 # full rustc with the lints) is the workspace's compiler, and CLIPPY_ARGS is how `cargo
@@ -42,17 +52,16 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # four at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
-# The targets of `--all-targets` in two selections: `cargo test --workspace` below builds the
-# examples as programs, and `--all-targets` would build them as tests first and then again
-# (3-4 s); the benchmark is built as a test (it is linted, and not run).
-cargo test --workspace --no-run
-cargo test --workspace --benches --no-run
-wait "$packages" || { cat "$logs/packages"; echo "tests: installing the packages failed"; exit 1; }
-cat "$logs/packages"
-# Every later stage reuses that build. Cargo unifies the features of the shared dependencies
-# over the packages it builds, so `-p` (one package) instead of `--workspace` selects other
-# features and compiles sqlx, the model and the server again (6-7 minutes on a clean clone);
-# the binary is the one the test build left in target/debug.
+# The binary first: the service's chain (the Python client, the fuzzer, the browser tests)
+# needs nothing else, and it runs beside the rest of the compile, which is bound by the two
+# cores only until the last test binaries link (docs/performance.md, "Test time"). A target
+# selection of `cargo test --workspace` resolves the features as the whole selection does, so
+# this is the same build as the one below, not a second one. Every later stage reuses it.
+# Cargo unifies the features of the shared dependencies over the packages it builds, so `-p`
+# (one package) instead of `--workspace` selects other features and compiles sqlx, the model
+# and the server again (6-7 minutes on a clean clone); the binary is the one the test build
+# leaves in target/debug.
+cargo test --workspace --no-run --test serve_binary
 export RATTLE_BIN="$PWD/target/debug/rattle"
 # Two chains of stages run side by side: most of their time is spent waiting (for a run, a
 # browser, a timeout), and one after the other they took 4.5-5.5 minutes (docs/performance.md,
@@ -60,11 +69,21 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
 # ends, after the cargo chain's.
 (
   set -e
+  until [ -e "$logs/packages.status" ]; do sleep 1; done
+  [ "$(cat "$logs/packages.status")" = 0 ] || { echo "(the packages did not install)"; exit 1; }
   bash clients/python/check.sh   # the generated Python client is current and works
   bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
   bash tests/browser/run.sh
 ) > "$logs/service" 2>&1 &
 service=$!
+# The targets of `--all-targets` in two selections: `cargo test --workspace` below builds the
+# examples as programs, and `--all-targets` would build them as tests first and then again
+# (3-4 s); the benchmark is built as a test (it is linted, and not run).
+cargo test --workspace --no-run
+cargo test --workspace --benches --no-run
+wait "$packages"
+cat "$logs/packages"
+[ "$(cat "$logs/packages.status")" = 0 ] || { echo "tests: installing the packages failed"; exit 1; }
 cargo_status=0
 # The tests (the full-run statistics against the stored reference ensemble among them); the
 # same API suite against PostgreSQL and the servers-and-workers tests (issue 12) beside a
