@@ -84,18 +84,24 @@ cargo test --workspace --benches --no-run
 wait "$packages"
 cat "$logs/packages"
 [ "$(cat "$logs/packages.status")" = 0 ] || { echo "tests: installing the packages failed"; exit 1; }
+# The same API suite against PostgreSQL and the servers-and-workers tests (issue 12) beside
+# a throwaway cluster, as a third chain: Cargo's lock on the build directory is held while
+# it compiles, not while tests run, and these tests mostly wait on runs and processes.
+scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
+  && cargo test --workspace --test workers -- --ignored' > "$logs/postgres" 2>&1 &
+postgres=$!
 cargo_status=0
-# The tests (the full-run statistics against the stored reference ensemble among them); the
-# same API suite against PostgreSQL and the servers-and-workers tests (issue 12) beside a
-# throwaway cluster.
-cargo test --workspace \
-  && scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
-    && cargo test --workspace --test workers -- --ignored' \
-  || cargo_status=$?
+# The tests (the full-run statistics against the stored reference ensemble among them).
+cargo test --workspace || cargo_status=$?
+postgres_status=0
+wait "$postgres" || postgres_status=$?
+echo "== the API suite on PostgreSQL and the workers"
+cat "$logs/postgres"
 service_status=0
 wait "$service" || service_status=$?
 echo "== the Python client, the fuzzer and the browser tests"
 cat "$logs/service"
-[ "$cargo_status" -eq 0 ] || echo "tests: the cargo stages failed (exit $cargo_status, above)"
+[ "$cargo_status" -eq 0 ] || echo "tests: the cargo tests failed (exit $cargo_status, above)"
+[ "$postgres_status" -eq 0 ] || echo "tests: the PostgreSQL stages failed (exit $postgres_status, above)"
 [ "$service_status" -eq 0 ] || echo "tests: the service stages failed (exit $service_status, above)"
-[ "$cargo_status" -eq 0 ] && [ "$service_status" -eq 0 ]
+[ "$cargo_status" -eq 0 ] && [ "$postgres_status" -eq 0 ] && [ "$service_status" -eq 0 ]
