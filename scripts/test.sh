@@ -72,8 +72,8 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
   until [ -e "$logs/packages.status" ]; do sleep 1; done
   [ "$(cat "$logs/packages.status")" = 0 ] || { echo "(the packages did not install)"; exit 1; }
   bash clients/python/check.sh   # the generated Python client is current and works
-  bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
   bash tests/browser/run.sh
+  bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
 ) > "$logs/service" 2>&1 &
 service=$!
 # The targets of `--all-targets` in two selections: `cargo test --workspace` below builds the
