@@ -52,21 +52,24 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # four at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
-# The binary first: the service's chain (the Python client, the fuzzer, the browser tests)
-# needs nothing else, and it runs beside the rest of the compile, which is bound by the two
-# cores only until the last test binaries link (docs/performance.md, "Test time"). A target
-# selection of `cargo test --workspace` resolves the features as the whole selection does, so
-# this is the same build as the one below, not a second one. Every later stage reuses it.
+# The binary first: the service's chain (the Python client, the browser tests, the fuzzer)
+# needs nothing else, so it starts about 1.5 minutes before the compile ends and runs beside
+# it; after the compile, with the chains started only then, the two cores were about 70 %
+# busy (docs/performance.md, "Test time"). A target selection of `cargo test --workspace`
+# resolves the features as the whole selection does, so this is the same build as the one
+# below, not a second one. Every later stage reuses it.
 # Cargo unifies the features of the shared dependencies over the packages it builds, so `-p`
 # (one package) instead of `--workspace` selects other features and compiles sqlx, the model
 # and the server again (6-7 minutes on a clean clone); the binary is the one the test build
 # leaves in target/debug.
 cargo test --workspace --no-run --test serve_binary
 export RATTLE_BIN="$PWD/target/debug/rattle"
-# Two chains of stages run side by side: most of their time is spent waiting (for a run, a
-# browser, a timeout), and one after the other they took 4.5-5.5 minutes (docs/performance.md,
-# "Test time"). The service's chain talks to the binary only; its output is printed when it
-# ends, after the cargo chain's.
+# Three chains of stages run side by side (this one, the PostgreSQL stages and cargo's tests,
+# below): most of their time is spent waiting (for a run, a browser, a timeout), and one
+# after the other they took 4.5-5.5 minutes (docs/performance.md, "Test time"). The service's
+# chain talks to the binary only; it waits for the packages, and its output is printed when
+# it ends, after the other chains'. The fuzzer comes last, when the compile is done, so that
+# it has more of the cores for its 60 s.
 (
   set -e
   until [ -e "$logs/packages.status" ]; do sleep 1; done
