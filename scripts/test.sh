@@ -53,7 +53,7 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 # The binary first: the service's chain (the Python client, the browser tests, the fuzzer)
-# needs nothing else, so it starts about 1.5 minutes before the compile ends and runs beside
+# needs nothing else, so it starts 1.5-2.5 minutes before the compile ends and runs beside
 # it; after the compile, with the chains started only then, the two cores were about 70 %
 # busy (docs/performance.md, "Test time"). A target selection of `cargo test --workspace`
 # resolves the features as the whole selection does, so this is the same build as the one
@@ -102,7 +102,7 @@ echo "== the API suite on PostgreSQL and the workers"
 cat "$logs/postgres"
 service_status=0
 wait "$service" || service_status=$?
-echo "== the Python client, the fuzzer and the browser tests"
+echo "== the Python client, the browser tests and the fuzzer"
 cat "$logs/service"
 [ "$cargo_status" -eq 0 ] || echo "tests: the cargo tests failed (exit $cargo_status, above)"
 [ "$postgres_status" -eq 0 ] || echo "tests: the PostgreSQL stages failed (exit $postgres_status, above)"
