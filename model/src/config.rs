@@ -611,58 +611,6 @@ fn display_errors(errors: &[FieldError]) -> String {
         .join("; ")
 }
 
-/// A configuration that has passed validation: the only form the model accepts.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(transparent)]
-pub struct Gearbox {
-    config: GearboxConfig,
-    /// What validation derived from `config.lubricant`.
-    #[serde(skip)]
-    lubricant: Lubricant,
-}
-
-/// A validated lubricant: its dynamic viscosity at the run's oil temperature, given or from
-/// the viscosity-temperature line (evaluated once, in validation).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Lubricant {
-    /// Dynamic viscosity eta0, Pa s.
-    pub eta0: f64,
-}
-
-impl Gearbox {
-    /// Parses and validates a JSON document.
-    pub fn from_json(json: &str) -> Result<Gearbox, ValidationErrors> {
-        GearboxConfig::from_json(json)?.validate()
-    }
-
-    /// The validated configuration.
-    pub fn config(&self) -> &GearboxConfig {
-        &self.config
-    }
-
-    /// A configuration that `crate::validate` has checked, with what it derived.
-    pub(crate) fn checked(config: GearboxConfig, lubricant: Lubricant) -> Gearbox {
-        Gearbox { config, lubricant }
-    }
-
-    /// The validated lubricant.
-    pub fn lubricant(&self) -> Lubricant {
-        self.lubricant
-    }
-
-    /// Gives back the configuration (for editing and validating again).
-    pub fn into_config(self) -> GearboxConfig {
-        self.config
-    }
-}
-
-impl TryFrom<GearboxConfig> for Gearbox {
-    type Error = ValidationErrors;
-    fn try_from(config: GearboxConfig) -> Result<Self, Self::Error> {
-        config.validate()
-    }
-}
-
 /// Largest number of output samples per channel a run may produce.
 pub const MAX_OUTPUT_SAMPLES: f64 = 2.0e6;
 

@@ -15,7 +15,7 @@
 //! action by `1 nm * sin(1 + 7 j + 3 i)`: a different pattern per member, each far below the
 //! backlash (100 um) and the films (> 25 nm) but far above the integrators' errors per step.
 
-use crate::config::Gearbox;
+use crate::Gearbox;
 use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings};
 use crate::integrate::{Step, StepObserver};

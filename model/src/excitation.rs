@@ -57,9 +57,11 @@ pub enum Excitation {
 }
 
 impl Excitation {
-    /// Builds the excitation from a validated configuration.
-    pub fn from_config(c: &ExcitationConfig) -> Excitation {
-        match c {
+    /// Builds the excitation from its configuration; `None` for a measured record that gives
+    /// neither `speed_rpm` nor `angle_rad` (validation refuses it; a validated
+    /// [`crate::validate::Gearbox`] carries the excitation built here).
+    pub fn from_config(c: &ExcitationConfig) -> Option<Excitation> {
+        Some(match c {
             ExcitationConfig::Fourier {
                 mean_speed_rpm,
                 orders,
@@ -87,9 +89,9 @@ impl Excitation {
                     Measured::from_speed(time_s, &rad)
                 }
                 (None, Some(a)) => Measured::from_angle(time_s, a),
-                (None, None) => unreachable!("validated: one of speed_rpm and angle_rad"),
+                (None, None) => return None,
             }),
-        }
+        })
     }
 
     /// A Fourier excitation of mean speed `mean_speed` (rad/s) and the given orders.

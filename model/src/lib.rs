@@ -60,7 +60,8 @@ pub mod timefreq;
 pub mod validate;
 pub mod whole;
 
-pub use config::{FieldError, Gearbox, GearboxConfig, MeshId, ValidationErrors};
+pub use config::{FieldError, GearboxConfig, MeshId, ValidationErrors};
 pub use error::SimulationError;
 pub use reference::{reference_config, reference_gearbox};
 pub use simulate::{MODEL_VERSION, SimulationResult, simulate, simulate_with};
+pub use validate::Gearbox;

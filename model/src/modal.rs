@@ -24,7 +24,8 @@
 //! Each mode's dominant DOF is the one with the largest share of its kinetic energy,
 //! M_ii phi_i^2 (shapes mix rad and m, so the largest component would not do).
 
-use crate::config::{Gearbox, MeshId, ReferenceFilm};
+use crate::Gearbox;
+use crate::config::{MeshId, ReferenceFilm};
 use crate::eigen::{self, EigenError};
 use crate::gear::Flank;
 use crate::math::cos;

@@ -1,7 +1,8 @@
 //! The reference gearbox: a 6-speed front-wheel-drive manual transmission consistent with the
 //! paper (MODEL.md section 9). Where each number comes from is in `docs/reference-gearbox.md`.
 
-use crate::config::{Gearbox, GearboxConfig, MeshId};
+use crate::Gearbox;
+use crate::config::{GearboxConfig, MeshId};
 
 /// The reference gearbox as JSON, shipped with the crate.
 pub const REFERENCE_JSON: &str = include_str!("../data/reference_gearbox.json");

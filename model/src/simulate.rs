@@ -1,8 +1,9 @@
 //! A run of the gearbox: integrate, sample the time histories after the transient, and
 //! accumulate the metrics.
 
+use crate::Gearbox;
 use crate::analysis::analyse;
-use crate::config::{Gearbox, IntegratorKind, MeshId};
+use crate::config::{IntegratorKind, MeshId};
 use crate::error::SimulationError;
 use crate::integrate::adaptive::{self, AdaptiveSettings, PairKind};
 use crate::integrate::newmark::{self, NewmarkSettings};

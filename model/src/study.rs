@@ -24,7 +24,8 @@
 //! Random numbers come from ChaCha8 seeded with the study's seed: the same study gives
 //! bit-identical members and statistics.
 
-use crate::config::{FieldError, Gearbox, GearboxConfig, MeshId};
+use crate::Gearbox;
+use crate::config::{FieldError, GearboxConfig, MeshId};
 use crate::error::SimulationError;
 use crate::metrics::Metrics;
 use crate::simulate::{gear_data, simulate};

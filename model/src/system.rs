@@ -19,8 +19,9 @@
 //! away from the input opens both films. A film of reaction W then contributes the generalised
 //! force `W dh/dq` to every coordinate q.
 
+use crate::Gearbox;
 use crate::bearing::BearingLaw;
-use crate::config::{GearPairConfig, Gearbox, MeshId, PhysicsOptions};
+use crate::config::{GearPairConfig, MeshId, PhysicsOptions};
 use crate::excitation::{Excitation, InputState};
 use crate::film::{self, FilmReaction};
 use crate::gear::{ContactModel, DEFAULT_TABLE_CELLS, Flank, FlankTable, MeshGeometry};
@@ -531,7 +532,7 @@ impl System<GEARBOX_DOF> {
             drags,
             bearings,
             bearing_names,
-            Excitation::from_config(&cfg.excitation),
+            gearbox.excitation().clone(),
             eta0,
             cfg.physics.clone(),
         )

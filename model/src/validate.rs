@@ -2,14 +2,17 @@
 //! field's range and the relations between fields, each problem reported with its field path
 //! (for example `gear_pairs.3rd.backlash_um`), the value and the allowed range. It sits above
 //! both the configuration types (`config`) and the physics it consults (`gear`'s involute
-//! geometry), so that neither of those depends on the other.
+//! geometry), so that neither of those depends on the other. A [`Gearbox`] carries what
+//! validation derived: the lubricant's viscosity and the built input-shaft motion.
 
 use crate::config::{
-    ExcitationConfig, FieldError, GearPairConfig, GearPairs, Gearbox, GearboxConfig, Lubricant,
-    LubricantConfig, MAX_OUTPUT_SAMPLES, MeshId, OutputShaftConfig, PhysicsOptions, ReferenceFilm,
-    SimulationConfig, ValidationErrors,
+    ExcitationConfig, FieldError, GearPairConfig, GearPairs, GearboxConfig, LubricantConfig,
+    MAX_OUTPUT_SAMPLES, MeshId, OutputShaftConfig, PhysicsOptions, ReferenceFilm, SimulationConfig,
+    ValidationErrors,
 };
+use crate::excitation::Excitation;
 use crate::ranges::{self as t, Kind, Range};
+use serde::Serialize;
 use std::f64::consts::PI;
 
 #[derive(Default)]
@@ -54,10 +57,74 @@ impl GearboxConfig {
     pub fn validate(self) -> Result<Gearbox, ValidationErrors> {
         let mut c = Checker::default();
         let eta0 = check_all(&mut c, &self);
-        match eta0 {
-            Some(eta0) if c.errors.is_empty() => Ok(Gearbox::checked(self, Lubricant { eta0 })),
-            _ => Err(ValidationErrors(c.errors)),
+        // What validation derives, built only from a configuration without errors (the checks
+        // refuse a measured record with neither speed_rpm nor angle_rad).
+        let derived = eta0
+            .filter(|_| c.errors.is_empty())
+            .and_then(|eta0| Some((eta0, Excitation::from_config(&self.excitation)?)));
+        match derived {
+            Some((eta0, excitation)) => Ok(Gearbox {
+                config: self,
+                lubricant: Lubricant { eta0 },
+                excitation,
+            }),
+            None => Err(ValidationErrors(c.errors)),
         }
+    }
+}
+
+/// A configuration that has passed validation: the only form the model accepts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Gearbox {
+    config: GearboxConfig,
+    /// What validation derived from `config.lubricant`.
+    #[serde(skip)]
+    lubricant: Lubricant,
+    /// The input-shaft motion, built from `config.excitation` in validation.
+    #[serde(skip)]
+    excitation: Excitation,
+}
+
+/// A validated lubricant: its dynamic viscosity at the run's oil temperature, given or from
+/// the viscosity-temperature line (evaluated once, in validation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lubricant {
+    /// Dynamic viscosity eta0, Pa s.
+    pub eta0: f64,
+}
+
+impl Gearbox {
+    /// Parses and validates a JSON document.
+    pub fn from_json(json: &str) -> Result<Gearbox, ValidationErrors> {
+        GearboxConfig::from_json(json)?.validate()
+    }
+
+    /// The validated configuration.
+    pub fn config(&self) -> &GearboxConfig {
+        &self.config
+    }
+
+    /// The validated lubricant.
+    pub fn lubricant(&self) -> Lubricant {
+        self.lubricant
+    }
+
+    /// The prescribed input-shaft motion.
+    pub fn excitation(&self) -> &Excitation {
+        &self.excitation
+    }
+
+    /// Gives back the configuration (for editing and validating again).
+    pub fn into_config(self) -> GearboxConfig {
+        self.config
+    }
+}
+
+impl TryFrom<GearboxConfig> for Gearbox {
+    type Error = ValidationErrors;
+    fn try_from(config: GearboxConfig) -> Result<Self, Self::Error> {
+        config.validate()
     }
 }
 

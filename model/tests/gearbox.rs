@@ -186,7 +186,7 @@ fn newton_tangents_match_finite_differences_of_the_forces() {
 #[test]
 fn fourier_excitation_is_consistent_in_angle_speed_and_acceleration() {
     let c = reference_config();
-    let ex = Excitation::from_config(&c.excitation);
+    let ex = Excitation::from_config(&c.excitation).expect("an excitation");
     let dt = 1e-6;
     for t in [0.0137, 0.2, 0.71] {
         let (a, b, m) = (ex.eval(t - dt), ex.eval(t + dt), ex.eval(t));
@@ -221,7 +221,7 @@ fn measured_excitation_reproduces_its_signal_and_repeats() {
         speed_rpm: Some(speed_rpm),
         angle_rad: None,
     };
-    let ex = Excitation::from_config(&cfg);
+    let ex = Excitation::from_config(&cfg).expect("a record");
     let w = 2.0 * std::f64::consts::PI * f;
     for t in [0.0011, 0.013, 0.5 * period, 3.3 * period] {
         let s = ex.eval(t);

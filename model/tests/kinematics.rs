@@ -33,7 +33,9 @@ fn the_first_wheel_carries_the_reverse_wheels_drag_in_its_rattle_ratio() {
     let carried = own + petrov(pr, eta0) * omega_rev * rev_ratio;
     let inertia = p1.wheel_inertia_kg_m2 + pr.pinion_inertia_kg_m2.unwrap();
     let (t0, t1) = (c.simulation.discard_s, c.simulation.duration_s);
-    let alpha = Excitation::from_config(&c.excitation).max_abs_accel(t0, t1);
+    let alpha = Excitation::from_config(&c.excitation)
+        .expect("an excitation")
+        .max_abs_accel(t0, t1);
     let expected = inertia * (omega_1 / omega_in) * alpha / carried;
 
     let system = System::gearbox(&reference_gearbox());

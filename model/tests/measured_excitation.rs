@@ -22,7 +22,7 @@ fn phased_config() -> GearboxConfig {
 /// One period of the reference excitation (orders 2 and 4 of the crank: half a crank
 /// revolution) sampled at `rate` Hz, as speed or as angle, the last sample closing the period.
 fn sampled_reference(rate: f64, as_angle: bool) -> (f64, ExcitationConfig) {
-    let fourier = Excitation::from_config(&phased_config().excitation);
+    let fourier = Excitation::from_config(&phased_config().excitation).expect("an excitation");
     let period = std::f64::consts::PI / fourier.mean_speed();
     let n = (period * rate).round() as usize;
     let time_s: Vec<f64> = (0..=n).map(|i| period * i as f64 / n as f64).collect();
@@ -46,10 +46,10 @@ fn sampled_reference(rate: f64, as_angle: bool) -> (f64, ExcitationConfig) {
 
 #[test]
 fn a_sampled_fourier_input_is_reproduced_across_its_repetitions() {
-    let fourier = Excitation::from_config(&phased_config().excitation);
+    let fourier = Excitation::from_config(&phased_config().excitation).expect("an excitation");
     for as_angle in [false, true] {
         let (period, cfg) = sampled_reference(12_000.0, as_angle);
-        let measured = Excitation::from_config(&cfg);
+        let measured = Excitation::from_config(&cfg).expect("a record");
         // Around the first three joins and inside the periods, 1 us apart.
         let mut worst = [0.0f64; 3];
         for join in 0..4 {
@@ -135,4 +135,26 @@ fn a_speed_record_whose_ends_disagree_is_refused() {
         .find(|e| e.field.starts_with("excitation.speed_rpm["))
         .unwrap_or_else(|| panic!("no speed_rpm error in {errors:?}"));
     assert!(e.message.contains("must equal the first"), "{}", e.message);
+}
+
+#[test]
+fn a_record_without_a_signal_builds_no_excitation_and_does_not_validate() {
+    let record = ExcitationConfig::Measured {
+        time_s: vec![0.0, 0.01, 0.02],
+        speed_rpm: None,
+        angle_rad: None,
+    };
+    assert!(Excitation::from_config(&record).is_none());
+    let mut c = reference_config();
+    c.excitation = record;
+    let errors = c
+        .validate()
+        .expect_err("a record without a signal is refused");
+    assert!(
+        errors
+            .0
+            .iter()
+            .any(|e| e.field == "excitation" && e.message.contains("speed_rpm or angle_rad")),
+        "{errors:?}"
+    );
 }
