@@ -14,6 +14,8 @@ import json
 import math
 import os
 import re
+import urllib.error
+import urllib.parse
 import urllib.request
 
 import schemathesis
@@ -193,6 +195,27 @@ def pick(names, generated):
     return names[digest[0] % len(names)]
 
 
+def channel_axis(case, lo_key):
+    """The axis [first, last] of a stored run's channel, as the server states it when asked
+    for a window that starts before the axis (routes/results.rs, checked_window: "must be
+    from FIRST to LAST unit"); None when the run or the channel does not exist."""
+    run = urllib.parse.quote(str(case.path_parameters.get("id", "")), safe="")
+    name = urllib.parse.quote(str(case.path_parameters.get("name", "")), safe="")
+    url = f"{URL}/api/v1/simulations/{run}/channels/{name}?{lo_key}=-1e300"
+    try:
+        urllib.request.urlopen(url, timeout=10).close()
+    except urllib.error.HTTPError as refused:
+        if refused.code != 400:
+            return None
+        for error in json.load(refused).get("errors", []):
+            found = re.match(r"must be from (\S+) to (\S+) ", str(error.get("message", "")))
+            if error.get("field") == lo_key and found:
+                return float(found.group(1)), float(found.group(2))
+    except (OSError, ValueError):
+        pass
+    return None
+
+
 with urllib.request.urlopen(f"{URL}/api/openapi.json") as answer:
     CONFIG_SCHEMA = json.load(answer)["components"]["schemas"]["GearboxConfig"]
 # model/src/study.rs (members): every member is validated, so a study's parameters are
@@ -312,9 +335,16 @@ def map_case(context, case):
         if case.operation.path.endswith("/channels/{name}"):
             for key in drop:
                 query.pop(key, None)
-            for lo, hi in (("from_s", "to_s"), ("from_hz", "to_hz")):
-                if lo in query and hi in query and query[lo] > query[hi]:
-                    query[lo], query[hi] = query[hi], query[lo]
+            # checked_window: the window lies on the run's own axis (its duration and its
+            # spectrum's last bin, which the document cannot give).
+            lo, hi = ("from_hz", "to_hz") if name.startswith("spectrum:") else ("from_s", "to_s")
+            bounds = channel_axis(case, lo) if lo in query or hi in query else None
+            if bounds:
+                for key in (lo, hi):
+                    if isinstance(query.get(key), (int, float)):
+                        query[key] = min(max(query[key], bounds[0]), bounds[1])
+            if lo in query and hi in query and query[lo] > query[hi]:
+                query[lo], query[hi] = query[hi], query[lo]
     # model/src/study.rs (Criterion::value_in): a criterion names one of a run's metrics (the
     # document's pattern gives its form, METRIC OP VALUE; the metric names are the result's).
     if "fail_if" in query:
