@@ -4,11 +4,12 @@
 # keeps the test command's stages, which run side by side, from calling apt-get or pip at
 # the same time (dpkg refuses a second one).
 #
-#   scripts/ensure-packages.sh chromium postgresql nodejs npm
+#   scripts/ensure-packages.sh chromium-headless-shell postgresql nodejs npm
 #   scripts/ensure-packages.sh --pip pyarrow schemathesis==4.32.5
 #
-# What counts as present is what the scripts use: the chromium binary (CHROMIUM, default
-# /usr/bin/chromium), PostgreSQL's initdb, node, npm and python3 on the PATH, python3's pip
+# What counts as present is what the scripts use: the browser the browser tests launch
+# (CHROMIUM, default /usr/bin/chromium-headless-shell; /usr/bin/chromium for the full
+# browser), PostgreSQL's initdb, node, npm and python3 on the PATH, python3's pip
 # (Node.js or Python from elsewhere, NodeSource's or pyenv's say, is kept); a PyPI package
 # when its distribution is installed (importlib.metadata) at the version named, if one is.
 # pip installs into the user's or the system's environment, and where Debian marks the
@@ -17,7 +18,8 @@
 set -euo pipefail
 present() {
   case "$1" in
-    chromium) [ -x "${CHROMIUM:-/usr/bin/chromium}" ] ;;
+    chromium-headless-shell) [ -x "${CHROMIUM:-/usr/bin/chromium-headless-shell}" ] ;;
+    chromium) [ -x /usr/bin/chromium ] ;;
     postgresql) ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1 ;;
     nodejs) command -v node >/dev/null ;;
     npm) command -v npm >/dev/null ;;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # All checks and tests of the project, as CI runs them. Installs what a fresh machine lacks
-# (Debian's chromium and postgresql, the npm packages from their lockfiles, pyarrow,
+# (Debian's chromium-headless-shell and postgresql, the npm packages from their lockfiles, pyarrow,
 # schemathesis, openapi-python-client and pandas from PyPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,7 +22,7 @@ trap 'for job in $(jobs -p); do stop_tree "$job"; done; rm -rf "$logs"' EXIT
 {
   (
     set -e
-    scripts/ensure-packages.sh python3 python3-pip chromium postgresql nodejs npm
+    scripts/ensure-packages.sh python3 python3-pip chromium-headless-shell postgresql nodejs npm
     scripts/ensure-packages.sh --pip pyarrow
     bash scripts/fuzz.sh --install
     bash clients/python/check.sh --install

@@ -1,8 +1,12 @@
 // Shared by the browser tests: starting the real server (`rattle serve` on port 0 with a
-// temporary SQLite database, serving web/), launching Debian's Chromium through
+// temporary SQLite database, serving web/), launching Debian's headless Chromium through
 // playwright-core, and pages that collect every page error and failed request.
 //
-// RATTLE_BIN overrides the binary (default target/debug/rattle).
+// RATTLE_BIN overrides the binary (default target/debug/rattle). CHROMIUM overrides the
+// browser (default Debian's `chromium-headless-shell`: Chromium's own headless build, the
+// same Blink and V8 without the desktop browser's interface, at about 60 % of the full
+// browser's CPU time for these tests, docs/performance.md "Test time"; CHROMIUM=/usr/bin/chromium
+// runs them in the full browser).
 
 import { spawn } from 'node:child_process';
 import { mkdtempSync, mkdirSync, rmSync, existsSync } from 'node:fs';
@@ -17,7 +21,7 @@ export const root = resolve(here, '../..');
 export const artifacts = join(here, 'artifacts');
 // (a relative RATTLE_BIN is taken from the directory node runs in, not the server's cwd)
 const BIN = process.env.RATTLE_BIN ? resolve(process.env.RATTLE_BIN) : join(root, 'target/debug/rattle');
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium-headless-shell';
 const ARGS = [
   '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
