@@ -13,6 +13,9 @@ stop_tree() {
   kill "$1" 2>/dev/null || true
 }
 trap 'for job in $(jobs -p); do stop_tree "$job"; done; rm -rf "$logs"' EXIT
+# When each stage ended, in seconds from the start (printed at the end: which chain is the
+# long one, docs/performance.md "Test time").
+mark() { echo "$1 ${SECONDS}s" >> "$logs/marks"; }
 # What the later stages need installs while the workspace compiles (on a fresh machine
 # apt-get takes a minute or more, and pip tens of seconds, mostly waiting on the network and
 # the disk): the system packages, pyarrow (the Parquet read-back test, server/tests/cli.rs,
@@ -63,6 +66,7 @@ export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 # and the server again (6-7 minutes on a clean clone); the binary is the one the test build
 # leaves in target/debug.
 cargo test --workspace --no-run --test serve_binary
+mark "binary compiled:"
 export RATTLE_BIN="$PWD/target/debug/rattle"
 # Three chains of stages run side by side (this one, the PostgreSQL stages and cargo's tests,
 # below): most of their time is spent waiting (for a run, a browser, a timeout), and one
@@ -74,9 +78,12 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
   set -e
   until [ -e "$logs/packages.status" ]; do sleep 1; done
   [ "$(cat "$logs/packages.status")" = 0 ] || { echo "(the packages did not install)"; exit 1; }
+  mark "packages installed:"
   bash clients/python/check.sh   # the generated Python client is current and works
   bash tests/browser/run.sh
+  mark "browser tests ended:"
   bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
+  mark "fuzzer ended:"
 ) > "$logs/service" 2>&1 &
 service=$!
 # The targets of `--all-targets` in two selections: `cargo test --workspace` below builds the
@@ -84,18 +91,21 @@ service=$!
 # (3-4 s); the benchmark is built as a test (it is linted, and not run).
 cargo test --workspace --no-run
 cargo test --workspace --benches --no-run
+mark "compile ended:"
 wait "$packages"
 cat "$logs/packages"
 [ "$(cat "$logs/packages.status")" = 0 ] || { echo "tests: installing the packages failed"; exit 1; }
 # The same API suite against PostgreSQL and the servers-and-workers tests (issue 12) beside
 # a throwaway cluster, as a third chain: Cargo's lock on the build directory is held while
 # it compiles, not while tests run, and these tests mostly wait on runs and processes.
-scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
-  && cargo test --workspace --test workers -- --ignored' > "$logs/postgres" 2>&1 &
+( scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
+  && cargo test --workspace --test workers -- --ignored' && mark "PostgreSQL stages ended:" ) \
+  > "$logs/postgres" 2>&1 &
 postgres=$!
 cargo_status=0
 # The tests (the full-run statistics against the stored reference ensemble among them).
 cargo test --workspace || cargo_status=$?
+mark "cargo tests ended:"
 postgres_status=0
 wait "$postgres" || postgres_status=$?
 echo "== the API suite on PostgreSQL and the workers"
@@ -104,6 +114,8 @@ service_status=0
 wait "$service" || service_status=$?
 echo "== the Python client, the browser tests and the fuzzer"
 cat "$logs/service"
+echo "== when the stages ended"
+sort -t: -k2 -n "$logs/marks" 2>/dev/null | sed 's/^/  /'
 [ "$cargo_status" -eq 0 ] || echo "tests: the cargo tests failed (exit $cargo_status, above)"
 [ "$postgres_status" -eq 0 ] || echo "tests: the PostgreSQL stages failed (exit $postgres_status, above)"
 [ "$service_status" -eq 0 ] || echo "tests: the service stages failed (exit $service_status, above)"
