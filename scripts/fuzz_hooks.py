@@ -14,6 +14,7 @@ import json
 import math
 import os
 import re
+import time
 import urllib.error
 import urllib.parse
 import urllib.request
@@ -216,6 +217,62 @@ def channel_axis(case, lo_key):
     return None
 
 
+def stored_run():
+    """A finished short run of the reference gearbox (0.05 s, 0.01 s discarded): its id and
+    the names of its channels from its summary's index, all of them and the time histories."""
+    config = json.loads(json.dumps(REFERENCE))
+    config["simulation"].update(duration_s=0.05, discard_s=0.01)
+    submit = urllib.request.Request(
+        f"{URL}/api/v1/simulations",
+        data=json.dumps(config).encode(),
+        headers={"content-type": "application/json"},
+        method="POST",
+    )
+    with urllib.request.urlopen(submit, timeout=30) as answer:
+        run = json.load(answer)["id"]
+    deadline = time.monotonic() + 120
+    while True:
+        with urllib.request.urlopen(f"{URL}/api/v1/simulations/{run}", timeout=30) as answer:
+            status = json.load(answer)["status"]
+        if status == "succeeded":
+            break
+        if status not in ("queued", "running") or time.monotonic() > deadline:
+            raise RuntimeError(f"the fuzzer's stored run {run} did not succeed: {status}")
+        time.sleep(0.1)
+    with urllib.request.urlopen(f"{URL}/api/v1/simulations/{run}/result", timeout=30) as answer:
+        index = json.load(answer)["channels"]
+    names = [c["name"] for c in index]
+    histories = [c["name"] for c in index if c["kind"] == "time_history"]
+    return run, names, histories
+
+
+# A job id is generated at random, so a valid request for a run's data met a stored run only
+# through the links of the stateful phase, rarely (the summary's warning listed such
+# operations as answering 404 again and again). The hooks store one short run when they load;
+# a valid request to a run's data takes its id three times in four (the fourth keeps the
+# generated id, a 404), and then one of its channels or files by name.
+RUN_ID, RUN_CHANNELS, RUN_HISTORIES = stored_run()
+RESULT_FILES = ["time-histories.parquet", "spectra.parquet", "time-histories.csv", "spectra.csv"]
+
+
+def on_stored_run(case):
+    """Points a valid request to a run's data at the stored run (see RUN_ID)."""
+    path = case.operation.path
+    params = case.path_parameters
+    if not path.startswith("/api/v1/simulations/{id}") or path.endswith("/cancel") or not params:
+        return
+    if pick([True, True, True, False], params.get("id")):
+        params["id"] = RUN_ID
+    if params["id"] != RUN_ID:
+        return
+    if path.endswith("/time-frequency/{name}"):
+        params["name"] = pick(RUN_HISTORIES, params.get("name"))
+    elif path.endswith("/channels/{name}"):
+        params["name"] = pick(RUN_CHANNELS, params.get("name"))
+    elif path.endswith("/result/{file}"):
+        params["file"] = pick(RESULT_FILES, params.get("file"))
+
+
 with urllib.request.urlopen(f"{URL}/api/openapi.json") as answer:
     CONFIG_SCHEMA = json.load(answer)["components"]["schemas"]["GearboxConfig"]
 # model/src/study.rs (members): every member is validated, so a study's parameters are
@@ -320,6 +377,7 @@ def map_case(context, case):
         case.body = keep_relations(case.body)
     if key == ("POST", "/api/v1/studies"):
         case.body = keep_study_relations(case.body)
+    on_stored_run(case)
     query = case.query
     if query:
         # routes/results.rs: a run has the channels its summary lists (the names follow from
@@ -328,23 +386,6 @@ def map_case(context, case):
             query["channel"] = pick(AUDIO_CHANNELS, query["channel"])
         if "channels" in query:
             query["channels"] = pick(CSV_CHANNELS, query["channels"])
-        # routes/results.rs (ChannelQuery): a time history takes from_s/to_s, a spectrum
-        # (`spectrum:...`) from_hz/to_hz; each window runs upwards.
-        name = str(case.path_parameters.get("name", ""))
-        drop = ("from_s", "to_s") if name.startswith("spectrum:") else ("from_hz", "to_hz")
-        if case.operation.path.endswith("/channels/{name}"):
-            for key in drop:
-                query.pop(key, None)
-            # checked_window: the window lies on the run's own axis (its duration and its
-            # spectrum's last bin, which the document cannot give).
-            lo, hi = ("from_hz", "to_hz") if name.startswith("spectrum:") else ("from_s", "to_s")
-            bounds = channel_axis(case, lo) if lo in query or hi in query else None
-            if bounds:
-                for key in (lo, hi):
-                    if isinstance(query.get(key), (int, float)):
-                        query[key] = min(max(query[key], bounds[0]), bounds[1])
-            if lo in query and hi in query and query[lo] > query[hi]:
-                query[lo], query[hi] = query[hi], query[lo]
     # model/src/study.rs (Criterion::value_in): a criterion names one of a run's metrics (the
     # document's pattern gives its form, METRIC OP VALUE; the metric names are the result's).
     if "fail_if" in query:
@@ -360,3 +401,31 @@ def map_case(context, case):
         digest = hashlib.sha256(json.dumps(case.body, sort_keys=True).encode()).hexdigest()[:16]
         case.headers["Idempotency-Key"] = f"{key[:200].rstrip()}-{digest}"
     return case
+
+
+@schemathesis.hook
+def before_call(context, case, kwargs):
+    """The window of a valid channel request, kept on its channel's axis. Here, not in
+    map_case: the stateful phase fills the path parameters (a run's id, a channel's name from
+    its summary) after map_case, and the window depends on both."""
+    meta = case.meta
+    if meta is None or not meta.generation.mode.is_positive:
+        return
+    if not case.operation.path.endswith("/channels/{name}") or not case.query:
+        return
+    query = case.query
+    # routes/results.rs (ChannelQuery): a time history takes from_s/to_s, a spectrum
+    # (`spectrum:...`) from_hz/to_hz; each window runs upwards.
+    spectrum = str((case.path_parameters or {}).get("name", "")).startswith("spectrum:")
+    lo, hi = ("from_hz", "to_hz") if spectrum else ("from_s", "to_s")
+    for key in ("from_s", "to_s") if spectrum else ("from_hz", "to_hz"):
+        query.pop(key, None)
+    # checked_window: the window lies on the run's own axis (its duration and its spectrum's
+    # last bin, which the document cannot give).
+    bounds = channel_axis(case, lo) if lo in query or hi in query else None
+    if bounds:
+        for key in (lo, hi):
+            if isinstance(query.get(key), (int, float)):
+                query[key] = min(max(query[key], bounds[0]), bounds[1])
+    if lo in query and hi in query and query[lo] > query[hi]:
+        query[lo], query[hi] = query[hi], query[lo]

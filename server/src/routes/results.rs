@@ -392,8 +392,12 @@ fn parse_query(
     responses(
         (status = OK, description = "The window: JSON `{channel, unit, axis, envelope, \
             first_index, sample_count, ...}` with the axis values and `values` (samples) or \
-            `min` and `max` (envelope); or little-endian floats with `format=f64|f32`",
-            body = Object),
+            `min` and `max` (envelope); or, with `format=f64|f32`, the values as \
+            little-endian floats (`application/octet-stream`, described by the `X-Rattle-*` \
+            headers)", content(
+                (Object = "application/json"),
+                (String = "application/octet-stream"),
+            )),
         (status = BAD_REQUEST, description = "A bad parameter (named, with its value and \
             allowed range)", body = Problem, content_type = "application/problem+json"),
         (status = NOT_FOUND, description = "No such job or channel", body = Problem,

@@ -98,6 +98,12 @@ async fn openapi_document_describes_what_the_server_sends() {
         assert_eq!(param(&channel, name)["in"], "query", "{name}");
     }
     assert_eq!(param(&channel, "points")["schema"]["maximum"], 100_000);
+    // `format=f64|f32` answers little-endian floats (found by the fuzzer: documented as JSON
+    // only, docs/service.md)
+    let window = &channel["responses"]["200"]["content"];
+    for kind in ["application/json", "application/octet-stream"] {
+        assert!(window.get(kind).is_some(), "{kind}: {window}");
+    }
     let share = op("/r/{id}", "get");
     let content = &share["responses"]["404"]["content"];
     assert!(content.get("text/html").is_some(), "{content}");
