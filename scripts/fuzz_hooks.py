@@ -196,12 +196,18 @@ def pick(names, generated):
     return names[digest[0] % len(names)]
 
 
+def path_parameter(case, key):
+    """A path parameter as the server reads it: a value the stateful phase took from an
+    earlier request comes percent-encoded (`spectrum%3Ax1`)."""
+    return urllib.parse.unquote(str((case.path_parameters or {}).get(key, "")))
+
+
 def channel_axis(case, lo_key):
     """The axis [first, last] of a stored run's channel, as the server states it when asked
     for a window that starts before the axis (routes/results.rs, checked_window: "must be
     from FIRST to LAST unit"); None when the run or the channel does not exist."""
-    run = urllib.parse.quote(str(case.path_parameters.get("id", "")), safe="")
-    name = urllib.parse.quote(str(case.path_parameters.get("name", "")), safe="")
+    run = urllib.parse.quote(path_parameter(case, "id"), safe="")
+    name = urllib.parse.quote(path_parameter(case, "name"), safe="")
     url = f"{URL}/api/v1/simulations/{run}/channels/{name}?{lo_key}=-1e300"
     try:
         urllib.request.urlopen(url, timeout=10).close()
@@ -416,7 +422,7 @@ def before_call(context, case, kwargs):
     query = case.query
     # routes/results.rs (ChannelQuery): a time history takes from_s/to_s, a spectrum
     # (`spectrum:...`) from_hz/to_hz; each window runs upwards.
-    spectrum = str((case.path_parameters or {}).get("name", "")).startswith("spectrum:")
+    spectrum = path_parameter(case, "name").startswith("spectrum:")
     lo, hi = ("from_hz", "to_hz") if spectrum else ("from_s", "to_s")
     for key in ("from_s", "to_s") if spectrum else ("from_hz", "to_hz"):
         query.pop(key, None)
