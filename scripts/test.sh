@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # All checks and tests of the project, as CI runs them. Installs what a fresh machine lacks
-# (Debian's chromium-headless-shell and postgresql, the npm packages from their lockfiles, pyarrow,
-# schemathesis, openapi-python-client and pandas from PyPI).
+# (Debian's chromium-headless-shell and postgresql, the npm packages from their lockfiles,
+# pyarrow, schemathesis, openapi-python-client and pandas from PyPI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
