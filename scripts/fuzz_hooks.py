@@ -223,28 +223,39 @@ def channel_axis(case, lo_key):
     return None
 
 
-def stored_run():
-    """A finished short run of the reference gearbox (0.05 s, 0.01 s discarded): its id and
-    the names of its channels from its summary's index, all of them and the time histories."""
+def short_reference():
+    """The reference gearbox for 0.05 s (0.01 s discarded)."""
     config = json.loads(json.dumps(REFERENCE))
     config["simulation"].update(duration_s=0.05, discard_s=0.01)
+    return config
+
+
+def stored(resource, body):
+    """The id of a job of `resource` (`simulations`, `studies`) submitted with `body`, once
+    it has succeeded."""
     submit = urllib.request.Request(
-        f"{URL}/api/v1/simulations",
-        data=json.dumps(config).encode(),
+        f"{URL}/api/v1/{resource}",
+        data=json.dumps(body).encode(),
         headers={"content-type": "application/json"},
         method="POST",
     )
     with urllib.request.urlopen(submit, timeout=30) as answer:
-        run = json.load(answer)["id"]
+        job = json.load(answer)["id"]
     deadline = time.monotonic() + 120
     while True:
-        with urllib.request.urlopen(f"{URL}/api/v1/simulations/{run}", timeout=30) as answer:
+        with urllib.request.urlopen(f"{URL}/api/v1/{resource}/{job}", timeout=30) as answer:
             status = json.load(answer)["status"]
         if status == "succeeded":
-            break
+            return job
         if status not in ("queued", "running") or time.monotonic() > deadline:
-            raise RuntimeError(f"the fuzzer's stored run {run} did not succeed: {status}")
+            raise RuntimeError(f"the fuzzer's stored {resource} {job} did not succeed: {status}")
         time.sleep(0.1)
+
+
+def stored_run():
+    """A finished short run of the reference gearbox: its id and the names of its channels
+    from its summary's index, all of them and the time histories."""
+    run = stored("simulations", short_reference())
     with urllib.request.urlopen(f"{URL}/api/v1/simulations/{run}/result", timeout=30) as answer:
         index = json.load(answer)["channels"]
     names = [c["name"] for c in index]
@@ -259,12 +270,28 @@ def stored_run():
 # generated id, a 404), and then one of its channels or files by name.
 RUN_ID, RUN_CHANNELS, RUN_HISTORIES = stored_run()
 RESULT_FILES = ["time-histories.parquet", "spectra.parquet", "time-histories.csv", "spectra.csv"]
+# The same for a study (two members of the short run, two idle speeds), whose id a valid `GET
+# /api/v1/studies/{id}` or `GET /s/{id}` takes three times in four.
+STUDY_ID = stored(
+    "studies",
+    {
+        "name": "fuzz",
+        "kind": "grid",
+        "base": short_reference(),
+        "parameters": [{"path": "excitation.mean_speed_rpm", "values": [700, 800]}],
+    },
+)
 
 
 def on_stored_run(case):
-    """Points a valid request to a run's data at the stored run (see RUN_ID)."""
+    """Points a valid request to a run's data at the stored run (see RUN_ID), and one to a
+    study at the stored study."""
     path = case.operation.path
     params = case.path_parameters
+    if path in ("/api/v1/studies/{id}", "/s/{id}") and params:
+        if pick([True, True, True, False], params.get("id")):
+            params["id"] = STUDY_ID
+        return
     if not path.startswith("/api/v1/simulations/{id}") or path.endswith("/cancel") or not params:
         return
     if pick([True, True, True, False], params.get("id")):
