@@ -271,7 +271,8 @@ def stored_run():
 RUN_ID, RUN_CHANNELS, RUN_HISTORIES = stored_run()
 RESULT_FILES = ["time-histories.parquet", "spectra.parquet", "time-histories.csv", "spectra.csv"]
 # The same for a study (two members of the short run, two idle speeds), whose id a valid `GET
-# /api/v1/studies/{id}` or `GET /s/{id}` takes three times in four.
+# /api/v1/studies/{id}` or `GET /s/{id}` takes three times in four (and `GET /r/{id}` the
+# run's).
 STUDY_ID = stored(
     "studies",
     {
@@ -288,11 +289,12 @@ def on_stored_run(case):
     study at the stored study."""
     path = case.operation.path
     params = case.path_parameters
-    if path in ("/api/v1/studies/{id}", "/s/{id}") and params:
+    if path in ("/api/v1/studies/{id}", "/s/{id}", "/r/{id}") and params:
         if pick([True, True, True, False], params.get("id")):
-            params["id"] = STUDY_ID
+            params["id"] = RUN_ID if path == "/r/{id}" else STUDY_ID
         return
-    if not path.startswith("/api/v1/simulations/{id}") or path.endswith("/cancel") or not params:
+    # (`cancel` too: the stored run has succeeded, so it answers 409 and stays)
+    if not path.startswith("/api/v1/simulations/{id}") or not params:
         return
     if pick([True, True, True, False], params.get("id")):
         params["id"] = RUN_ID
