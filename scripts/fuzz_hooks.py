@@ -285,19 +285,21 @@ STUDY_ID = stored(
 
 
 def on_stored_run(case):
-    """Points a valid request to a run's data at the stored run (see RUN_ID), and one to a
-    study at the stored study."""
+    """Points a valid request to a run at the stored run (see RUN_ID), and one to a study at
+    the stored study."""
     path = case.operation.path
     params = case.path_parameters
-    if path in ("/api/v1/studies/{id}", "/s/{id}", "/r/{id}") and params:
-        if pick([True, True, True, False], params.get("id")):
-            params["id"] = RUN_ID if path == "/r/{id}" else STUDY_ID
+    if path in ("/api/v1/studies/{id}", "/s/{id}"):
+        stored = STUDY_ID
+    elif path == "/r/{id}" or path.startswith("/api/v1/simulations/{id}"):
+        # (`cancel` too: the stored run has succeeded, so it answers 409 and stays)
+        stored = RUN_ID
+    else:
         return
-    # (`cancel` too: the stored run has succeeded, so it answers 409 and stays)
-    if not path.startswith("/api/v1/simulations/{id}") or not params:
+    if not params:
         return
     if pick([True, True, True, False], params.get("id")):
-        params["id"] = RUN_ID
+        params["id"] = stored
     if params["id"] != RUN_ID:
         return
     if path.endswith("/time-frequency/{name}"):
