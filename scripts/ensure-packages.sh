@@ -19,7 +19,6 @@ set -euo pipefail
 present() {
   case "$1" in
     chromium-headless-shell) [ -x "${CHROMIUM:-/usr/bin/chromium-headless-shell}" ] ;;
-    chromium) [ -x /usr/bin/chromium ] ;;
     postgresql) ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1 ;;
     nodejs) command -v node >/dev/null ;;
     npm) command -v npm >/dev/null ;;

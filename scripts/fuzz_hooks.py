@@ -290,16 +290,16 @@ def on_stored_run(case):
     path = case.operation.path
     params = case.path_parameters
     if path in ("/api/v1/studies/{id}", "/s/{id}"):
-        stored = STUDY_ID
+        job = STUDY_ID
     elif path == "/r/{id}" or path.startswith("/api/v1/simulations/{id}"):
         # (`cancel` too: the stored run has succeeded, so it answers 409 and stays)
-        stored = RUN_ID
+        job = RUN_ID
     else:
         return
     if not params:
         return
     if pick([True, True, True, False], params.get("id")):
-        params["id"] = stored
+        params["id"] = job
     if params["id"] != RUN_ID:
         return
     if path.endswith("/time-frequency/{name}"):
