@@ -55,6 +55,26 @@ export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 # four at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on
 # PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
+# The tests run under cargo-nextest, which this kind of machine has: one process per test,
+# the tests of all binaries side by side, four at a time (.config/nextest.toml), a hung test
+# stopped. It does not run doc tests, so `cargo test --doc` runs them. Without it, `cargo
+# test` runs them one binary after another (8-9 s longer; docs/performance.md, "Test time").
+if cargo nextest --version > /dev/null 2>&1; then
+  workspace_tests() { cargo nextest run --workspace && cargo test --workspace --doc; }
+  # The API suite again, and the servers-and-workers tests, which are ignored without a
+  # cluster (the API suite's ignored child_server is a process that another test starts).
+  postgres_tests() {
+    cargo nextest run --workspace --run-ignored all \
+      -E 'binary_id(rattle-server::workers) | (binary_id(rattle-e2e::api) & !test(=connections::child_server))'
+  }
+else
+  echo "tests: cargo-nextest not found (cargo install cargo-nextest --locked): cargo test runs the tests"
+  workspace_tests() { cargo test --workspace; }
+  postgres_tests() {
+    cargo test --workspace --test api && cargo test --workspace --test workers -- --ignored
+  }
+fi
+export -f postgres_tests
 # The binary first: the service's chain (the Python client, the browser tests, the fuzzer)
 # needs nothing else, so it starts 1.5-2.5 minutes before the compile ends and runs beside
 # it; after the compile, with the chains started only then, the two cores were about 70 %
@@ -98,13 +118,12 @@ cat "$logs/packages"
 # The same API suite against PostgreSQL and the servers-and-workers tests (issue 12) beside
 # a throwaway cluster, as a third chain: Cargo's lock on the build directory is held while
 # it compiles, not while tests run, and these tests mostly wait on runs and processes.
-( scripts/with-postgres.sh bash -c 'cargo test --workspace --test api \
-  && cargo test --workspace --test workers -- --ignored' && mark "PostgreSQL stages ended:" ) \
+( scripts/with-postgres.sh bash -c postgres_tests && mark "PostgreSQL stages ended:" ) \
   > "$logs/postgres" 2>&1 &
 postgres=$!
 cargo_status=0
 # The tests (the full-run statistics against the stored reference ensemble among them).
-cargo test --workspace || cargo_status=$?
+workspace_tests || cargo_status=$?
 mark "cargo tests ended:"
 postgres_status=0
 wait "$postgres" || postgres_status=$?

@@ -354,13 +354,14 @@ pub fn serve(settings: Settings) -> Result<(), String> {
         .map_err(|e| format!("cannot start the async runtime: {e}"))?;
     runtime.block_on(async {
         let server = start(settings).await.map_err(|e| e.to_string())?;
+        let shutdown = shutdown_signal();
         {
             let mut stdout = std::io::stdout().lock();
             writeln!(stdout, "rattle listening on {}", server.url())
                 .and_then(|()| stdout.flush())
                 .map_err(|e| format!("cannot write to standard output: {e}"))?;
         }
-        shutdown_signal().await;
+        shutdown.await;
         tracing::info!("shutdown requested");
         server.shutdown().await;
         Ok(())
@@ -394,6 +395,7 @@ pub fn work(worker: crate::settings::WorkerSettings) -> Result<(), String> {
     runtime.block_on(async {
         let jobs = start_jobs(&settings).await.map_err(|e| e.to_string())?;
         let count = settings.worker_count();
+        let shutdown = shutdown_signal();
         {
             let mut stdout = std::io::stdout().lock();
             writeln!(
@@ -406,7 +408,7 @@ pub fn work(worker: crate::settings::WorkerSettings) -> Result<(), String> {
             .map_err(|e| format!("cannot write to standard output: {e}"))?;
         }
         tracing::info!(workers = count, "rattle worker started");
-        shutdown_signal().await;
+        shutdown.await;
         tracing::info!("shutdown requested");
         stop_jobs(jobs, settings.shutdown_grace).await;
         Ok(())
@@ -443,31 +445,45 @@ async fn finish_stop(tasks: Vec<JoinHandle<()>>, late: JoinHandle<()>, store: &S
     store.close().await;
 }
 
-/// Resolves on SIGINT (Ctrl-C) or SIGTERM.
-async fn shutdown_signal() {
-    let ctrl_c = async {
-        if let Err(e) = tokio::signal::ctrl_c().await {
-            tracing::error!(error = %e, "cannot listen for Ctrl-C");
-            std::future::pending::<()>().await;
-        }
-    };
+/// Listens for SIGINT (Ctrl-C) and SIGTERM from the moment it is called, and resolves on
+/// the first of them. Called before the ready line is printed: a supervisor (or a test) that
+/// sends SIGTERM as soon as it has read the address then gets the graceful shutdown, not the
+/// signal's default action (found when the tests ran one process per test, under load).
+fn shutdown_signal() -> impl std::future::Future<Output = ()> {
     #[cfg(unix)]
-    let terminate = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut signal) => {
-                signal.recv().await;
+    {
+        use tokio::signal::unix::{SignalKind, signal};
+        let interrupt = signal(SignalKind::interrupt());
+        let terminate = signal(SignalKind::terminate());
+        async move {
+            tokio::select! {
+                () = received(interrupt, "SIGINT") => {}
+                () = received(terminate, "SIGTERM") => {}
             }
-            Err(e) => {
-                tracing::error!(error = %e, "cannot listen for SIGTERM");
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        async {
+            if let Err(e) = tokio::signal::ctrl_c().await {
+                tracing::error!(error = %e, "cannot listen for Ctrl-C");
                 std::future::pending::<()>().await;
             }
         }
-    };
-    #[cfg(not(unix))]
-    let terminate = std::future::pending::<()>();
-    tokio::select! {
-        () = ctrl_c => {}
-        () = terminate => {}
+    }
+}
+
+/// Resolves when the registered signal arrives; never, if it could not be registered.
+#[cfg(unix)]
+async fn received(signal: std::io::Result<tokio::signal::unix::Signal>, name: &str) {
+    match signal {
+        Ok(mut signal) => {
+            signal.recv().await;
+        }
+        Err(e) => {
+            tracing::error!(error = %e, "cannot listen for {name}");
+            std::future::pending::<()>().await;
+        }
     }
 }
 
