@@ -106,7 +106,7 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
   # priority: it generates cases for as long as it runs, so it takes what CPU time it is
   # given, and at the same priority it took it from the compile and the tests, which the
   # command waits for (docs/performance.md, "Test time").
-  nice -n 10 bash scripts/fuzz.sh 60
+  bash scripts/fuzz.sh 60
   mark "fuzzer ended:"
 ) > "$logs/service" 2>&1 &
 service=$!
