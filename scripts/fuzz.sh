@@ -36,7 +36,7 @@ bin="${RATTLE_BIN:-$root/target/debug/rattle}"
 work="$(mktemp -d)"
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 "$bin" serve --addr 127.0.0.1:0 --data-dir "$work/data" --web-dir "$root/web" --workers 1 \
-  --queue-capacity 4 --job-timeout 0.25s --job-budget 1000h --max-study-members 4 \
+  --queue-capacity 4 --job-timeout 2s --job-budget 1000h --max-study-members 4 \
   > "$work/out" 2> "$work/log" &
 server=$!
 for _ in $(seq 100); do grep -q "listening" "$work/out" 2>/dev/null && break; sleep 0.1; done

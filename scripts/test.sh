@@ -102,11 +102,7 @@ export RATTLE_BIN="$PWD/target/debug/rattle"
   bash clients/python/check.sh   # the generated Python client is current and works
   bash tests/browser/run.sh
   mark "browser tests ended:"
-  # The service fuzzed from its own OpenAPI document (schemathesis) for 60 s, at a lower
-  # priority: it generates cases for as long as it runs, so it takes what CPU time it is
-  # given, and at the same priority it took it from the compile and the tests, which the
-  # command waits for (docs/performance.md, "Test time").
-  bash scripts/fuzz.sh 60
+  bash scripts/fuzz.sh 60   # the service fuzzed from its own OpenAPI document (schemathesis)
   mark "fuzzer ended:"
 ) > "$logs/service" 2>&1 &
 service=$!
