@@ -58,7 +58,8 @@ export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 # The tests run under cargo-nextest, which this kind of machine has: one process per test,
 # the tests of all binaries side by side, four at a time (.config/nextest.toml), a hung test
 # stopped. It does not run doc tests, so `cargo test --doc` runs them. Without it, `cargo
-# test` runs them one binary after another (8-9 s longer; docs/performance.md, "Test time").
+# test` runs them one binary after another (about 10 s longer after the compile;
+# docs/performance.md, "Test time").
 if cargo nextest --version > /dev/null 2>&1; then
   workspace_tests() { cargo nextest run --workspace && cargo test --workspace --doc; }
   # The API suite again, and the servers-and-workers tests, which are ignored without a
