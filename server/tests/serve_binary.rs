@@ -1,5 +1,5 @@
 //! The `rattle serve` binary: prints the line the browser tests parse, answers HTTP, stops
-//! cleanly on SIGTERM, and a job survives the process being killed (`SIGKILL`, no chance to
+//! cleanly on SIGTERM (also when it comes the moment the line is read), and a job survives the process being killed (`SIGKILL`, no chance to
 //! clean up) three times while it runs, and then succeeds: the kills are counted as
 //! interruptions, not as attempts (issue 15, "Attempts that count failures, not process
 //! deaths"; the API tests' kill test crashes an in-process server, this one kills the
@@ -119,4 +119,21 @@ fn a_job_survives_three_kills_of_the_binary_and_then_succeeds() {
     assert_eq!(s["attempts"], 1, "{s}");
     assert_eq!(s["interruptions"], 3, "{s}");
     server.kill();
+}
+
+/// SIGTERM sent the moment the "listening" line is read (as a supervisor may) is a graceful
+/// shutdown, not the signal's default action: the server listens for it before it prints the
+/// line. (It used to print first; under load a signal in between killed the process.)
+#[test]
+#[allow(unsafe_code)]
+fn sigterm_as_soon_as_the_address_is_printed_shuts_down_gracefully() {
+    for attempt in 0..20 {
+        let dir = tempfile::tempdir().unwrap();
+        let mut server = Server::start(dir.path());
+        let pid = libc::pid_t::try_from(server.process.child.id()).unwrap();
+        // SAFETY: kill(2) sends a signal to our own child; it touches no memory of ours.
+        assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+        let status = server.process.child.wait().unwrap();
+        assert!(status.success(), "attempt {attempt}: exit status {status}");
+    }
 }
