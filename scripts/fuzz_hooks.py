@@ -271,8 +271,8 @@ def stored_run():
 RUN_ID, RUN_CHANNELS, RUN_HISTORIES = stored_run()
 RESULT_FILES = ["time-histories.parquet", "spectra.parquet", "time-histories.csv", "spectra.csv"]
 # The same for a study (two members of the short run, two idle speeds), whose id a valid `GET
-# /api/v1/studies/{id}` or `GET /s/{id}` takes three times in four (and `GET /r/{id}` the
-# run's).
+# /api/v1/studies/{id}`, `POST /api/v1/studies/{id}/cancel` or `GET /s/{id}` takes three
+# times in four (and `GET /r/{id}` the run's).
 STUDY_ID = stored(
     "studies",
     {
@@ -289,7 +289,9 @@ def on_stored_run(case):
     the stored study."""
     path = case.operation.path
     params = case.path_parameters
-    if path in ("/api/v1/studies/{id}", "/s/{id}"):
+    if path == "/s/{id}" or path.startswith("/api/v1/studies/{id}"):
+        # (`cancel` too: the stored study has finished, so it answers with the study as it
+        # is, still succeeded)
         job = STUDY_ID
     elif path == "/r/{id}" or path.startswith("/api/v1/simulations/{id}"):
         # (`cancel` too: the stored run has succeeded, so it answers 409 and stays)
