@@ -1,6 +1,7 @@
 //! The `rattle serve` binary: prints the line the browser tests parse, answers HTTP, stops
-//! cleanly on SIGTERM (also when it comes the moment the line is read), and a job survives the process being killed (`SIGKILL`, no chance to
-//! clean up) three times while it runs, and then succeeds: the kills are counted as
+//! cleanly on SIGTERM (also when it comes the moment the line is read), and a job survives
+//! the process being killed (`SIGKILL`, no chance to clean up) three times while it runs,
+//! and then succeeds: the kills are counted as
 //! interruptions, not as attempts (issue 15, "Attempts that count failures, not process
 //! deaths"; the API tests' kill test crashes an in-process server, this one kills the
 //! binary).
@@ -123,7 +124,9 @@ fn a_job_survives_three_kills_of_the_binary_and_then_succeeds() {
 
 /// SIGTERM sent the moment the "listening" line is read (as a supervisor may) is a graceful
 /// shutdown, not the signal's default action: the server listens for it before it prints the
-/// line. (It used to print first; under load a signal in between killed the process.)
+/// line. (It used to print first; under load a signal in between killed the process.) The
+/// signal is sent with kill(2) itself: the `kill` program would take about a millisecond to
+/// start, longer than the gap it looks for.
 #[test]
 #[allow(unsafe_code)]
 fn sigterm_as_soon_as_the_address_is_printed_shuts_down_gracefully() {
