@@ -1,10 +1,9 @@
 //! The `rattle serve` binary: prints the line the browser tests parse, answers HTTP, stops
 //! cleanly on SIGTERM (also when it comes the moment the line is read), and a job survives
 //! the process being killed (`SIGKILL`, no chance to clean up) three times while it runs,
-//! and then succeeds: the kills are counted as
-//! interruptions, not as attempts (issue 15, "Attempts that count failures, not process
-//! deaths"; the API tests' kill test crashes an in-process server, this one kills the
-//! binary).
+//! and then succeeds: the kills are counted as interruptions, not as attempts (issue 15,
+//! "Attempts that count failures, not process deaths"; the API tests' kill test crashes an
+//! in-process server, this one kills the binary).
 
 mod common;
 
