@@ -51,9 +51,11 @@ export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
 # wall time, two alternations; docs/performance.md, "Test time"). Plain `cargo test` in a
 # working tree keeps it (this script's clippy-driver builds are its own anyway).
 export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
-# Most of the end-to-end tests wait (for a run, a timeout, a process) rather than compute:
-# four at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on
-# PostgreSQL from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time").
+# For what `cargo test` runs (the doc tests; every test where cargo-nextest is missing): most
+# of the end-to-end tests wait (for a run, a timeout, a process) rather than compute, and four
+# at a time on the two cores took the API suite from 21-24 s to 14-16 s, and on PostgreSQL
+# from 30 s to 23 s, with the same CPU time (docs/performance.md, "Test time"). Under
+# cargo-nextest a process runs one test; `.config/nextest.toml` sets how many run at once.
 export RUST_TEST_THREADS="${RUST_TEST_THREADS:-4}"
 # The tests run under cargo-nextest, which this kind of machine has: one process per test,
 # the tests of all binaries side by side, four at a time (.config/nextest.toml), a hung test
