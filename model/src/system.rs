@@ -40,6 +40,9 @@ pub const MAX_FLANKS: usize = 14;
 pub const MAX_BEARING_CHANNELS: usize = 16;
 /// Largest number of coordinates one film gap depends on (wheel, pinion, two shafts x 2).
 const MAX_GRADIENT_ENTRIES: usize = 6;
+/// Lanes of the force-only path's film arrays ([`FilmLanes`]): [`MAX_FLANKS`] rounded up to
+/// whole AVX2 registers of four doubles.
+const FILM_LANES: usize = 16;
 
 /// The state of one film at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -251,12 +254,73 @@ impl PreloadTable {
     }
 }
 
+/// The film gaps laid out for the force-only path, one lane per film in film order (unused
+/// lanes zero). A gap is affine in the state, h = b/2 + (dh/dphi_in) phi_in + sum_j (dh/dq_j)
+/// q_j, so the gaps and their rates are N updates of whole columns: array operations that the
+/// compiler does two (SSE2) or four (AVX2) lanes at a time, with no indexing. The products with
+/// the zero entries add exact zeros, so each gap is the sum over the non-zero entries in the
+/// order of the coordinates, bit for bit. (The generalised forces stay a scatter over the
+/// non-zero entries: as whole rows they were slower, `docs/performance.md`, "Films as lanes".)
+#[derive(Debug, Clone)]
+struct FilmLanes<const N: usize> {
+    /// Half the normal backlash of each film's mesh, m.
+    half_backlash: [f64; FILM_LANES],
+    /// dh/d(phi_in) (input pinions; zero elsewhere), m/rad.
+    by_input: [f64; FILM_LANES],
+    /// Column j: dh/dq_j of every film.
+    columns: [[f64; FILM_LANES]; N],
+}
+
+impl<const N: usize> FilmLanes<N> {
+    fn new(meshes: &[MeshModel<N>]) -> FilmLanes<N> {
+        let mut lanes = FilmLanes {
+            half_backlash: [0.0; FILM_LANES],
+            by_input: [0.0; FILM_LANES],
+            columns: [[0.0; FILM_LANES]; N],
+        };
+        let films = meshes.iter().flat_map(|m| (0..2).map(move |k| (m, k)));
+        for (f, (m, k)) in films.enumerate() {
+            lanes.half_backlash[f] = m.half_backlash;
+            lanes.by_input[f] = m.input_gradient[k];
+            for (j, &g) in m.gradient[k].iter().enumerate() {
+                lanes.columns[j][f] = g;
+            }
+        }
+        lanes
+    }
+
+    /// Gaps h (m) and rates dh/dt (m/s) of every lane at input state `input` and state (q, v).
+    #[inline(always)]
+    fn gaps(
+        &self,
+        input: &InputState,
+        q: &[f64; N],
+        v: &[f64; N],
+    ) -> ([f64; FILM_LANES], [f64; FILM_LANES]) {
+        let mut h = [0.0; FILM_LANES];
+        let mut h_dot = [0.0; FILM_LANES];
+        for f in 0..FILM_LANES {
+            h[f] = self.half_backlash[f] + self.by_input[f] * input.angle;
+            h_dot[f] = self.by_input[f] * input.speed;
+        }
+        for ((column, &qj), &vj) in self.columns.iter().zip(q).zip(v) {
+            for f in 0..FILM_LANES {
+                h[f] += column[f] * qj;
+                h_dot[f] += column[f] * vj;
+            }
+        }
+        (h, h_dot)
+    }
+}
+
 /// The assembled system: N coordinates, its meshes, wheels, bearings and input.
 #[derive(Debug, Clone)]
 pub struct System<const N: usize> {
     mass: SVector<f64, N>,
     length_scale: SVector<f64, N>,
     meshes: Vec<MeshModel<N>>,
+    /// The films' gaps as lanes, for the force-only path.
+    film_lanes: FilmLanes<N>,
     /// (dof, Petrov viscous coefficient) of each idle wheel.
     drags: Vec<(usize, f64)>,
     bearings: Vec<BearingModel>,
@@ -675,6 +739,7 @@ impl<const N: usize> System<N> {
         System {
             mass,
             length_scale,
+            film_lanes: FilmLanes::new(&meshes),
             meshes,
             drags,
             bearings,
@@ -980,8 +1045,9 @@ impl<const N: usize> System<N> {
 
     /// The forces alone (no tangents), as the explicit integrator and the output sampling
     /// need them: the same `film.rs` laws as [`Dynamics::evaluate`] with the tangents,
-    /// arranged to do the least work per flank. The flank sums come from the tables; the gap
-    /// and the force use only the non-zero entries of the film gradient; 1/h and 1/sqrt(2h)
+    /// arranged to do the least work per flank. The flank sums come from the tables; the gaps
+    /// are column updates over all films at once ([`FilmLanes`]), and the forces use only the
+    /// non-zero entries of the film gradient; 1/h and 1/sqrt(2h)
     /// ([`film::GapPowers`]) are computed once per film and shared by the rolling, squeeze and
     /// friction terms. Agreement with the term-by-term evaluation over the exact contact sums
     /// is tested in `model/tests/contact_table.rs`.
@@ -1041,18 +1107,14 @@ impl<const N: usize> System<N> {
             pair[0] = m.tables[0].sums(theta_p);
             pair[1] = m.tables[1].sums(theta_p);
         }
+        let (h_all, h_dot_all) = self.film_lanes.gaps(&input, &q.data.0[0], &v.data.0[0]);
         let mut film_index = 0;
         for m in &self.meshes {
             let (_, omega_p) = Self::pinion_state(m, &input, q, v);
             let omega_w = v[m.wheel];
             for k in 0..2 {
                 let entries = &m.sparse[k][..m.sparse_len[k]];
-                let ig = m.input_gradient[k];
-                let (mut h, mut h_dot) = (m.half_backlash + ig * input.angle, ig * input.speed);
-                for &(i, g) in entries {
-                    h += g * q[i];
-                    h_dot += g * v[i];
-                }
+                let (h, h_dot) = (h_all[film_index], h_dot_all[film_index]);
                 let s = &sums[film_index];
                 let gap = film::GapPowers::new(h.max(self.film_floor));
                 let rolling =
