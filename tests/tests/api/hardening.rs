@@ -280,7 +280,12 @@ fn long_run(name: &str) -> Value {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_job_survives_three_kills_and_then_succeeds() {
     let mut app = spawn_app_with(|s| s.workers = Some(1)).await;
-    let id = app.submit_ok(&long_run("killed three times")).await;
+    // Each attempt is killed within a poll or two (20 ms apart) of its first progress, so 3
+    // simulated seconds (at least 0.4 s of work even in a release build) outlast every kill,
+    // and the last attempt finishes soon (10 s took 16-25 s of the test command's CPU).
+    let mut c = long_run("killed three times");
+    c["simulation"]["duration_s"] = json!(3.0);
+    let id = app.submit_ok(&c).await;
     for _ in 0..3 {
         app.wait_until(&id, JOB_WAIT, |s| {
             s["status"] == "running" && s["progress"].as_f64().unwrap() > 0.0
