@@ -56,4 +56,7 @@ fi
 echo "installing Debian's ${missing[*]} with apt-get"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
-apt-get install -y -qq "${missing[@]}" >/dev/null
+# Without the packages' recommendations: chromium-headless-shell alone recommended 96 more
+# (printing, Samba, GTK 3, avahi, upower, Perl's web modules), which the headless tests never
+# use; 19 packages in 8.0 s instead of 115 in 15.7 s, idle machine (docs/performance.md).
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
