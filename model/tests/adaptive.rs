@@ -7,7 +7,7 @@
 use model::batch::simulate_batch;
 use model::config::IntegratorKind;
 use model::integrate::adaptive::{self, AdaptiveSettings, PairKind};
-use model::integrate::{Step, StepObserver};
+use model::integrate::{Dense, Step, StepObserver, StepState};
 use model::math::{cos, exp, powf, sin};
 use model::system::{Dynamics, Evaluation};
 use model::{Gearbox, SimulationResult, reference_config, simulate};
@@ -239,5 +239,64 @@ fn a_batch_gives_the_results_of_single_runs_in_input_order() {
     assert_eq!(batch.len(), 3);
     for (g, r) in gearboxes.iter().zip(batch) {
         assert_eq!(r.unwrap(), simulate(g).unwrap());
+    }
+}
+
+/// The dense output's acceleration is the derivative of its velocity polynomial, for both
+/// explicit pairs' forms (one evaluation of the alternating form serves both): against a
+/// central difference of the velocity, and the form's end values r0 and r0 + r1.
+#[test]
+fn the_dense_outputs_acceleration_is_the_derivative_of_its_velocity() {
+    let coefficients = |n: usize, seed: f64| -> Vec<SVector<f64, 2>> {
+        (0..n)
+            .map(|i| SVector::from([sin(seed + 1.3 * i as f64), cos(seed + 0.7 * i as f64)]))
+            .collect()
+    };
+    let state = |t: f64| StepState {
+        t,
+        q: SVector::zeros(),
+        v: SVector::zeros(),
+        a: SVector::zeros(),
+    };
+    let (prev, next) = (state(0.3), state(0.3 + 2e-5));
+    let dt = next.t - prev.t;
+    let (q5, v5): ([SVector<f64, 2>; 5], [SVector<f64, 2>; 5]) = (
+        coefficients(5, 0.1).try_into().unwrap(),
+        coefficients(5, 2.0).try_into().unwrap(),
+    );
+    let (q8, v8): ([SVector<f64, 2>; 8], [SVector<f64, 2>; 8]) = (
+        coefficients(8, 0.4).try_into().unwrap(),
+        coefficients(8, 3.0).try_into().unwrap(),
+    );
+    for (dense, q, v) in [
+        (Dense::Quartic { q: &q5, v: &v5 }, &q5[..], &v5[..]),
+        (Dense::Septic { q: &q8, v: &v8 }, &q8[..], &v8[..]),
+    ] {
+        let step = Step {
+            prev: &prev,
+            next: &next,
+            dense,
+        };
+        let at = |th: f64| step.interpolate(prev.t + th * dt);
+        for (th, end) in [(0.0, 0), (1.0, 1)] {
+            let (qe, ve, _) = at(th);
+            let (q_end, v_end) = if end == 0 {
+                (q[0], v[0])
+            } else {
+                (q[0] + q[1], v[0] + v[1])
+            };
+            assert!((qe - q_end).norm() < 1e-15 && (ve - v_end).norm() < 1e-15);
+        }
+        // The polynomial's fifth derivative is a few times the coefficients: the central
+        // difference at 1e-4 of a step is good to about 1e-8 of the coefficients per dt.
+        let h = 1e-4;
+        for th in [0.05, 0.3, 0.5, 0.77, 0.95] {
+            let (_, _, a) = at(th);
+            let difference = (at(th + h).1 - at(th - h).1) / (2.0 * h * dt);
+            assert!(
+                (a - difference).norm() < 1e-6 / dt,
+                "theta {th}: {a:?} against {difference:?}"
+            );
+        }
     }
 }

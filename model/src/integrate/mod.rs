@@ -123,34 +123,18 @@ pub struct Step<'a, const N: usize> {
 }
 
 impl<const N: usize> Step<'_, N> {
-    /// The step's own interpolant at time t inside it: (q, v, a). For the quartic, a is the
-    /// derivative of the velocity polynomial.
+    /// The step's own interpolant at time t inside it: (q, v, a). For the polynomials of the
+    /// explicit pairs, a is the derivative of the velocity polynomial.
     pub fn interpolate(&self, t: f64) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
-        match self.dense {
-            Dense::Cubic => self.prev.interpolate(self.next, t),
-            Dense::Quartic { q, v } => {
-                let dt = self.next.t - self.prev.t;
-                let th = ((t - self.prev.t) / dt).clamp(0.0, 1.0);
-                let th1 = 1.0 - th;
-                let value = |r: &[SVector<f64, N>; 5]| {
-                    r[0] + (r[1] + (r[2] + (r[3] + r[4] * th1) * th) * th1) * th
-                };
-                // d/dtheta of the same form, divided by dt.
-                let (b2, b3, b4) = (
-                    1.0 - 2.0 * th,
-                    th * (2.0 - 3.0 * th),
-                    2.0 * th * th1 * (1.0 - 2.0 * th),
-                );
-                let a = (v[1] + v[2] * b2 + v[3] * b3 + v[4] * b4) / dt;
-                (value(q), value(v), a)
-            }
-            Dense::Septic { q, v } => {
-                let dt = self.next.t - self.prev.t;
-                let th = ((t - self.prev.t) / dt).clamp(0.0, 1.0);
-                let (v, dv) = alternating(v, th);
-                (alternating(q, th).0, v, dv / dt)
-            }
-        }
+        let (q, v): (&[SVector<f64, N>], &[SVector<f64, N>]) = match self.dense {
+            Dense::Cubic => return self.prev.interpolate(self.next, t),
+            Dense::Quartic { q, v } => (q, v),
+            Dense::Septic { q, v } => (q, v),
+        };
+        let dt = self.next.t - self.prev.t;
+        let th = ((t - self.prev.t) / dt).clamp(0.0, 1.0);
+        let (v, dv) = alternating(v, th);
+        (alternating(q, th).0, v, dv / dt)
     }
 }
 
