@@ -278,17 +278,12 @@ fn the_dense_outputs_acceleration_is_the_derivative_of_its_velocity() {
             dense,
         };
         let at = |th: f64| step.interpolate(prev.t + th * dt);
-        for (th, end) in [(0.0, 0), (1.0, 1)] {
+        for (th, q_end, v_end) in [(0.0, q[0], v[0]), (1.0, q[0] + q[1], v[0] + v[1])] {
             let (qe, ve, _) = at(th);
-            let (q_end, v_end) = if end == 0 {
-                (q[0], v[0])
-            } else {
-                (q[0] + q[1], v[0] + v[1])
-            };
             assert!((qe - q_end).norm() < 1e-15 && (ve - v_end).norm() < 1e-15);
         }
-        // The polynomial's fifth derivative is a few times the coefficients: the central
-        // difference at 1e-4 of a step is good to about 1e-8 of the coefficients per dt.
+        // The central difference is off by h^2 / 6 times the third derivative in theta, a
+        // few tens of the coefficients here: about 1e-7 of them per dt at h = 1e-4.
         let h = 1e-4;
         for th in [0.05, 0.3, 0.5, 0.77, 0.95] {
             let (_, _, a) = at(th);
