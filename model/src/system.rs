@@ -259,7 +259,8 @@ impl PreloadTable {
 /// q_j, so the gaps and their rates are N updates of whole columns: array operations that the
 /// compiler does two (SSE2) or four (AVX2) lanes at a time, with no indexing. The products with
 /// the zero entries add exact zeros, so each gap is the sum over the non-zero entries in the
-/// order of the coordinates, bit for bit. (The generalised forces stay a scatter over the
+/// order of the coordinates, bit for bit: [`System::film_gap`]'s gap and rate to rounding (it
+/// adds a dot product instead). (The generalised forces stay a scatter over the
 /// non-zero entries: as whole rows they were slower, `docs/performance.md`, "Films as lanes".)
 #[derive(Debug, Clone)]
 struct FilmLanes<const N: usize> {
