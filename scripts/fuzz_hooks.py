@@ -204,8 +204,9 @@ def path_parameter(case, key):
 
 def channel_axis(case, lo_key):
     """The axis [first, last] of a stored run's channel, as the server states it when asked
-    for a window that starts before the axis (routes/results.rs, checked_window: "must be
-    from FIRST to LAST unit"); None when the run or the channel does not exist."""
+    for a window that starts before the axis (routes/results.rs, checked_window: the field
+    error's machine-readable `allowed` range); None when the run or the channel does not
+    exist."""
     run = urllib.parse.quote(path_parameter(case, "id"), safe="")
     name = urllib.parse.quote(path_parameter(case, "name"), safe="")
     url = f"{URL}/api/v1/simulations/{run}/channels/{name}?{lo_key}=-1e300"
@@ -215,9 +216,9 @@ def channel_axis(case, lo_key):
         if refused.code != 400:
             return None
         for error in json.load(refused).get("errors", []):
-            found = re.match(r"must be from (\S+) to (\S+) ", str(error.get("message", "")))
-            if error.get("field") == lo_key and found:
-                return float(found.group(1)), float(found.group(2))
+            allowed = error.get("allowed") or {}
+            if error.get("field") == lo_key and "min" in allowed and "max" in allowed:
+                return float(allowed["min"]), float(allowed["max"])
     except (OSError, ValueError):
         pass
     return None

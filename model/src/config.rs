@@ -10,6 +10,7 @@
 //! by the validation are wider than the typical ones and are listed in `docs/configuration.md`.
 
 use crate::math::{log10, powf};
+pub use crate::ranges::Allowed;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -590,16 +591,38 @@ pub enum ReferenceFilm {
 // ---------------------------------------------------------------------------------------
 
 /// One problem found in a configuration.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FieldError {
     /// Path of the offending field, e.g. `gear_pairs.3rd.backlash_um`.
     pub field: String,
     /// What is wrong, with the value and the allowed range.
     pub message: String,
+    /// The allowed range or values, machine-readable, where the message states them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub allowed: Option<Box<Allowed>>,
+}
+
+impl FieldError {
+    /// The problem `message` of `field` (a path; empty for the document as a whole).
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> FieldError {
+        FieldError {
+            field: field.into(),
+            message: message.into(),
+            allowed: None,
+        }
+    }
+
+    /// The same problem, with what is allowed in machine-readable form.
+    pub fn allowing(self, allowed: impl Into<Allowed>) -> FieldError {
+        FieldError {
+            allowed: Some(Box::new(allowed.into())),
+            ..self
+        }
+    }
 }
 
 /// Every problem found in a configuration.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
 #[error("invalid configuration: {}", display_errors(.0))]
 pub struct ValidationErrors(pub Vec<FieldError>);
 
@@ -621,9 +644,11 @@ impl GearboxConfig {
         serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
             let field = if path == "." { String::new() } else { path };
-            ValidationErrors(vec![FieldError {
-                field,
-                message: e.into_inner().to_string(),
+            let choices = crate::ranges::choices(&field);
+            let error = FieldError::new(field, e.into_inner().to_string());
+            ValidationErrors(vec![match choices {
+                Some(values) => error.allowing(Allowed::one_of(values)),
+                None => error,
             }])
         })
     }

@@ -9,6 +9,8 @@
 //! `y`), and `[]` for a list index (`output_shafts.*.bearings[].*.stiffness`).
 //! [`pattern_of`] turns a concrete path into its pattern.
 
+use serde::{Deserialize, Serialize};
+
 /// What a [`Range`] bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
@@ -64,6 +66,75 @@ impl Range {
             format!("above {} and at most {}{unit}", self.min, self.max)
         } else {
             format!("from {} to {}{unit}", self.min, self.max)
+        }
+    }
+}
+
+/// The allowed values of a refused field in machine-readable form, as a problem body's field
+/// error carries them beside its message (which says the same in words): a range (`min`, `max`,
+/// `min_exclusive`, `integer`, `unit`) or a list of values (`one_of`). For a list or a name
+/// the range bounds its number of entries or characters (`unit` `entries`, `characters`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Allowed {
+    /// Smallest value allowed (excluded when `min_exclusive`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Whether `min` itself is refused.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub min_exclusive: bool,
+    /// Largest value allowed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    /// Whether only whole numbers are allowed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub integer: bool,
+    /// Unit of `min` and `max`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// The values allowed, when the field is a choice.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub one_of: Option<Vec<String>>,
+}
+
+impl Allowed {
+    /// From `min` to `max` (both allowed) in `unit` (empty: none).
+    pub fn between(min: f64, max: f64, unit: &str) -> Allowed {
+        Allowed {
+            min: Some(min),
+            max: Some(max),
+            unit: (!unit.is_empty()).then(|| unit.to_string()),
+            ..Allowed::default()
+        }
+    }
+
+    /// At most `max` in `unit`.
+    pub fn at_most(max: f64, unit: &str) -> Allowed {
+        Allowed {
+            min: None,
+            ..Allowed::between(0.0, max, unit)
+        }
+    }
+
+    /// One of `values`.
+    pub fn one_of<S: ToString>(values: impl IntoIterator<Item = S>) -> Allowed {
+        Allowed {
+            one_of: Some(values.into_iter().map(|v| v.to_string()).collect()),
+            ..Allowed::default()
+        }
+    }
+}
+
+impl From<&Range> for Allowed {
+    fn from(r: &Range) -> Allowed {
+        let unit = match r.kind {
+            Kind::Number | Kind::Integer => r.unit,
+            Kind::Items => "entries",
+            Kind::Chars => "characters",
+        };
+        Allowed {
+            min_exclusive: r.min_exclusive,
+            integer: r.kind != Kind::Number,
+            ..Allowed::between(r.min, r.max, unit)
         }
     }
 }

@@ -369,13 +369,6 @@ fn describe_member(m: &InvalidMember) -> String {
     )
 }
 
-fn field_error(field: impl Into<String>, message: impl Into<String>) -> FieldError {
-    FieldError {
-        field: field.into(),
-        message: message.into(),
-    }
-}
-
 impl StudySpec {
     /// The study's name.
     pub fn name(&self) -> &str {
@@ -416,7 +409,7 @@ impl StudySpec {
         let mut errors = Vec::new();
         let paths = self.paths();
         if paths.is_empty() || paths.len() > MAX_PARAMETERS {
-            errors.push(field_error(
+            errors.push(FieldError::new(
                 "parameters",
                 format!(
                     "needs 1 to {MAX_PARAMETERS} parameters, got {}",
@@ -426,7 +419,7 @@ impl StudySpec {
         }
         for (i, p) in paths.iter().enumerate() {
             if paths[..i].contains(p) {
-                errors.push(field_error(
+                errors.push(FieldError::new(
                     format!("parameters[{i}].path"),
                     format!("{p} is given twice"),
                 ));
@@ -438,7 +431,7 @@ impl StudySpec {
                 for (i, p) in parameters.iter().enumerate() {
                     match p.values() {
                         Ok(v) => axes.push(v),
-                        Err(m) => errors.push(field_error(format!("parameters[{i}]"), m)),
+                        Err(m) => errors.push(FieldError::new(format!("parameters[{i}]"), m)),
                     }
                 }
                 if !errors.is_empty() {
@@ -475,14 +468,14 @@ impl StudySpec {
                 ..
             } => {
                 if *samples < 2 {
-                    errors.push(field_error(
+                    errors.push(FieldError::new(
                         "samples",
                         format!("needs at least 2 samples, got {samples}"),
                     ));
                 }
                 for (i, p) in parameters.iter().enumerate() {
                     for (kind, m) in p.distribution.problems() {
-                        errors.push(field_error(
+                        errors.push(FieldError::new(
                             format!("parameters[{i}].distribution.{kind}"),
                             m,
                         ));
@@ -514,7 +507,7 @@ impl StudySpec {
         if let Err(e) = GearboxConfig::from_json(&base.to_string()).and_then(|c| c.validate()) {
             return Err(StudyError::Spec(
                 e.0.into_iter()
-                    .map(|f| field_error(format!("base.{}", f.field), f.message))
+                    .map(|f| FieldError::new(format!("base.{}", f.field), f.message))
                     .collect(),
             ));
         }
@@ -537,7 +530,7 @@ impl StudySpec {
                     }
                 });
             if let Err(m) = known {
-                path_errors.push(field_error(format!("parameters[{i}].path"), m));
+                path_errors.push(FieldError::new(format!("parameters[{i}].path"), m));
             }
         }
         if !path_errors.is_empty() {

@@ -22,10 +22,13 @@ struct Checker {
 
 impl Checker {
     fn push(&mut self, field: impl Into<String>, message: impl Into<String>) {
-        self.errors.push(FieldError {
-            field: field.into(),
-            message: message.into(),
-        });
+        self.errors.push(FieldError::new(field, message));
+    }
+
+    /// A problem of a field whose allowed range is row `r` of the table.
+    fn push_outside(&mut self, field: &str, message: String, r: &Range) {
+        self.errors
+            .push(FieldError::new(field, message).allowing(r));
     }
 
     /// Checks `value` against its row of the range table; returns whether it holds.
@@ -36,9 +39,10 @@ impl Checker {
                 Kind::Integer => "a whole number",
                 _ => "a finite number",
             };
-            self.push(
+            self.push_outside(
                 field,
                 format!("must be {what} {}, got {value}", r.describe()),
+                r,
             );
         }
         ok
@@ -47,7 +51,7 @@ impl Checker {
     /// Checks a list's length or a name's against its row.
     fn count(&mut self, field: &str, n: usize, r: &Range, message: impl FnOnce() -> String) {
         if !r.contains(n as f64) {
-            self.push(field, message());
+            self.push_outside(field, message(), r);
         }
     }
 }

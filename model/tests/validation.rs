@@ -1,6 +1,7 @@
 //! Invalid configurations are rejected with field-path errors; random and mutated
 //! configurations never panic: each one either runs or is rejected.
 
+use model::ranges::Allowed;
 use model::{Gearbox, GearboxConfig, reference_config, reference_gearbox, simulate};
 use proptest::prelude::*;
 use serde_json::Value;
@@ -80,7 +81,74 @@ fn a_flank_without_a_run_mean_film_gives_no_run_mean_modes_not_nan() {
 fn three_teeth_are_rejected() {
     let mut c = reference_config();
     c.gear_pairs.first.pinion_teeth = 3;
-    assert_rejected(c, "gear_pairs.1st.pinion_teeth", "from 8 to 200, got 3");
+    assert_rejected(
+        c.clone(),
+        "gear_pairs.1st.pinion_teeth",
+        "from 8 to 200, got 3",
+    );
+    // The same range, machine-readable.
+    let e = c.validate().unwrap_err();
+    let allowed = e.0[0].allowed.as_deref().expect("a range");
+    let expected = Allowed {
+        integer: true,
+        ..Allowed::between(8.0, 200.0, "")
+    };
+    assert_eq!(allowed, &expected, "{e:?}");
+    let json = serde_json::to_value(&e.0[0]).unwrap();
+    assert_eq!(
+        json["allowed"],
+        serde_json::json!({"min": 8.0, "max": 200.0, "integer": true})
+    );
+}
+
+/// A refused choice names the values allowed (the range table's choices), in words and as a
+/// list.
+#[test]
+fn an_unknown_integrator_is_refused_with_the_choices() {
+    let mut v: Value = serde_json::to_value(reference_config()).unwrap();
+    v["simulation"]["integrator"] = Value::from("euler");
+    let e = Gearbox::from_json(&v.to_string()).unwrap_err();
+    assert_eq!(e.0[0].field, "simulation.integrator", "{e:?}");
+    let one_of = e.0[0].allowed.as_ref().and_then(|a| a.one_of.clone());
+    let choices = model::ranges::choices("simulation.integrator").unwrap();
+    let expected: Vec<String> = choices.iter().map(|c| c.to_string()).collect();
+    assert_eq!(one_of, Some(expected));
+    for c in choices {
+        assert!(e.0[0].message.contains(c), "{c}: {e:?}");
+    }
+}
+
+/// A number's machine-readable range says what its message says in words, and the refused
+/// value is outside it.
+fn assert_allowed_agrees_with_message(e: &model::FieldError) -> Result<(), TestCaseError> {
+    let Some(a) = e.allowed.as_deref() else {
+        return Ok(());
+    };
+    if a.one_of.is_some() || matches!(a.unit.as_deref(), Some("entries" | "characters")) {
+        return Ok(());
+    }
+    let (min, max) = (a.min.unwrap(), a.max.unwrap());
+    let words = if a.min_exclusive {
+        format!("above {min} and at most {max}")
+    } else {
+        format!("from {min} to {max}")
+    };
+    prop_assert!(e.message.contains(&words), "{words:?} not in {e:?}");
+    if let Some(got) = e
+        .message
+        .rsplit("got ")
+        .next()
+        .and_then(|g| g.parse::<f64>().ok())
+    {
+        let inside = (if a.min_exclusive {
+            got > min
+        } else {
+            got >= min
+        }) && got <= max
+            && (!a.integer || got.fract() == 0.0);
+        prop_assert!(!inside, "{got} is allowed by {a:?}: {e:?}");
+    }
+    Ok(())
 }
 
 #[test]
@@ -332,6 +400,7 @@ proptest! {
                 prop_assert!(!e.0.is_empty());
                 for f in &e.0 {
                     prop_assert!(!f.message.is_empty());
+                    assert_allowed_agrees_with_message(f)?;
                 }
             }
         }

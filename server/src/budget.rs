@@ -18,6 +18,7 @@ use crate::error::ApiError;
 use model::FieldError;
 use model::config::{IntegratorKind, SimulationConfig};
 use model::integrate::adaptive::AdaptiveSettings;
+use model::ranges::Allowed;
 use std::time::Duration;
 
 /// Newmark: wall seconds per accepted step (release build, reference gearbox, at the default
@@ -95,6 +96,7 @@ pub fn check(sim: &SimulationConfig, budget: Duration) -> Result<(), ApiError> {
         ),
     };
     let took = human(e.seconds);
+    let fits = sim.duration_s * budget.as_secs_f64() / e.seconds;
     let allowed = humantime::format_duration(Duration::from_secs(budget.as_secs()));
     let detail = format!(
         "the run is estimated at about {took} of computation ({:.2e} steps), more than the \
@@ -104,23 +106,23 @@ pub fn check(sim: &SimulationConfig, budget: Duration) -> Result<(), ApiError> {
     Err(ApiError::OverBudget {
         detail,
         errors: vec![
-            FieldError {
-                field: field.to_string(),
-                message: format!(
+            FieldError::new(
+                field.to_string(),
+                format!(
                     "{value:e} with {} s of simulated time gives about {:.2e} steps ({took}; \
                      this server allows {allowed} per job)",
                     sim.duration_s, e.steps
                 ),
-            },
-            FieldError {
-                field: "simulation.duration_s".to_string(),
-                message: format!(
-                    "{} s at {field} = {value:e} is estimated at {took}; at most about {:.3} \
+            ),
+            FieldError::new(
+                "simulation.duration_s",
+                format!(
+                    "{} s at {field} = {value:e} is estimated at {took}; at most about {fits:.3} \
                      s fit this server's {allowed} per job",
                     sim.duration_s,
-                    sim.duration_s * budget.as_secs_f64() / e.seconds
                 ),
-            },
+            )
+            .allowing(Allowed::at_most(fits, "s")),
         ],
     })
 }

@@ -108,7 +108,7 @@ pub struct Problem {
     pub errors: Option<Vec<FieldErrorDoc>>,
 }
 
-/// One problem of a configuration.
+/// One problem of a configuration or a request.
 #[derive(Debug, Serialize, ToSchema)]
 #[schema(as = FieldError)]
 pub struct FieldErrorDoc {
@@ -116,6 +116,36 @@ pub struct FieldErrorDoc {
     pub field: String,
     /// What is wrong, with the value and the allowed range.
     pub message: String,
+    /// The allowed range or values in machine-readable form, where they are fixed (by the
+    /// range table, the server's limits or the stored run); absent for relations between
+    /// fields, which the message states.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allowed: Option<AllowedDoc>,
+}
+
+/// What a refused field allows (`model::ranges::Allowed`): a range or a list of values.
+#[derive(Debug, Serialize, ToSchema)]
+#[schema(as = Allowed)]
+pub struct AllowedDoc {
+    /// Smallest value allowed (excluded when `min_exclusive`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Whether `min` itself is refused (absent: allowed).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub min_exclusive: bool,
+    /// Largest value allowed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    /// Whether only whole numbers are allowed (absent: any number).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub integer: bool,
+    /// Unit of `min` and `max`; `entries` or `characters` where they bound a list's or a
+    /// name's length.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// The values allowed, when the field is a choice.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub one_of: Option<Vec<String>>,
 }
 
 impl From<FieldError> for FieldErrorDoc {
@@ -123,6 +153,14 @@ impl From<FieldError> for FieldErrorDoc {
         FieldErrorDoc {
             field: e.field,
             message: e.message,
+            allowed: e.allowed.map(|a| AllowedDoc {
+                min: a.min,
+                min_exclusive: a.min_exclusive,
+                max: a.max,
+                integer: a.integer,
+                unit: a.unit,
+                one_of: a.one_of,
+            }),
         }
     }
 }
@@ -203,11 +241,13 @@ impl ApiError {
                 Some(errors.iter().cloned().map(FieldErrorDoc::from).collect())
             }
             ApiError::MalformedJson(e) => Some(vec![e.clone().into()]),
-            ApiError::IdempotencyKeyReused(_) => Some(vec![FieldErrorDoc {
-                field: "Idempotency-Key".to_string(),
-                message: "was already used with a different configuration; use a new key"
-                    .to_string(),
-            }]),
+            ApiError::IdempotencyKeyReused(_) => Some(vec![
+                FieldError::new(
+                    "Idempotency-Key",
+                    "was already used with a different configuration; use a new key",
+                )
+                .into(),
+            ]),
             _ => None,
         };
         Problem {

@@ -28,16 +28,16 @@ impl FromRequest<AppState> for GearboxBody {
 /// Parses and validates a configuration document.
 pub fn parse(bytes: &[u8]) -> Result<Gearbox, ApiError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        ApiError::MalformedJson(FieldError {
-            field: String::new(),
-            message: format!("the body is not UTF-8 text ({e})"),
-        })
+        ApiError::MalformedJson(FieldError::new(
+            String::new(),
+            format!("the body is not UTF-8 text ({e})"),
+        ))
     })?;
     if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(text) {
-        return Err(ApiError::MalformedJson(FieldError {
-            field: String::new(),
-            message: e.to_string(),
-        }));
+        return Err(ApiError::MalformedJson(FieldError::new(
+            String::new(),
+            e.to_string(),
+        )));
     }
     require_object(text)?;
     Ok(GearboxConfig::from_json(text)?.validate()?)
@@ -57,8 +57,8 @@ pub fn require_object(text: &str) -> Result<(), ApiError> {
         Some('n') => "null",
         _ => "a number",
     };
-    Err(ApiError::Validation(vec![FieldError {
-        field: String::new(),
-        message: format!("the document must be a JSON object, got {kind}"),
-    }]))
+    Err(ApiError::Validation(vec![FieldError::new(
+        String::new(),
+        format!("the document must be a JSON object, got {kind}"),
+    )]))
 }

@@ -12,6 +12,7 @@ use axum::extract::{Path, Query, State};
 use axum::http::{HeaderName, HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use model::FieldError;
+use model::ranges::Allowed;
 use serde::Deserialize;
 use std::collections::HashMap;
 use utoipa::IntoParams;
@@ -52,31 +53,27 @@ struct AudioQuery {
 
 fn parse(raw: &HashMap<String, String>) -> Result<AudioQuery, Vec<FieldError>> {
     let mut errors = Vec::new();
-    let mut bad = |field: &str, message: String| {
-        errors.push(FieldError {
-            field: field.to_string(),
-            message,
-        })
-    };
+    let mut bad = |e: FieldError| errors.push(e);
     let allowed = ["channel", "a_weighting", "rate_hz"];
     for e in super::unknown_parameters(raw, "the audio", &allowed) {
-        bad(&e.field, e.message);
+        bad(e);
     }
     let channel = raw.get("channel").cloned().unwrap_or_default();
     if channel.is_empty() {
-        bad(
+        bad(FieldError::new(
             "channel",
-            "is required: an acceleration (accel_*), a bearing force (bearing_*) or housing".into(),
-        );
+            "is required: an acceleration (accel_*), a bearing force (bearing_*) or housing",
+        ));
     }
     let a_weighting = match raw.get("a_weighting").map(String::as_str) {
         None | Some("false") => false,
         Some("true") => true,
         Some(other) => {
-            bad(
+            bad(FieldError::new(
                 "a_weighting",
                 format!("must be true or false, got {other:?}"),
-            );
+            )
+            .allowing(Allowed::one_of(["true", "false"])));
             false
         }
     };
@@ -85,7 +82,10 @@ fn parse(raw: &HashMap<String, String>) -> Result<AudioQuery, Vec<FieldError>> {
         Some(text) => match text.trim().parse::<u32>() {
             Ok(r) if RATES_HZ.contains(&r) => r,
             _ => {
-                bad("rate_hz", format!("must be 48000 or 44100, got {text:?}"));
+                bad(
+                    FieldError::new("rate_hz", format!("must be 48000 or 44100, got {text:?}"))
+                        .allowing(Allowed::one_of(RATES_HZ)),
+                );
                 RATES_HZ[0]
             }
         },
@@ -123,14 +123,17 @@ fn render(path: &std::path::Path, q: &AudioQuery) -> Result<(audio::Rendered, St
         let list: Vec<&str> = std::iter::once(HOUSING)
             .chain(allowed.iter().map(|n| n.as_str()))
             .collect();
-        return Err(ApiError::BadParameters(vec![FieldError {
-            field: "channel".into(),
-            message: format!(
-                "cannot be listened to: {:?}; the channels are {}",
-                q.channel,
-                list.join(", ")
-            ),
-        }]));
+        return Err(ApiError::BadParameters(vec![
+            FieldError::new(
+                "channel",
+                format!(
+                    "cannot be listened to: {:?}; the channels are {}",
+                    q.channel,
+                    list.join(", ")
+                ),
+            )
+            .allowing(Allowed::one_of(list)),
+        ]));
     };
     let unit = columns
         .first()

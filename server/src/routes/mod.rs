@@ -125,10 +125,7 @@ pub(crate) fn unknown_parameters(
         .collect();
     keys.sort();
     keys.into_iter()
-        .map(|k| model::FieldError {
-            field: k.clone(),
-            message: format!("is not a parameter of {what}; {has}"),
-        })
+        .map(|k| model::FieldError::new(k.clone(), format!("is not a parameter of {what}; {has}")))
         .collect()
 }
 
@@ -146,8 +143,11 @@ pub(crate) fn choice(
         .iter()
         .find(|c| **c == v.as_str())
         .map(|c| Some(*c))
-        .ok_or_else(|| model::FieldError {
-            field: key.to_string(),
-            message: format!("must be one of {}, got {v:?}", choices.join(", ")),
+        .ok_or_else(|| {
+            model::FieldError::new(
+                key.to_string(),
+                format!("must be one of {}, got {v:?}", choices.join(", ")),
+            )
+            .allowing(model::ranges::Allowed::one_of(choices))
         })
 }

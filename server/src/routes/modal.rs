@@ -42,16 +42,14 @@ async fn modal(GearboxBody(gearbox): GearboxBody) -> Result<Response, ApiError> 
     match result {
         Ok(modes) => Ok(axum::Json(modes).into_response()),
         Err(ModalError::FilmOutsideBacklash { mesh, film_um }) => {
-            Err(ApiError::Validation(vec![FieldError {
-                field: format!("gear_pairs.{mesh}.reference_film_um"),
-                message: format!(
-                    "the reference film ({film_um} um) must lie inside the pair's backlash"
-                ),
-            }]))
+            Err(ApiError::Validation(vec![FieldError::new(
+                format!("gear_pairs.{mesh}.reference_film_um"),
+                format!("the reference film ({film_um} um) must lie inside the pair's backlash"),
+            )]))
         }
-        Err(e) => Err(ApiError::Validation(vec![FieldError {
-            field: "modal".to_string(),
-            message: format!("the linearised model cannot be analysed: {e}"),
-        }])),
+        Err(e) => Err(ApiError::Validation(vec![FieldError::new(
+            "modal",
+            format!("the linearised model cannot be analysed: {e}"),
+        )])),
     }
 }

@@ -25,6 +25,7 @@ use axum::http::{HeaderMap, HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use model::FieldError;
 use model::envelope::EnvelopeBuilder;
+use model::ranges::Allowed;
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::collections::HashMap;
@@ -310,25 +311,20 @@ fn parse_query(
     r: &ChannelRef,
 ) -> Result<ChannelQuery, Vec<FieldError>> {
     let mut errors = Vec::new();
-    let mut bad = |field: &str, message: String| {
-        errors.push(FieldError {
-            field: field.to_string(),
-            message,
-        })
-    };
+    let mut bad = |e: FieldError| errors.push(e);
     let allowed = [r.from_key, r.to_key, "points", "format"];
     for e in super::unknown_parameters(raw, "this channel", &allowed) {
-        bad(&e.field, e.message);
+        bad(e);
     }
     let mut number = |key: &str| {
         let text = raw.get(key)?;
         match text.trim().parse::<f64>() {
             Ok(v) if v.is_finite() => Some(v),
             _ => {
-                bad(
+                bad(FieldError::new(
                     key,
                     format!("must be a finite number in {}, got {text:?}", r.unit),
-                );
+                ));
                 None
             }
         }
@@ -339,10 +335,14 @@ fn parse_query(
         .and_then(|text| match text.trim().parse::<u64>() {
             Ok(p) if (1..=MAX_POINTS).contains(&p) => Some(p),
             _ => {
-                bad(
+                bad(FieldError::new(
                     "points",
                     format!("must be a whole number from 1 to {MAX_POINTS}, got {text:?}"),
-                );
+                )
+                .allowing(Allowed {
+                    integer: true,
+                    ..Allowed::between(1.0, MAX_POINTS as f64, "")
+                }));
                 None
             }
         });
@@ -351,10 +351,11 @@ fn parse_query(
         Some("f64") => Format::F64,
         Some("f32") => Format::F32,
         Some(other) => {
-            bad(
+            bad(FieldError::new(
                 "format",
                 format!("must be one of json, f64, f32, got {other:?}"),
-            );
+            )
+            .allowing(Allowed::one_of(["json", "f64", "f32"])));
             Format::Json
         }
     };
@@ -578,10 +579,10 @@ fn map_of(path: &std::path::Path, name: &str, transform: Transform) -> Result<Va
         Transform::Morlet => model::analysis::morlet_map(&x, fs),
     }
     .map_err(|e| {
-        ApiError::BadParameters(vec![FieldError {
-            field: "name".into(),
-            message: format!("{name}: no time-frequency map ({e})"),
-        }])
+        ApiError::BadParameters(vec![FieldError::new(
+            "name",
+            format!("{name}: no time-frequency map ({e})"),
+        )])
     })?;
     let unit = table.unit(name).unwrap_or_default();
     let quantity = Quantity::from_unit(&unit);
@@ -714,10 +715,13 @@ fn checked_window(
     let mut check = |key: &str, v: Option<f64>| {
         if let Some(v) = v {
             if !(lo..=hi).contains(&v) {
-                errors.push(FieldError {
-                    field: key.to_string(),
-                    message: format!("must be from {lo} to {hi} {}, got {v}", r.unit),
-                });
+                errors.push(
+                    FieldError::new(
+                        key,
+                        format!("must be from {lo} to {hi} {}, got {v}", r.unit),
+                    )
+                    .allowing(Allowed::between(lo, hi, r.unit)),
+                );
             }
         }
     };
@@ -725,10 +729,10 @@ fn checked_window(
     check(r.to_key, q.to);
     let (from, to) = (q.from.unwrap_or(lo), q.to.unwrap_or(hi));
     if errors.is_empty() && from > to {
-        errors.push(FieldError {
-            field: r.to_key.to_string(),
-            message: format!("must not be below {} ({from}), got {to}", r.from_key),
-        });
+        errors.push(FieldError::new(
+            r.to_key.to_string(),
+            format!("must not be below {} ({from}), got {to}", r.from_key),
+        ));
     }
     if !errors.is_empty() {
         return Err(ApiError::BadParameters(errors));
@@ -967,13 +971,16 @@ async fn csv(
         Some(list) => {
             for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
                 if !names.iter().skip(1).any(|n| n == name) {
-                    return Err(ApiError::BadParameters(vec![FieldError {
-                        field: "channels".to_string(),
-                        message: format!(
-                            "unknown channel {name:?}; the channels are: {}",
-                            names[1..].join(", ")
-                        ),
-                    }]));
+                    return Err(ApiError::BadParameters(vec![
+                        FieldError::new(
+                            "channels",
+                            format!(
+                                "unknown channel {name:?}; the channels are: {}",
+                                names[1..].join(", ")
+                            ),
+                        )
+                        .allowing(Allowed::one_of(&names[1..])),
+                    ]));
                 }
                 columns.push(name.to_string());
             }

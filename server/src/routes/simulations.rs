@@ -305,14 +305,20 @@ fn check_output_size(gearbox: &model::Gearbox, max_samples: u64) -> Result<(), A
     let sim = &gearbox.config().simulation;
     let samples = sim.output_samples();
     if samples > max_samples as f64 {
-        return Err(ApiError::Validation(vec![model::FieldError {
-            field: "simulation.duration_s".to_string(),
-            message: format!(
-                "(duration_s - discard_s) x sample_rate_hz gives {samples:.0} samples per \
+        return Err(ApiError::Validation(vec![
+            model::FieldError::new(
+                "simulation.duration_s",
+                format!(
+                    "(duration_s - discard_s) x sample_rate_hz gives {samples:.0} samples per \
                  channel; this server records at most {max_samples} (shorten the run or \
                  lower simulation.sample_rate_hz)"
-            ),
-        }]));
+                ),
+            )
+            .allowing(model::ranges::Allowed::at_most(
+                sim.discard_s + max_samples as f64 / sim.sample_rate_hz,
+                "s",
+            )),
+        ]));
     }
     Ok(())
 }

@@ -118,13 +118,15 @@ pub struct StudyQuery {
 fn problem_of(e: StudyError) -> ApiError {
     match e {
         StudyError::Spec(errors) => ApiError::Validation(errors),
-        StudyError::TooManyMembers { members, limit } => ApiError::Validation(vec![FieldError {
-            field: "parameters".to_string(),
-            message: format!(
-                "the study has {members} members; this server runs at most {limit} per study \
+        StudyError::TooManyMembers { members, limit } => {
+            ApiError::Validation(vec![FieldError::new(
+                "parameters",
+                format!(
+                    "the study has {members} members; this server runs at most {limit} per study \
                  (fewer values or samples)"
-            ),
-        }]),
+                ),
+            )])
+        }
         StudyError::InvalidMembers(bad) => ApiError::Validation(
             bad.iter()
                 .flat_map(|m| {
@@ -133,9 +135,11 @@ fn problem_of(e: StudyError) -> ApiError {
                         .iter()
                         .map(|(p, v)| format!("{p} = {v}"))
                         .collect();
-                    m.errors.iter().map(move |e| FieldError {
-                        field: format!("members[{}].{}", m.index, e.field),
-                        message: format!("with {}: {}", values.join(", "), e.message),
+                    m.errors.iter().map(move |e| {
+                        FieldError::new(
+                            format!("members[{}].{}", m.index, e.field),
+                            format!("with {}: {}", values.join(", "), e.message),
+                        )
                     })
                 })
                 .take(100)
@@ -181,10 +185,10 @@ async fn submit(
     let de = &mut serde_json::Deserializer::from_str(text);
     let spec: StudySpec = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
-        ApiError::Validation(vec![FieldError {
-            field: if path == "." { String::new() } else { path },
-            message: e.into_inner().to_string(),
-        }])
+        ApiError::Validation(vec![FieldError::new(
+            if path == "." { String::new() } else { path },
+            e.into_inner().to_string(),
+        )])
     })?;
     let limit = state.settings.max_study_members;
     let budget = state.settings.job_budget;
@@ -196,10 +200,7 @@ async fn submit(
                     detail: format!("member {i}: {detail}"),
                     errors: errors
                         .into_iter()
-                        .map(|e| FieldError {
-                            field: format!("members[{i}].{}", e.field),
-                            message: e.message,
-                        })
+                        .map(|e| FieldError::new(format!("members[{i}].{}", e.field), e.message))
                         .collect(),
                 },
                 other => other,
@@ -294,10 +295,10 @@ async fn view(state: &AppState, id: &str, fail_if: Option<&str>) -> Result<Study
             .filter(|c| !c.is_empty())
             .map(|c| {
                 c.parse::<Criterion>().map_err(|m| {
-                    ApiError::BadParameters(vec![FieldError {
-                        field: "fail_if".to_string(),
-                        message: format!("{m}, got {c:?}"),
-                    }])
+                    ApiError::BadParameters(vec![FieldError::new(
+                        "fail_if",
+                        format!("{m}, got {c:?}"),
+                    )])
                 })
             })
             .collect::<Result<_, _>>()?,
@@ -344,10 +345,7 @@ async fn view(state: &AppState, id: &str, fail_if: Option<&str>) -> Result<Study
                 let mut failed = Vec::new();
                 for c in &criteria {
                     let value = c.value_in(metrics).map_err(|message| {
-                        ApiError::BadParameters(vec![FieldError {
-                            field: "fail_if".to_string(),
-                            message,
-                        }])
+                        ApiError::BadParameters(vec![FieldError::new("fail_if", message)])
                     })?;
                     if c.fails(metrics).unwrap_or(false) {
                         failed.push(format!("{c} (value {value})"));

@@ -345,6 +345,14 @@ pub fn names_field(problem: &Value, names: impl Fn(&str) -> bool) -> bool {
     })
 }
 
+/// The first of a problem document's field errors that names `field`.
+pub fn error_of<'a>(problem: &'a Value, field: &str) -> Option<&'a Value> {
+    problem["errors"]
+        .as_array()?
+        .iter()
+        .find(|e| e["field"] == field)
+}
+
 /// Whether an answer is a problem document (`application/problem+json`, RFC 9457).
 pub fn is_problem(r: &Response) -> bool {
     r.headers()["content-type"] == "application/problem+json"

@@ -1,6 +1,6 @@
 //! The OpenAPI document is valid OpenAPI 3.1 and lists every route.
 
-use crate::helpers::{config, names_field, spawn_app};
+use crate::helpers::{config, error_of, names_field, spawn_app};
 use crate::schema::violations;
 use serde_json::{Value, json};
 
@@ -222,7 +222,13 @@ async fn the_configuration_schema_has_every_field_and_the_servers_ranges() {
         let field = path.join(".");
         assert_eq!(r.status(), 422, "{field} above its maximum {max}");
         let p: serde_json::Value = r.json().await.unwrap();
-        assert!(names_field(&p, |f| f == field), "{field}: {p}");
+        let error = error_of(&p, &field).unwrap_or_else(|| panic!("{field}: {p}"));
+        // The machine-readable range is the document's.
+        assert_eq!(
+            error["allowed"]["max"].as_f64(),
+            Some(max),
+            "{field}: {error}"
+        );
     }
 }
 
@@ -281,6 +287,31 @@ async fn the_configuration_schema_has_the_servers_choices_and_lengths() {
         assert_eq!(r.status(), 422, "{field}");
         let p: serde_json::Value = r.json().await.unwrap();
         assert!(names_field(&p, |f| f.starts_with(&field)), "{field}: {p}");
+        // What the error allows, machine-readable, is what the document says.
+        let allowed = &error_of(&p, &field).unwrap_or_else(|| panic!("{field}: {p}"))["allowed"];
+        let expected = match field.as_str() {
+            "gear_pairs.3rd.pinion_teeth" => {
+                serde_json::json!({"min": teeth["minimum"], "max": teeth["maximum"], "integer": true})
+            }
+            "output_shafts.shaft_1.bearings[0].name" => serde_json::json!({
+                "min": name["minLength"], "max": name["maxLength"], "integer": true,
+                "unit": "characters"
+            }),
+            "output_shafts.shaft_1.bearings" => serde_json::json!({
+                "min": bearings["minItems"], "max": bearings["maxItems"], "integer": true,
+                "unit": "entries"
+            }),
+            _ => serde_json::json!({ "one_of": choices }),
+        };
+        // Numbers compare as numbers (the document's 8 is the problem's 8.0).
+        let keys = |v: &Value| v.as_object().map(|o| o.keys().cloned().collect::<Vec<_>>());
+        assert_eq!(keys(allowed), keys(&expected), "{field}: {p}");
+        for (key, want) in expected.as_object().unwrap() {
+            match want.as_f64() {
+                Some(x) => assert_eq!(allowed[key].as_f64(), Some(x), "{field}.{key}: {p}"),
+                None => assert_eq!(&allowed[key], want, "{field}.{key}: {p}"),
+            }
+        }
     }
     // Every choice the document offers is accepted.
     for choice in &choices {

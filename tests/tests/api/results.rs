@@ -2,7 +2,7 @@
 //! the Parquet files, eviction and recomputation, and results stored before all this.
 
 use crate::helpers::{
-    JOB_WAIT, TestApp, assert_first_error, config, problem, spawn_app, spawn_app_with,
+    JOB_WAIT, TestApp, assert_first_error, config, error_of, problem, spawn_app, spawn_app_with,
 };
 use reqwest::StatusCode;
 use serde_json::{Value, json};
@@ -141,6 +141,34 @@ async fn bad_channel_parameters_are_named_with_their_value_and_range() {
     ] {
         let r = app.get(&format!("{base}/{query}")).await;
         assert_first_error(r, StatusCode::BAD_REQUEST, (field, says), query).await;
+    }
+    // What is allowed, machine-readable: a window's range is the channel's own time axis.
+    let axis = floats(&app.get_json(&format!("{base}/x1")).await["time_s"]);
+    for (query, field, allowed) in [
+        (
+            "x1?to_s=5",
+            "to_s",
+            json!({"min": axis[0], "max": axis[axis.len() - 1], "unit": "s"}),
+        ),
+        (
+            "x1?points=0",
+            "points",
+            json!({"min": 1.0, "max": 100000.0, "integer": true}),
+        ),
+        (
+            "x1?format=xml",
+            "format",
+            json!({"one_of": ["json", "f64", "f32"]}),
+        ),
+    ] {
+        let p: Value = app
+            .get(&format!("{base}/{query}"))
+            .await
+            .json()
+            .await
+            .unwrap();
+        let error = error_of(&p, field).unwrap_or_else(|| panic!("{query}: {p}"));
+        assert_eq!(error["allowed"], allowed, "{query}: {p}");
     }
     let r = app.get(&format!("{base}/nope")).await;
     assert_eq!(r.status(), StatusCode::NOT_FOUND);

@@ -1,5 +1,6 @@
 """Contains all the data models used in inputs/outputs"""
 
+from .allowed import Allowed
 from .audio_wav_rate_hz import AudioWavRateHz
 from .channel_response_200 import ChannelResponse200
 from .field_error import FieldError
@@ -123,6 +124,7 @@ from .time_frequency_response_200 import TimeFrequencyResponse200
 from .time_frequency_transform import TimeFrequencyTransform
 
 __all__ = (
+    "Allowed",
     "AudioWavRateHz",
     "ChannelResponse200",
     "FieldError",
