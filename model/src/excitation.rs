@@ -230,6 +230,43 @@ impl Measured {
         }
     }
 
+    /// The slowest and the fastest speed of the spline over one period (rad/s), each with
+    /// the segment (between samples i and i + 1) where it occurs. A spline through samples
+    /// that all turn forwards can still dip below them between two samples (overshoot), and
+    /// a dip below zero would turn the input backwards: validation checks these extremes.
+    pub fn speed_extremes(&self) -> ((usize, f64), (usize, f64)) {
+        let mut slowest = (0, f64::INFINITY);
+        let mut fastest = (0, f64::NEG_INFINITY);
+        for (i, (c, w)) in self.coeffs.iter().zip(self.knots.windows(2)).enumerate() {
+            let h = w[1] - w[0];
+            let [_, c1, c2, c3, c4] = *c;
+            let speed = |s: f64| c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * 4.0 * c4));
+            // The speed's stationary points: roots of 2 c2 + 6 c3 s + 12 c4 s^2 inside (0, h).
+            let (a, b, k) = (12.0 * c4, 6.0 * c3, 2.0 * c2);
+            let mut candidates = [0.0, h, f64::NAN, f64::NAN];
+            if a != 0.0 {
+                let disc = b * b - 4.0 * a * k;
+                if disc >= 0.0 {
+                    let root = disc.sqrt();
+                    candidates[2] = (-b + root) / (2.0 * a);
+                    candidates[3] = (-b - root) / (2.0 * a);
+                }
+            } else if b != 0.0 {
+                candidates[2] = -k / b;
+            }
+            for s in candidates.into_iter().filter(|s| (0.0..=h).contains(s)) {
+                let v = speed(s);
+                if v < slowest.1 {
+                    slowest = (i, v);
+                }
+                if v > fastest.1 {
+                    fastest = (i, v);
+                }
+            }
+        }
+        (slowest, fastest)
+    }
+
     fn eval(&self, t: f64) -> InputState {
         let rel = t.max(0.0);
         let cycles = (rel / self.period).floor();

@@ -66,6 +66,10 @@ impl GearboxConfig {
         let derived = eta0
             .filter(|_| c.errors.is_empty())
             .and_then(|eta0| Some((eta0, Excitation::from_config(&self.excitation)?)));
+        if let Some((_, excitation)) = &derived {
+            check_spline_speed(&mut c, &self.excitation, excitation);
+        }
+        let derived = derived.filter(|_| c.errors.is_empty());
         match derived {
             Some((eta0, excitation)) => Ok(Gearbox {
                 config: self,
@@ -604,9 +608,10 @@ fn check_excitation(c: &mut Checker, e: &ExcitationConfig) {
                 }
                 if name == "speed_rpm" {
                     if let Some(i) = v.iter().position(|&x| !t::MEASURED_SPEED.contains(x)) {
-                        c.push(
-                            format!("excitation.speed_rpm[{i}]"),
+                        c.push_outside(
+                            &format!("excitation.speed_rpm[{i}]"),
                             format!("must be {}, got {}", t::MEASURED_SPEED.describe(), v[i]),
+                            &t::MEASURED_SPEED,
                         );
                     } else if let (Some(first), Some(last)) = (v.first(), v.last()) {
                         // The record repeats: its last sample is the next period's first.
@@ -673,6 +678,46 @@ fn check_angle_record(c: &mut Checker, time_s: &[f64], angle: &[f64]) {
                 ),
             );
             return;
+        }
+    }
+}
+
+/// The built spline of a measured record turns forwards, and no faster than a speed record
+/// may, everywhere between its samples, not only at them: a cubic spline overshoots where
+/// the record changes faster than its sampling resolves.
+fn check_spline_speed(c: &mut Checker, config: &ExcitationConfig, excitation: &Excitation) {
+    let (
+        ExcitationConfig::Measured {
+            time_s, speed_rpm, ..
+        },
+        Excitation::Measured(m),
+    ) = (config, excitation)
+    else {
+        return;
+    };
+    let field = if speed_rpm.is_some() {
+        "excitation.speed_rpm"
+    } else {
+        "excitation.angle_rad"
+    };
+    let ((slow_at, slowest), (fast_at, fastest)) = m.speed_extremes();
+    let rpm = 30.0 / PI;
+    for (i, speed) in [(slow_at, slowest * rpm), (fast_at, fastest * rpm)] {
+        if !t::MEASURED_SPEED.contains(speed) {
+            c.push_outside(
+                &format!("{field}[{i}]"),
+                format!(
+                    "the cubic spline through the record reaches {speed:.6e} rpm between \
+                     samples {i} and {} ({} to {} s); the input's speed must be {} \
+                     everywhere: the record changes faster than its sampling resolves (sample \
+                     it more finely or smooth it)",
+                    i + 1,
+                    time_s[i],
+                    time_s[i + 1],
+                    t::MEASURED_SPEED.describe()
+                ),
+                &t::MEASURED_SPEED,
+            );
         }
     }
 }

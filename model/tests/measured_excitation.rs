@@ -158,3 +158,79 @@ fn a_record_without_a_signal_builds_no_excitation_and_does_not_validate() {
         "{errors:?}"
     );
 }
+
+/// A record sampled too coarsely for its changes: a speed that steps from 800 to 5 rpm and
+/// back. Every sample turns forwards, but the cubic spline through them undershoots below
+/// zero after the step down (between samples), and a run would turn the input backwards.
+/// Validation computes the spline's extremes in closed form; here they are checked against
+/// the spline sampled every 0.1 us, and the record is refused naming the segment.
+#[test]
+fn a_spline_that_turns_the_input_backwards_between_samples_is_refused() {
+    let n = 40;
+    let time_s: Vec<f64> = (0..=n).map(|i| i as f64 * 1e-3).collect();
+    let speed_rpm: Vec<f64> = (0..=n)
+        .map(|i| if (10..30).contains(&i) { 5.0 } else { 800.0 })
+        .collect();
+    let cfg = ExcitationConfig::Measured {
+        time_s: time_s.clone(),
+        speed_rpm: Some(speed_rpm),
+        angle_rad: None,
+    };
+    let Excitation::Measured(m) = Excitation::from_config(&cfg).expect("a record") else {
+        panic!("a measured record");
+    };
+    let ((slow_at, slowest), (fast_at, fastest)) = m.speed_extremes();
+    let measured = Excitation::Measured(m);
+    let (mut lo, mut hi) = ((0, f64::INFINITY), (0, f64::NEG_INFINITY));
+    for k in 0..=400_000 {
+        let t = k as f64 * 1e-7;
+        let v = measured.eval(t).speed;
+        let segment = ((t / 1e-3) as usize).min(n - 1);
+        if v < lo.1 {
+            lo = (segment, v);
+        }
+        if v > hi.1 {
+            hi = (segment, v);
+        }
+    }
+    // The dense minimum can only be at or above the exact one; 0.1 us from a stationary point
+    // of a speed with curvature below 1e9 rad/s^3 is within 1e-5 rad/s.
+    assert_eq!((slow_at, fast_at), (lo.0, hi.0), "segments");
+    assert!(
+        slowest <= lo.1 && lo.1 - slowest < 1e-5,
+        "{slowest} against {}",
+        lo.1
+    );
+    assert!(
+        fastest >= hi.1 && fastest - hi.1 < 1e-5,
+        "{fastest} against {}",
+        hi.1
+    );
+    assert!(slowest < 0.0, "the spline turns backwards: {slowest} rad/s");
+
+    let mut c = reference_config();
+    c.excitation = cfg;
+    let errors = c.validate().unwrap_err().0;
+    let field = format!("excitation.speed_rpm[{slow_at}]");
+    let e = errors
+        .iter()
+        .find(|e| e.field == field)
+        .unwrap_or_else(|| panic!("{field}: {errors:?}"));
+    assert!(e.message.contains("between samples"), "{e:?}");
+    let allowed = e.allowed.as_deref().expect("the range");
+    assert_eq!((allowed.min, allowed.min_exclusive), (Some(0.0), true));
+
+    // A fluctuation the sampling resolves (one cosine over the 40 samples, from 800 down to
+    // 20 rpm) keeps the spline forwards.
+    let mut c = reference_config();
+    let speed_rpm: Vec<f64> = (0..=n)
+        .map(|i| 410.0 + 390.0 * model::math::cos(2.0 * std::f64::consts::PI * i as f64 / n as f64))
+        .collect();
+    c.excitation = ExcitationConfig::Measured {
+        time_s,
+        speed_rpm: Some(speed_rpm),
+        angle_rad: None,
+    };
+    let accepted = c.validate();
+    assert!(accepted.is_ok(), "{:?}", accepted.err());
+}
