@@ -1,5 +1,5 @@
 //! Command-line interface: `rattle reference-config`, `rattle simulate`, `rattle bench`,
-//! `rattle modal`, `rattle validation-report`, `rattle study`, `rattle serve`.
+//! `rattle validate`, `rattle modal`, `rattle validation-report`, `rattle study`, `rattle serve`.
 
 // `rattle bench` and `rattle study` live in their own files beside this one.
 #[path = "bench.rs"]
@@ -76,6 +76,18 @@ enum Command {
         /// Where to write it (default: standard output).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Check configuration files without running them: each file's problems with their field
+    /// paths, values and allowed ranges; exit 2 when any file has one. With `--json`, one JSON
+    /// document on standard output instead: `{"files": [{"path", "valid", "errors"}]}`, each
+    /// error `{field, message, allowed}` as in the service's problem bodies.
+    Validate {
+        /// Configuration file (JSON); repeat for several.
+        #[arg(long, required = true)]
+        config: Vec<PathBuf>,
+        /// Write the problems as JSON on standard output.
+        #[arg(long)]
+        json: bool,
     },
     /// Natural frequencies and mode shapes of the linearised model (JSON on standard output).
     Modal {
@@ -188,6 +200,7 @@ fn execute(command: Command) -> Result<(), String> {
             let report = crate::report::validation_report(&model::reference_gearbox())?;
             write_output(out.as_deref(), report.as_bytes())
         }
+        Command::Validate { config, json } => validate(&config, json),
         Command::Modal { config } => {
             let gearbox = load_gearbox(&config)?;
             let result =
@@ -360,23 +373,73 @@ fn batch(
 
 /// Reads and validates a configuration file; every problem is listed with its field path.
 fn load_gearbox(path: &Path) -> Result<Gearbox, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read configuration {}: {e}", path.display()))?;
-    Gearbox::from_json(&text).map_err(|errors| {
-        let mut message = format!("invalid configuration {}:", path.display());
-        for e in &errors.0 {
-            message.push_str(&format!(
-                "\n  {}: {}",
-                if e.field.is_empty() {
-                    "(document)"
-                } else {
-                    &e.field
-                },
-                e.message
-            ));
+    read_gearbox(path).map_err(|errors| problems_text(path, &errors))
+}
+
+/// A configuration file's gearbox, or its problems (an unreadable file is one problem of the
+/// document as a whole, with an empty field).
+fn read_gearbox(path: &Path) -> Result<Gearbox, Vec<model::FieldError>> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        vec![model::FieldError::new(
+            "",
+            format!("cannot read configuration {}: {e}", path.display()),
+        )]
+    })?;
+    Gearbox::from_json(&text).map_err(|errors| errors.0)
+}
+
+/// The problems of configuration `path`, one per line with its field path.
+fn problems_text(path: &Path, errors: &[model::FieldError]) -> String {
+    let mut message = format!("invalid configuration {}:", path.display());
+    for e in errors {
+        let field = if e.field.is_empty() {
+            "(document)"
+        } else {
+            &e.field
+        };
+        message.push_str(&format!("\n  {field}: {}", e.message));
+    }
+    message
+}
+
+/// `rattle validate`: every file checked, all problems reported, in text on standard error or
+/// as one JSON document on standard output.
+fn validate(paths: &[PathBuf], json: bool) -> Result<(), String> {
+    let checked: Vec<(&PathBuf, Vec<model::FieldError>)> = paths
+        .iter()
+        .map(|p| (p, read_gearbox(p).err().unwrap_or_default()))
+        .collect();
+    let invalid = checked.iter().filter(|(_, e)| !e.is_empty()).count();
+    if json {
+        let files: Vec<serde_json::Value> = checked
+            .iter()
+            .map(|(path, errors)| {
+                serde_json::json!({
+                    "path": path.display().to_string(),
+                    "valid": errors.is_empty(),
+                    "errors": errors,
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({ "files": files });
+        let text = serde_json::to_vec_pretty(&doc).map_err(|e| e.to_string())?;
+        write_output(None, &text)?;
+    } else {
+        for (path, errors) in &checked {
+            if errors.is_empty() {
+                println!("{}: valid", path.display());
+            } else {
+                eprintln!("{}", problems_text(path, errors));
+            }
         }
-        message
-    })
+    }
+    match invalid {
+        0 => Ok(()),
+        n => Err(format!(
+            "{n} of {} configurations failed validation",
+            paths.len()
+        )),
+    }
 }
 
 fn write_output(out: Option<&Path>, bytes: &[u8]) -> Result<(), String> {
