@@ -180,14 +180,38 @@ def keep_measured_record(excitation):
         values = (values + [values[-1]] * n)[:n] if values else [800.0] * n
         if name == "speed_rpm":
             values[-1] = values[0]
+            if not spline_stays_forwards(times, values, overshoot=2.0):
+                values = [values[0]] * n
         elif any(b <= a for a, b in zip(values, values[1:])) or any(
             (b - a) / (tb - ta) > FASTEST_RAD_S
             for a, b, ta, tb in zip(values, values[1:], times, times[1:])
+        ) or not spline_stays_forwards(
+            times,
+            [(b - a) / (tb - ta) for a, b, ta, tb in zip(values, values[1:], times, times[1:])],
+            FASTEST_RAD_S,
+            overshoot=5.0,
         ):
             # check_angle_record: increasing, at most 10 000 rpm between samples (the values'
             # own range, +-1e7 rad, is the document's); a steady 764 rpm otherwise.
             values = [80.0 * (t - times[0]) for t in times]
         excitation[name] = values
+
+
+def spline_stays_forwards(times, speeds, fastest=10_000.0, overshoot=2.0):
+    """check_spline_speed (validate.rs): the cubic spline through a record must turn forwards,
+    and no faster than `fastest`, between its samples too. A sufficient condition in place of
+    the spline: steady speeds, or uniform times and a fluctuation that stays inside when
+    stretched by `overshoot` about its middle (a speed record's spline overshoots its samples
+    by at most its Lebesgue constant, about 1.55 on a uniform grid: 2 is used; an angle
+    record's speed, given its speeds between samples, by less than 5)."""
+    lo, hi = min(speeds), max(speeds)
+    if lo == hi:
+        return True
+    steps = [b - a for a, b in zip(times, times[1:])]
+    if max(steps) - min(steps) > 1e-9 * max(steps):
+        return False
+    mid, half = (lo + hi) / 2, overshoot * (hi - lo) / 2
+    return mid - half > 0 and mid + half < fastest
 
 
 def pick(names, generated):

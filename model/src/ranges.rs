@@ -97,21 +97,20 @@ pub struct Allowed {
 }
 
 impl Allowed {
-    /// From `min` to `max` (both allowed) in `unit` (empty: none).
-    pub fn between(min: f64, max: f64, unit: &str) -> Allowed {
+    /// At most `max` in `unit` (empty: none).
+    pub fn at_most(max: f64, unit: &str) -> Allowed {
         Allowed {
-            min: Some(min),
             max: Some(max),
             unit: (!unit.is_empty()).then(|| unit.to_string()),
             ..Allowed::default()
         }
     }
 
-    /// At most `max` in `unit`.
-    pub fn at_most(max: f64, unit: &str) -> Allowed {
+    /// From `min` to `max` (both allowed) in `unit` (empty: none).
+    pub fn between(min: f64, max: f64, unit: &str) -> Allowed {
         Allowed {
-            min: None,
-            ..Allowed::between(0.0, max, unit)
+            min: Some(min),
+            ..Allowed::at_most(max, unit)
         }
     }
 

@@ -11,7 +11,7 @@ use crate::config::{
     ValidationErrors,
 };
 use crate::excitation::Excitation;
-use crate::ranges::{self as t, Kind, Range};
+use crate::ranges::{self as t, Allowed, Kind, Range};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -701,22 +701,26 @@ fn check_spline_speed(c: &mut Checker, config: &ExcitationConfig, excitation: &E
         "excitation.angle_rad"
     };
     let ((slow_at, slowest), (fast_at, fastest)) = m.speed_extremes();
+    // Forwards or at rest (a record of speeds near zero may round to a spline at exactly
+    // zero), and no faster than a speed sample may be.
+    let (lo, hi) = (0.0, t::MEASURED_SPEED.max);
     let rpm = 30.0 / PI;
     for (i, speed) in [(slow_at, slowest * rpm), (fast_at, fastest * rpm)] {
-        if !t::MEASURED_SPEED.contains(speed) {
-            c.push_outside(
-                &format!("{field}[{i}]"),
-                format!(
-                    "the cubic spline through the record reaches {speed:.6e} rpm between \
-                     samples {i} and {} ({} to {} s); the input's speed must be {} \
-                     everywhere: the record changes faster than its sampling resolves (sample \
-                     it more finely or smooth it)",
-                    i + 1,
-                    time_s[i],
-                    time_s[i + 1],
-                    t::MEASURED_SPEED.describe()
-                ),
-                &t::MEASURED_SPEED,
+        if !(lo..=hi).contains(&speed) {
+            c.errors.push(
+                FieldError::new(
+                    format!("{field}[{i}]"),
+                    format!(
+                        "the cubic spline through the record reaches {speed:.6e} rpm between \
+                         samples {i} and {} ({} to {} s); the input's speed must stay from {lo} \
+                         to {hi} rpm everywhere (it may not turn backwards): the record changes \
+                         faster than its sampling resolves (sample it more finely or smooth it)",
+                        i + 1,
+                        time_s[i],
+                        time_s[i + 1],
+                    ),
+                )
+                .allowing(Allowed::between(lo, hi, "rpm")),
             );
         }
     }

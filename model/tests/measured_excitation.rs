@@ -218,7 +218,18 @@ fn a_spline_that_turns_the_input_backwards_between_samples_is_refused() {
         .unwrap_or_else(|| panic!("{field}: {errors:?}"));
     assert!(e.message.contains("between samples"), "{e:?}");
     let allowed = e.allowed.as_deref().expect("the range");
-    assert_eq!((allowed.min, allowed.min_exclusive), (Some(0.0), true));
+    assert_eq!((allowed.min, allowed.max), (Some(0.0), Some(10_000.0)));
+
+    // Speeds so small that they round to zero in rad/s (the fuzzer's 5e-324 rpm) leave a
+    // spline at rest, not backwards: accepted, as the samples' own range accepts them.
+    let mut c = reference_config();
+    c.excitation = ExcitationConfig::Measured {
+        time_s: time_s[..4].to_vec(),
+        speed_rpm: Some(vec![5e-324; 4]),
+        angle_rad: None,
+    };
+    let accepted = c.validate();
+    assert!(accepted.is_ok(), "{:?}", accepted.err());
 
     // A fluctuation the sampling resolves (one cosine over the 40 samples, from 800 down to
     // 20 rpm) keeps the spline forwards.
