@@ -219,6 +219,21 @@ async fn a_run_far_over_the_compute_budget_is_refused_naming_its_fields() {
         detail.contains("15m") && detail.contains("days"),
         "{detail}"
     );
+    // The duration that fits, machine-readable: a tenth more is still refused, a tenth less
+    // is accepted (and cancelled at once).
+    let fits = p["errors"][1]["allowed"]["max"].as_f64().unwrap();
+    assert_eq!(p["errors"][1]["allowed"]["unit"], "s");
+    assert!(fits > 0.0 && fits < 60.0, "{fits}");
+    c["simulation"]["duration_s"] = json!(1.1 * fits);
+    assert_eq!(app.submit(&c).await.status(), 422, "1.1 x {fits} s");
+    c["simulation"]["duration_s"] = json!(0.9 * fits);
+    let r = app.submit(&c).await;
+    assert_eq!(r.status(), StatusCode::ACCEPTED, "0.9 x {fits} s");
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(app.cancel(&id).await.status().is_success());
     // The reference configuration, in full, is within the default budget.
     let mut reference = serde_json::to_value(model::reference_config()).unwrap();
     reference["name"] = json!("reference in full");
