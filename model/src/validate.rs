@@ -25,10 +25,11 @@ impl Checker {
         self.errors.push(FieldError::new(field, message));
     }
 
-    /// A problem of a field whose allowed range is row `r` of the table.
-    fn push_outside(&mut self, field: &str, message: String, r: &Range) {
+    /// A problem of a field outside what is `allowed` (a row of the table, or a range of its
+    /// own).
+    fn push_outside(&mut self, field: &str, message: String, allowed: impl Into<Allowed>) {
         self.errors
-            .push(FieldError::new(field, message).allowing(r));
+            .push(FieldError::new(field, message).allowing(allowed));
     }
 
     /// Checks `value` against its row of the range table; returns whether it holds.
@@ -707,20 +708,18 @@ fn check_spline_speed(c: &mut Checker, config: &ExcitationConfig, excitation: &E
     let rpm = 30.0 / PI;
     for (i, speed) in [(slow_at, slowest * rpm), (fast_at, fastest * rpm)] {
         if !(lo..=hi).contains(&speed) {
-            c.errors.push(
-                FieldError::new(
-                    format!("{field}[{i}]"),
-                    format!(
-                        "the cubic spline through the record reaches {speed:.6e} rpm between \
-                         samples {i} and {} ({} to {} s); the input's speed must stay from {lo} \
-                         to {hi} rpm everywhere (it may not turn backwards): the record changes \
-                         faster than its sampling resolves (sample it more finely or smooth it)",
-                        i + 1,
-                        time_s[i],
-                        time_s[i + 1],
-                    ),
-                )
-                .allowing(Allowed::between(lo, hi, "rpm")),
+            c.push_outside(
+                &format!("{field}[{i}]"),
+                format!(
+                    "the cubic spline through the record reaches {speed:.6e} rpm between samples \
+                     {i} and {} ({} to {} s); the input's speed must stay from {lo} to {hi} rpm \
+                     everywhere (it may not turn backwards): the record changes faster than its \
+                     sampling resolves (sample it more finely or smooth it)",
+                    i + 1,
+                    time_s[i],
+                    time_s[i + 1],
+                ),
+                Allowed::between(lo, hi, "rpm"),
             );
         }
     }
