@@ -348,9 +348,13 @@ async fn list(
     let Query(query) = query?;
     let limit = query.limit.unwrap_or(20);
     if !(1..=100).contains(&limit) {
-        return Err(ApiError::BadRequest(format!(
-            "limit must be from 1 to 100, got {limit}"
-        )));
+        return Err(ApiError::BadParameters(vec![
+            model::FieldError::new("limit", format!("must be from 1 to 100, got {limit}"))
+                .allowing(model::ranges::Allowed {
+                    integer: true,
+                    ..model::ranges::Allowed::between(1.0, 100.0, "")
+                }),
+        ]));
     }
     let jobs = state.store.list(limit).await?;
     Ok(Json(SimulationList {

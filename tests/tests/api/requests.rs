@@ -194,6 +194,13 @@ async fn unknown_routes_and_methods_are_problems() {
     assert!(is_problem(&r));
     let r = app.get("/api/v1/simulations?limit=1000").await;
     assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "limit", "{p}");
+    assert_eq!(
+        p["errors"][0]["allowed"],
+        json!({"min": 1.0, "max": 100.0, "integer": true}),
+        "{p}"
+    );
     let r = app.get("/api/v1/simulations?limit=ten").await;
     assert_eq!(r.status(), StatusCode::BAD_REQUEST);
     assert!(is_problem(&r));
